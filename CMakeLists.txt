@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(lookout VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: every figure in docs/ comes from an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LOOKOUT_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(LOOKOUT_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(LOOKOUT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/LookoutModule.cmake)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui objdetect ml)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options iostreams)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# Modules, lowest first. Each folder's CMakeLists.txt declares one library with
+# lookout_module(); sources are found by file name (foo.cc, never *_test.cc).
+add_subdirectory(common)
+add_subdirectory(hogcore)
+add_subdirectory(cascade)
+add_subdirectory(datasets)
+add_subdirectory(train)
+add_subdirectory(detect)
+add_subdirectory(tools)
+
+if(LOOKOUT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Install: the program, the libraries, the headers and a CMake package so that
+# another project can find_package(lookout) and link lookout::hogcore.
+install(EXPORT lookoutTargets NAMESPACE lookout:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lookout)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/lookoutConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lookout)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lookoutConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lookout)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lookout/models
+        FILES_MATCHING PATTERN "*.lkm" PATTERN "*.md")

@@ -1,0 +1,2 @@
+lookout_module(NAME cascade DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPS lookout::hogcore lookout::common)

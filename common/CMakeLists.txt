@@ -1,0 +1,2 @@
+lookout_module(NAME common DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPS ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,2 @@
+lookout_module(NAME hogcore DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPS lookout::common opencv_core opencv_imgproc)

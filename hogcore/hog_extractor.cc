@@ -1,0 +1,367 @@
+#include "hogcore/hog_extractor.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace lookout::hog {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+// Per-pixel votes of one row: the pixel's magnitude split between its two nearest bins.
+struct RowVotes {
+  std::vector<float> m0, m1;  // magnitude * (1 - frac), magnitude * frac
+  std::vector<int> b0, b1;    // the two bins
+  explicit RowVotes(int n) : m0(n + 16), m1(n + 16), b0(n + 16), b1(n + 16) {}
+};
+
+// Gamma-corrected rows of the image, padded by one reflected pixel on each side so that
+// the [-1, 0, 1] derivative needs no test at the borders. Three rows are cached (the
+// derivative in y needs y-1, y, y+1), keyed by source row.
+class GammaRows {
+ public:
+  GammaRows(const cv::Mat& img, const float* lut)
+      : img_(img), lut_(lut), ch_(img.channels()), stride_(img.cols + 2 + 16) {
+    buf_.assign(size_t(3) * ch_ * stride_, 0.f);
+  }
+
+  // Pointer to channel c of source row y (reflected), index 0 is pixel x = -1.
+  const float* Row(int y, int c) {
+    y = Reflect(y, img_.rows);
+    const int slot = y % 3;
+    if (tag_[slot] != y) Fill(slot, y);
+    return buf_.data() + (size_t(slot) * ch_ + c) * stride_;
+  }
+
+ private:
+  static int Reflect(int i, int n) {
+    if (n == 1) return 0;
+    if (i < 0) return -i;
+    if (i >= n) return 2 * (n - 1) - i;
+    return i;
+  }
+
+  void Fill(int slot, int y) {
+    const uchar* src = img_.ptr<uchar>(y);
+    const int w = img_.cols;
+    for (int c = 0; c < ch_; ++c) {
+      float* dst = buf_.data() + (size_t(slot) * ch_ + c) * stride_;
+      for (int x = 0; x < w; ++x) dst[x + 1] = lut_[src[x * ch_ + c]];
+      dst[0] = dst[w > 1 ? 2 : 1];
+      dst[w + 1] = dst[w > 1 ? w - 1 : w];
+    }
+    tag_[slot] = y;
+  }
+
+  const cv::Mat& img_;
+  const float* lut_;
+  int ch_;
+  int stride_;
+  int tag_[3] = {-1, -1, -1};
+  std::vector<float> buf_;
+};
+
+// Computes the votes of pixels x0 .. x0+n-1 of row y. Vectorised with OpenCV's
+// universal intrinsics; the orientation comes from a rational-polynomial arctangent
+// (range reduction to |t| <= tan(pi/8), error below 1e-6 rad), not from atan2.
+void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bins,
+                     RowVotes* out) {
+  const float* up[3];
+  const float* mid[3];
+  const float* down[3];
+  for (int c = 0; c < channels; ++c) {
+    up[c] = rows.Row(y - 1, c) + 1;
+    mid[c] = rows.Row(y, c) + 1;
+    down[c] = rows.Row(y + 1, c) + 1;
+  }
+  const float bin_scale = float(bins) / kPi;
+  int i = 0;
+#if CV_SIMD
+  const int vl = cv::v_float32::nlanes;
+  const cv::v_float32 vzero = cv::vx_setzero_f32(), vone = cv::vx_setall_f32(1.f);
+  const cv::v_float32 vpi = cv::vx_setall_f32(kPi), vpi2 = cv::vx_setall_f32(kPi / 2);
+  const cv::v_float32 vpi4 = cv::vx_setall_f32(kPi / 4);
+  const cv::v_float32 vtan8 = cv::vx_setall_f32(0.41421356f);
+  const cv::v_float32 vtiny = cv::vx_setall_f32(1e-30f);
+  const cv::v_float32 vscale = cv::vx_setall_f32(bin_scale), vhalf = cv::vx_setall_f32(0.5f);
+  const cv::v_float32 p0 = cv::vx_setall_f32(8.05374449538e-2f);
+  const cv::v_float32 p1 = cv::vx_setall_f32(-1.38776856032e-1f);
+  const cv::v_float32 p2 = cv::vx_setall_f32(1.99777106478e-1f);
+  const cv::v_float32 p3 = cv::vx_setall_f32(-3.33329491539e-1f);
+  const cv::v_int32 vbins = cv::vx_setall_s32(bins), vizero = cv::vx_setzero_s32();
+  const cv::v_int32 vione = cv::vx_setall_s32(1);
+  for (; i + vl <= n; i += vl) {
+    const int x = x0 + i;
+    // Colour: the channel of largest squared magnitude, R then G then B on ties.
+    int c = channels - 1;
+    cv::v_float32 dx = cv::vx_load(mid[c] + x + 1) - cv::vx_load(mid[c] + x - 1);
+    cv::v_float32 dy = cv::vx_load(down[c] + x) - cv::vx_load(up[c] + x);
+    cv::v_float32 m2 = dx * dx + dy * dy;
+    for (--c; c >= 0; --c) {
+      const cv::v_float32 dxc = cv::vx_load(mid[c] + x + 1) - cv::vx_load(mid[c] + x - 1);
+      const cv::v_float32 dyc = cv::vx_load(down[c] + x) - cv::vx_load(up[c] + x);
+      const cv::v_float32 m2c = dxc * dxc + dyc * dyc;
+      const cv::v_float32 better = m2c > m2;
+      dx = cv::v_select(better, dxc, dx);
+      dy = cv::v_select(better, dyc, dy);
+      m2 = cv::v_select(better, m2c, m2);
+    }
+    const cv::v_float32 mag = cv::v_sqrt(m2);
+    // Unsigned orientation: reflect (dx, dy) into the upper half plane.
+    const cv::v_float32 neg_dy = dy < vzero;
+    const cv::v_float32 sx = cv::v_select(neg_dy, vzero - dx, dx);
+    const cv::v_float32 ay = cv::v_abs(dy), ax = cv::v_abs(sx);
+    const cv::v_float32 mn = cv::v_min(ax, ay), mx = cv::v_max(ax, ay);
+    cv::v_float32 t = mn / cv::v_max(mx, vtiny);
+    const cv::v_float32 big = t > vtan8;
+    t = cv::v_select(big, (t - vone) / (t + vone), t);
+    const cv::v_float32 z = t * t;
+    const cv::v_float32 poly = cv::v_fma(cv::v_fma(cv::v_fma(p0, z, p1), z, p2), z, p3);
+    cv::v_float32 r = cv::v_fma(poly * z, t, t) + (big & vpi4);
+    r = cv::v_select(ay > ax, vpi2 - r, r);
+    r = cv::v_select(sx < vzero, vpi - r, r);
+    const cv::v_float32 a = r * vscale - vhalf;
+    cv::v_int32 b0 = cv::v_floor(a);
+    const cv::v_float32 frac = a - cv::v_cvt_f32(b0);
+    b0 = cv::v_select(b0 < vizero, b0 + vbins, b0);
+    b0 = cv::v_select(b0 >= vbins, b0 - vbins, b0);
+    cv::v_int32 b1 = b0 + vione;
+    b1 = cv::v_select(b1 >= vbins, vizero, b1);
+    cv::v_store(out->m0.data() + i, mag * (vone - frac));
+    cv::v_store(out->m1.data() + i, mag * frac);
+    cv::v_store(out->b0.data() + i, b0);
+    cv::v_store(out->b1.data() + i, b1);
+  }
+#endif
+  for (; i < n; ++i) {
+    const int x = x0 + i;
+    int c = channels - 1;
+    float dx = mid[c][x + 1] - mid[c][x - 1], dy = down[c][x] - up[c][x];
+    float m2 = dx * dx + dy * dy;
+    for (--c; c >= 0; --c) {
+      const float dxc = mid[c][x + 1] - mid[c][x - 1], dyc = down[c][x] - up[c][x];
+      const float m2c = dxc * dxc + dyc * dyc;
+      if (m2c > m2) dx = dxc, dy = dyc, m2 = m2c;
+    }
+    const float mag = std::sqrt(m2);
+    float theta = std::atan2(dy, dx);
+    if (theta < 0) theta += kPi;
+    if (theta >= kPi) theta -= kPi;
+    const float a = theta * bin_scale - 0.5f;
+    int b0 = int(std::floor(a));
+    const float frac = a - float(b0);
+    if (b0 < 0) b0 += bins;
+    if (b0 >= bins) b0 -= bins;
+    const int b1 = b0 + 1 >= bins ? 0 : b0 + 1;
+    out->m0[i] = mag * (1.f - frac);
+    out->m1[i] = mag * frac;
+    out->b0[i] = b0;
+    out->b1[i] = b1;
+  }
+}
+
+// L2-Hys with cv::HOGDescriptor's constants: v / (|v| + 0.1 n), clip, v / (|v| + 1e-3).
+void NormalizeL2Hys(float* v, int n, float clip) {
+  float sum = 0.f;
+  for (int k = 0; k < n; ++k) sum += v[k] * v[k];
+  float scale = 1.f / (std::sqrt(sum) + 0.1f * float(n));
+  sum = 0.f;
+  for (int k = 0; k < n; ++k) {
+    v[k] = std::min(v[k] * scale, clip);
+    sum += v[k] * v[k];
+  }
+  scale = 1.f / (std::sqrt(sum) + 1e-3f);
+  for (int k = 0; k < n; ++k) v[k] *= scale;
+}
+
+void CheckImage(const cv::Mat& image, const char* where) {
+  if (image.empty()) throw std::invalid_argument(std::string(where) + ": empty image");
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+    throw std::invalid_argument(std::string(where) +
+                                ": image must be 8-bit with 1 or 3 channels (BGR)");
+}
+
+}  // namespace
+
+HogExtractor::HogExtractor(const HogOptions& options) : options_(options) {
+  options_.Validate();
+  gamma_lut_.resize(256);
+  for (int i = 0; i < 256; ++i)
+    gamma_lut_[i] = options_.gamma_correction ? std::sqrt(float(i)) : float(i);
+  const int block = options_.BlockSide(), nc = options_.block_cells, cs = options_.cell_size;
+  const float sigma = block / 4.f;
+  block_votes_.resize(size_t(block) * block);
+  for (int i = 0; i < block; ++i)
+    for (int j = 0; j < block; ++j) {
+      PixelVote& pv = block_votes_[size_t(i) * block + j];
+      float gw = 1.f;
+      if (options_.gaussian_block_weight) {
+        const float di = i - block * 0.5f, dj = j - block * 0.5f;
+        gw = std::exp(-(di * di + dj * dj) / (2 * sigma * sigma));
+      }
+      for (int k = 0; k < 4; ++k) pv.cell[k] = 0, pv.weight[k] = 0.f;
+      if (!options_.spatial_interpolation) {
+        pv.cell[0] = (j / cs) * nc + i / cs;
+        pv.weight[0] = gw;
+        continue;
+      }
+      const float fx = (j + 0.5f) / cs - 0.5f, fy = (i + 0.5f) / cs - 0.5f;
+      const int cx = int(std::floor(fx)), cy = int(std::floor(fy));
+      const float tx = fx - cx, ty = fy - cy;
+      const int xs[4] = {cx, cx + 1, cx, cx + 1}, ys[4] = {cy, cy, cy + 1, cy + 1};
+      const float ws[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+      for (int k = 0; k < 4; ++k) {
+        if (xs[k] < 0 || ys[k] < 0 || xs[k] >= nc || ys[k] >= nc) continue;
+        pv.cell[k] = xs[k] * nc + ys[k];
+        pv.weight[k] = ws[k] * gw;
+      }
+    }
+}
+
+HogGrid HogExtractor::Compute(const cv::Mat& image, cv::Point origin) const {
+  HogGrid grid;
+  Compute(image, &grid, origin);
+  return grid;
+}
+
+void HogExtractor::Compute(const cv::Mat& image, HogGrid* grid, cv::Point origin) const {
+  CheckImage(image, "HogExtractor::Compute");
+  const HogOptions& o = options_;
+  const int cs = o.cell_size, nc = o.block_cells, bins = o.bins;
+  if (origin.x < 0 || origin.y < 0 || origin.x >= cs || origin.y >= cs)
+    throw std::invalid_argument("HogExtractor::Compute: origin must lie in [0, cell_size)");
+  const int cells_x = (image.cols - origin.x) / cs, cells_y = (image.rows - origin.y) / cs;
+  if (cells_x < nc || cells_y < nc)
+    throw std::invalid_argument("HogExtractor::Compute: image " + std::to_string(image.cols) +
+                                "x" + std::to_string(image.rows) +
+                                " is smaller than one HOG block");
+  grid->options_ = o;
+  grid->origin_ = origin;
+  grid->cells_x_ = cells_x;
+  grid->cells_y_ = cells_y;
+  grid->blocks_x_ = cells_x - nc + 1;
+  grid->blocks_y_ = cells_y - nc + 1;
+  grid->block_size_ = o.BlockHistogramSize();
+  grid->data_.resize(size_t(grid->blocks_x_) * grid->blocks_y_ * grid->block_size_);
+
+  const int width = cells_x * cs, height = cells_y * cs;
+  GammaRows rows(image, gamma_lut_.data());
+  RowVotes votes(width);
+  const int bs = grid->block_size_;
+
+  if (!o.spatial_interpolation && !o.gaussian_block_weight) {
+    // Each pixel votes into its own cell: accumulate cell histograms once, then copy
+    // each block's cells and normalise.
+    std::vector<float> cells(size_t(cells_x) * cells_y * bins, 0.f);
+    for (int yy = 0; yy < height; ++yy) {
+      ComputeRowVotes(rows, image.channels(), origin.y + yy, origin.x, width, bins, &votes);
+      float* hrow = cells.data() + size_t(yy / cs) * cells_x * bins;
+      for (int cx = 0, i = 0; cx < cells_x; ++cx) {
+        float* h = hrow + size_t(cx) * bins;
+        for (int k = 0; k < cs; ++k, ++i) {
+          h[votes.b0[i]] += votes.m0[i];
+          h[votes.b1[i]] += votes.m1[i];
+        }
+      }
+    }
+    for (int by = 0; by < grid->blocks_y_; ++by)
+      for (int bx = 0; bx < grid->blocks_x_; ++bx) {
+        float* dst = grid->data_.data() + (size_t(by) * grid->blocks_x_ + bx) * bs;
+        for (int ci = 0; ci < nc; ++ci)
+          for (int cj = 0; cj < nc; ++cj)
+            std::memcpy(dst + (ci * nc + cj) * bins,
+                        cells.data() + (size_t(by + cj) * cells_x + bx + ci) * bins,
+                        sizeof(float) * bins);
+        NormalizeL2Hys(dst, bs, o.l2hys_clip);
+      }
+    return;
+  }
+
+  // Trilinear and/or Gaussian voting depends on the pixel's place in each block, so
+  // keep every pixel's votes and build each block from its own pixels (as OpenCV's
+  // HOGCache does), through the per-block-pixel table built in the constructor.
+  std::vector<float> m0(size_t(width) * height), m1(size_t(width) * height);
+  std::vector<uint8_t> b0(size_t(width) * height), b1(size_t(width) * height);
+  for (int yy = 0; yy < height; ++yy) {
+    ComputeRowVotes(rows, image.channels(), origin.y + yy, origin.x, width, bins, &votes);
+    const size_t base = size_t(yy) * width;
+    std::copy_n(votes.m0.begin(), width, m0.begin() + base);
+    std::copy_n(votes.m1.begin(), width, m1.begin() + base);
+    for (int i = 0; i < width; ++i) {
+      b0[base + i] = uint8_t(votes.b0[i]);
+      b1[base + i] = uint8_t(votes.b1[i]);
+    }
+  }
+  const int block = o.BlockSide();
+  for (int by = 0; by < grid->blocks_y_; ++by)
+    for (int bx = 0; bx < grid->blocks_x_; ++bx) {
+      float* dst = grid->data_.data() + (size_t(by) * grid->blocks_x_ + bx) * bs;
+      std::fill(dst, dst + bs, 0.f);
+      for (int i = 0; i < block; ++i) {
+        const size_t row = size_t(by * cs + i) * width + bx * cs;
+        const PixelVote* pv = block_votes_.data() + size_t(i) * block;
+        for (int j = 0; j < block; ++j) {
+          const size_t p = row + j;
+          for (int k = 0; k < 4; ++k) {
+            const float w = pv[j].weight[k];
+            if (w == 0.f) continue;
+            float* h = dst + pv[j].cell[k] * bins;
+            h[b0[p]] += m0[p] * w;
+            h[b1[p]] += m1[p] * w;
+          }
+        }
+      }
+      NormalizeL2Hys(dst, bs, o.l2hys_clip);
+    }
+}
+
+std::vector<float> HogExtractor::ComputeWindow(const cv::Mat& image, cv::Point tl) const {
+  CheckImage(image, "HogExtractor::ComputeWindow");
+  const HogOptions& o = options_;
+  if (tl.x < 0 || tl.y < 0 || tl.x + o.window_width > image.cols ||
+      tl.y + o.window_height > image.rows)
+    throw std::invalid_argument(
+        "HogExtractor::ComputeWindow: window " + std::to_string(o.window_width) + "x" +
+        std::to_string(o.window_height) + " at (" + std::to_string(tl.x) + "," +
+        std::to_string(tl.y) + ") does not fit in the " + std::to_string(image.cols) + "x" +
+        std::to_string(image.rows) + " image");
+  // Only the pixels the window needs, plus one pixel of context on each side for the
+  // gradient (at the image border the reflection is the image's own, as in Compute).
+  const int x0 = std::max(0, tl.x - 1), y0 = std::max(0, tl.y - 1);
+  const int x1 = std::min(image.cols, tl.x + o.window_width + 1);
+  const int y1 = std::min(image.rows, tl.y + o.window_height + 1);
+  const cv::Mat roi = image(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+  const cv::Point origin(tl.x - x0, tl.y - y0);
+  const HogGrid grid = Compute(roi, origin);
+  return grid.WindowDescriptor(0, 0);
+}
+
+cv::Mat HogExtractor::CellHistograms(const cv::Mat& image) const {
+  CheckImage(image, "HogExtractor::CellHistograms");
+  const int cs = options_.cell_size, bins = options_.bins;
+  const int cells_x = image.cols / cs, cells_y = image.rows / cs;
+  if (cells_x < 1 || cells_y < 1)
+    throw std::invalid_argument("HogExtractor::CellHistograms: image smaller than one cell");
+  cv::Mat cells(cells_y, cells_x * bins, CV_32F, cv::Scalar(0));
+  GammaRows rows(image, gamma_lut_.data());
+  RowVotes votes(cells_x * cs);
+  for (int y = 0; y < cells_y * cs; ++y) {
+    ComputeRowVotes(rows, image.channels(), y, 0, cells_x * cs, bins, &votes);
+    float* hrow = cells.ptr<float>(y / cs);
+    for (int i = 0; i < cells_x * cs; ++i) {
+      float* h = hrow + (i / cs) * bins;
+      h[votes.b0[i]] += votes.m0[i];
+      h[votes.b1[i]] += votes.m1[i];
+    }
+  }
+  return cells;
+}
+
+}  // namespace lookout::hog

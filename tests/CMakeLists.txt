@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# tests/ mirrors the module folders: tests/<module>/<unit>_test.cc.
+lookout_tests(NAME common   DIR ${CMAKE_CURRENT_SOURCE_DIR}/common   DEPS lookout::common)
+lookout_tests(NAME hogcore  DIR ${CMAKE_CURRENT_SOURCE_DIR}/hogcore  DEPS lookout::hogcore ${OpenCV_LIBS})
+lookout_tests(NAME cascade  DIR ${CMAKE_CURRENT_SOURCE_DIR}/cascade  DEPS lookout::cascade)
+lookout_tests(NAME datasets DIR ${CMAKE_CURRENT_SOURCE_DIR}/datasets DEPS lookout::datasets)
+lookout_tests(NAME train    DIR ${CMAKE_CURRENT_SOURCE_DIR}/train    DEPS lookout::train)
+lookout_tests(NAME grid     DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/grid     DEPS lookout::grid lookout::datasets)
+lookout_tests(NAME vision   DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/vision   DEPS lookout::vision lookout::datasets)
+lookout_tests(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/pointing DEPS lookout::pointing lookout::datasets)
+lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common ${OpenCV_LIBS})

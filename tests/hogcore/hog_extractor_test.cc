@@ -1,0 +1,158 @@
+#include "hogcore/hog_extractor.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include <fstream>
+#include <random>
+
+#include "hogcore/hog_reference.h"
+#include "tests/test_support.h"
+
+namespace lookout::hog {
+namespace {
+
+cv::Mat RandomImage(int w, int h, int type, uint32_t seed) {
+  cv::Mat img(h, w, type);
+  cv::RNG rng(seed);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+  // Smooth part of it so that gradients are not all noise.
+  cv::GaussianBlur(img(cv::Rect(0, 0, w / 2, h)), img(cv::Rect(0, 0, w / 2, h)), {5, 5}, 1.5);
+  return img;
+}
+
+float MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  float m = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+std::vector<std::string> FirstCrops(size_t n) {
+  std::vector<std::string> out;
+  std::ifstream in(testing::DataRoot() / "inria-person" / "pos_val.lst");
+  std::string line;
+  while (out.size() < n && std::getline(in, line))
+    if (!line.empty()) out.push_back((testing::DataRoot() / "inria-person" / line).string());
+  return out;
+}
+
+struct Mode {
+  bool spatial, gauss;
+};
+
+class FastMatchesReference : public ::testing::TestWithParam<Mode> {};
+
+TEST_P(FastMatchesReference, OnRandomImages) {
+  HogOptions o;
+  o.spatial_interpolation = GetParam().spatial;
+  o.gaussian_block_weight = GetParam().gauss;
+  const HogExtractor hog(o);
+  for (int type : {CV_8UC1, CV_8UC3}) {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+      const cv::Mat img = RandomImage(90 + int(seed) * 7, 150 + int(seed) * 3, type, seed);
+      for (cv::Point tl : {cv::Point(0, 0), cv::Point(5, 3), cv::Point(16, 16),
+                           cv::Point(img.cols - 64, img.rows - 128)}) {
+        const auto ref = ReferenceWindowDescriptor(img, tl, o);
+        const auto fast = hog.ComputeWindow(img, tl);
+        ASSERT_EQ(fast.size(), 3780u);
+        EXPECT_LT(MaxAbsDiff(ref, fast), 1e-5f) << "type " << type << " seed " << seed
+                                                << " at " << tl;
+      }
+    }
+  }
+}
+
+TEST_P(FastMatchesReference, OnRealCrops) {
+  LOOKOUT_REQUIRE_DATA("inria-person/pos_val.lst");
+  HogOptions o;
+  o.spatial_interpolation = GetParam().spatial;
+  o.gaussian_block_weight = GetParam().gauss;
+  const HogExtractor hog(o);
+  for (const auto& path : FirstCrops(6)) {
+    const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty()) << path;
+    const auto ref = ReferenceWindowDescriptor(img, {16, 16}, o);
+    EXPECT_LT(MaxAbsDiff(ref, hog.ComputeWindow(img, {16, 16})), 1e-5f) << path;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, FastMatchesReference,
+                         ::testing::Values(Mode{false, false}, Mode{true, false},
+                                           Mode{false, true}, Mode{true, true}));
+
+std::vector<float> OpenCvDescriptor(const cv::Mat& img, cv::Point tl) {
+  cv::HOGDescriptor cvhog({64, 128}, {16, 16}, {8, 8}, {8, 8}, 9);
+  std::vector<float> d;
+  cvhog.compute(img, d, {8, 8}, {0, 0}, {tl});
+  return d;
+}
+
+TEST(HogExtractorTest, OpenCvCompatibleModeMatchesOpenCvOnRealCrops) {
+  const HogExtractor hog(HogOptions::OpenCvCompatible());
+  std::vector<cv::Mat> images;
+  for (const auto& path : FirstCrops(10)) images.push_back(cv::imread(path, cv::IMREAD_COLOR));
+  if (images.empty()) {
+    // No shared crops on this machine: synthetic images stand in.
+    for (uint32_t s = 1; s <= 4; ++s) images.push_back(RandomImage(96, 160, CV_8UC3, s));
+  }
+  for (const auto& img : images) {
+    ASSERT_FALSE(img.empty());
+    EXPECT_LT(MaxAbsDiff(OpenCvDescriptor(img, {16, 16}), hog.ComputeWindow(img, {16, 16})),
+              1e-3f);
+  }
+}
+
+TEST(HogExtractorTest, GridWindowsEqualSingleWindowComputation) {
+  const HogExtractor hog;
+  const cv::Mat img = RandomImage(160, 200, CV_8UC3, 7);
+  const HogGrid grid = hog.Compute(img);
+  ASSERT_EQ(grid.windows_x(), (160 - 64) / 8 + 1);
+  ASSERT_EQ(grid.windows_y(), (200 - 128) / 8 + 1);
+  for (int cy = 0; cy < grid.windows_y(); cy += 3)
+    for (int cx = 0; cx < grid.windows_x(); cx += 4) {
+      const auto from_grid = grid.WindowDescriptor(cx, cy);
+      const auto alone = hog.ComputeWindow(img, {cx * 8, cy * 8});
+      // Interior windows see the same pixels either way; only border pixels differ.
+      if (cx > 0 && cy > 0 && cx + 1 < grid.windows_x() && cy + 1 < grid.windows_y())
+        EXPECT_LT(MaxAbsDiff(from_grid, alone), 1e-6f);
+    }
+}
+
+TEST(HogExtractorTest, FeatureOffsetsAddressTheWindowDescriptor) {
+  const HogExtractor hog;
+  const HogGrid grid = hog.Compute(RandomImage(130, 170, CV_8UC1, 3));
+  const auto offsets = grid.FeatureOffsets();
+  ASSERT_EQ(offsets.size(), 3780u);
+  const auto d = grid.WindowDescriptor(2, 1);
+  const float* base = grid.data() + grid.WindowBase(2, 1);
+  for (size_t f = 0; f < d.size(); ++f) ASSERT_EQ(base[offsets[f]], d[f]) << f;
+}
+
+TEST(HogExtractorTest, RejectsImagesItCannotUse) {
+  const HogExtractor hog;
+  EXPECT_THROW(hog.Compute(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(hog.Compute(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+  EXPECT_THROW(hog.Compute(cv::Mat(64, 64, CV_32F, cv::Scalar(0))), std::invalid_argument);
+  EXPECT_THROW(hog.ComputeWindow(cv::Mat(100, 60, CV_8UC1, cv::Scalar(0)), {0, 0}),
+               std::invalid_argument);
+}
+
+TEST(HogExtractorTest, DescriptorIsNormalisedAndClipped) {
+  const HogExtractor hog;
+  const auto d = hog.ComputeWindow(RandomImage(64, 128, CV_8UC1, 11), {0, 0});
+  for (size_t b = 0; b < d.size(); b += 36) {
+    double sum = 0;
+    for (size_t k = b; k < b + 36; ++k) {
+      sum += double(d[k]) * d[k];
+      ASSERT_GE(d[k], 0.f);
+    }
+    EXPECT_NEAR(std::sqrt(sum), 1.0, 1e-2);
+  }
+}
+
+}  // namespace
+}  // namespace lookout::hog

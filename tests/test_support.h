@@ -1,0 +1,46 @@
+// Helpers shared by the test programs: where the real data lives, a skip that names
+// the missing data, scratch folders, and running the built `lookout` program.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+
+namespace lookout::testing {
+
+// LOOKOUT_DATA, or ../shared/datasets beside the repository.
+inline std::filesystem::path DataRoot() {
+  if (const char* env = std::getenv("LOOKOUT_DATA"); env && *env) return env;
+  return std::filesystem::path(LOOKOUT_SOURCE_DIR) / ".." / "shared" / "datasets";
+}
+
+// A fresh, empty folder for one test, removed by the next run of the same test.
+inline std::filesystem::path ScratchDir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::temp_directory_path() / "lookout-tests" /
+             (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the built `lookout` program with the given argument string (shell syntax).
+CommandResult RunLookout(const std::string& args);
+
+}  // namespace lookout::testing
+
+// Skips the test, in one line naming the data that is missing.
+#define LOOKOUT_REQUIRE_DATA(relpath)                                               \
+  do {                                                                              \
+    const auto _p = ::lookout::testing::DataRoot() / (relpath);                     \
+    if (!std::filesystem::exists(_p))                                               \
+      GTEST_SKIP() << "data missing: " << _p.string() << " (set LOOKOUT_DATA)";     \
+  } while (0)
