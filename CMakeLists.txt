@@ -15,7 +15,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(LOOKOUT_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(LOOKOUT_BUILD_TESTS "Build the GoogleTest suite" ON)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
+# No silent fusing of a*b+c into FMA: results must not depend on where the compiler
+# chose to contract (the fast HOG path is tested against the scalar reference to 1e-5,
+# and models must be reproducible on other machines).
+add_compile_options(-ffp-contract=off)
 if(LOOKOUT_NATIVE)
   add_compile_options(-march=native)
 endif()

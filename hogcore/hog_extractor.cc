@@ -99,12 +99,11 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
   const cv::v_int32 vione = cv::vx_setall_s32(1);
   for (; i + vl <= n; i += vl) {
     const int x = x0 + i;
-    // Colour: the channel of largest squared magnitude, R then G then B on ties.
-    int c = channels - 1;
-    cv::v_float32 dx = cv::vx_load(mid[c] + x + 1) - cv::vx_load(mid[c] + x - 1);
-    cv::v_float32 dy = cv::vx_load(down[c] + x) - cv::vx_load(up[c] + x);
+    // Colour: the channel of largest squared magnitude, the first of B, G, R on ties.
+    cv::v_float32 dx = cv::vx_load(mid[0] + x + 1) - cv::vx_load(mid[0] + x - 1);
+    cv::v_float32 dy = cv::vx_load(down[0] + x) - cv::vx_load(up[0] + x);
     cv::v_float32 m2 = dx * dx + dy * dy;
-    for (--c; c >= 0; --c) {
+    for (int c = 1; c < channels; ++c) {
       const cv::v_float32 dxc = cv::vx_load(mid[c] + x + 1) - cv::vx_load(mid[c] + x - 1);
       const cv::v_float32 dyc = cv::vx_load(down[c] + x) - cv::vx_load(up[c] + x);
       const cv::v_float32 m2c = dxc * dxc + dyc * dyc;
@@ -142,10 +141,9 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
 #endif
   for (; i < n; ++i) {
     const int x = x0 + i;
-    int c = channels - 1;
-    float dx = mid[c][x + 1] - mid[c][x - 1], dy = down[c][x] - up[c][x];
+    float dx = mid[0][x + 1] - mid[0][x - 1], dy = down[0][x] - up[0][x];
     float m2 = dx * dx + dy * dy;
-    for (--c; c >= 0; --c) {
+    for (int c = 1; c < channels; ++c) {
       const float dxc = mid[c][x + 1] - mid[c][x - 1], dyc = down[c][x] - up[c][x];
       const float m2c = dxc * dxc + dyc * dyc;
       if (m2c > m2) dx = dxc, dy = dyc, m2 = m2c;

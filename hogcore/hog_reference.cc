@@ -16,9 +16,12 @@ int Reflect(int i, int n) {
   return i;
 }
 
-double Intensity(const cv::Mat& img, int x, int y, int c, bool gamma) {
+// Intensities and their differences are single precision, as the tables of every
+// implementation (OpenCV's too) hold them: the choice of colour channel then depends on
+// the same float magnitudes here as in the fast path.
+float Intensity(const cv::Mat& img, int x, int y, int c, bool gamma) {
   const uchar v = img.ptr<uchar>(Reflect(y, img.rows))[Reflect(x, img.cols) * img.channels() + c];
-  return gamma ? std::sqrt(double(v)) : double(v);
+  return gamma ? std::sqrt(float(v)) : float(v);
 }
 
 struct Gradient {
@@ -27,18 +30,20 @@ struct Gradient {
 };
 
 // Centred [-1, 0, 1] derivative; for colour the channel of largest magnitude, channels
-// examined in the order R, G, B (BGR index 2, 1, 0), the first of equal ones kept.
+// examined in memory order B, G, R and the first of equal ones kept (this is what
+// cv::HOGDescriptor's vectorised path does; ties between channels whose gradients point
+// differently are common enough in real photographs to matter at 1e-3).
 Gradient GradientAt(const cv::Mat& img, int x, int y, bool gamma) {
   Gradient best;
-  double best_sq = -1;
-  for (int c = img.channels() - 1; c >= 0; --c) {
-    const double dx = Intensity(img, x + 1, y, c, gamma) - Intensity(img, x - 1, y, c, gamma);
-    const double dy = Intensity(img, x, y + 1, c, gamma) - Intensity(img, x, y - 1, c, gamma);
-    const double sq = dx * dx + dy * dy;
+  float best_sq = -1;
+  for (int c = 0; c < img.channels(); ++c) {
+    const float dx = Intensity(img, x + 1, y, c, gamma) - Intensity(img, x - 1, y, c, gamma);
+    const float dy = Intensity(img, x, y + 1, c, gamma) - Intensity(img, x, y - 1, c, gamma);
+    const float sq = dx * dx + dy * dy;
     if (sq > best_sq) {
       best_sq = sq;
-      best.magnitude = std::sqrt(sq);
-      best.angle = std::atan2(dy, dx);
+      best.magnitude = std::sqrt(double(dx) * dx + double(dy) * dy);
+      best.angle = std::atan2(double(dy), double(dx));
     }
   }
   return best;

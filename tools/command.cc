@@ -23,7 +23,8 @@ bool ParseCommandLine(int argc, char** argv, const std::string& usage,
                       po::options_description& options, po::variables_map& vm,
                       const po::positional_options_description* positional) {
   options.add_options()("help,h", "show this help and exit");
-  auto parser = po::command_line_parser(argc - 1, argv + 1).options(options);
+  // argv[0] (the subcommand) is skipped by Boost, as a program name would be.
+  auto parser = po::command_line_parser(argc, argv).options(options);
   if (positional) parser.positional(*positional);
   else parser.positional(po::positional_options_description());  // no stray arguments
   po::store(parser.run(), vm);

@@ -85,7 +85,9 @@ INSTANTIATE_TEST_SUITE_P(Modes, FastMatchesReference,
                                            Mode{false, true}, Mode{true, true}));
 
 std::vector<float> OpenCvDescriptor(const cv::Mat& img, cv::Point tl) {
-  cv::HOGDescriptor cvhog({64, 128}, {16, 16}, {8, 8}, {8, 8}, 9);
+  // The default constructor: 64x128, 16x16 blocks, 8x8 stride and cells, 9 bins, gamma
+  // correction on (the constructor with explicit sizes turns gamma off).
+  cv::HOGDescriptor cvhog;
   std::vector<float> d;
   cvhog.compute(img, d, {8, 8}, {0, 0}, {tl});
   return d;
