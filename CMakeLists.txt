@@ -27,7 +27,7 @@ endif()
 include(GNUInstallDirs)
 include(cmake/LookoutModule.cmake)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui objdetect ml)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio objdetect ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options iostreams)

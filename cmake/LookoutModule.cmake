@@ -1,6 +1,7 @@
 # lookout_module(NAME name DIR dir DEPS ...): one static library per module folder.
 # Sources: every *.cc in DIR except *_test.cc. Headers are included from the repository
-# root ("hogcore/hog_options.h"), and installed under include/lookout/.
+# root ("hogcore/hog_options.h"), and installed under include/lookout/ (consumers write
+# <lookout/hogcore/hog_options.h>).
 function(lookout_module)
   cmake_parse_arguments(M "" "NAME;DIR" "DEPS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${M_DIR}/*.cc)
@@ -18,6 +19,7 @@ function(lookout_module)
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${M_NAME})
   target_include_directories(${_t} ${_scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lookout>)
   target_link_libraries(${_t} ${_scope} ${M_DEPS})
   file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${M_DIR})

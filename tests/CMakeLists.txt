@@ -9,4 +9,10 @@ lookout_tests(NAME train    DIR ${CMAKE_CURRENT_SOURCE_DIR}/train    DEPS lookou
 lookout_tests(NAME grid     DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/grid     DEPS lookout::grid lookout::datasets)
 lookout_tests(NAME vision   DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/vision   DEPS lookout::vision lookout::datasets)
 lookout_tests(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/pointing DEPS lookout::pointing lookout::datasets)
-lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common ${OpenCV_LIBS})
+lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common lookout::hogcore ${OpenCV_LIBS})
+
+# The installed package works for another project.
+add_test(NAME InstallTest.FindPackageAndLinkHogcore
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(InstallTest.FindPackageAndLinkHogcore PROPERTIES TIMEOUT 600)

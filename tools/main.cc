@@ -1,5 +1,7 @@
 // lookout: the command-line program. Dispatches `lookout <command> ...` to the
 // registered subcommands ("bench <name>" commands are registered as "bench <name>") and maps failures to exit statuses (see tools/command.h).
+#include <opencv2/core/utils/logger.hpp>
+
 #include <boost/program_options/errors.hpp>
 
 #include <cstring>
@@ -22,6 +24,8 @@ void PrintUsage(std::ostream& out) {
 
 int main(int argc, char** argv) {
   using lookout::tools::Commands;
+  // Our own messages name the file and what is wrong; OpenCV's warnings would repeat them.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

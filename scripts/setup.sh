@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine (run as root, or with sudo available):
+#   bash scripts/setup.sh --demo   install what is missing, build (Release), run the main job
+#   bash scripts/setup.sh --test   install what is missing, build (Release), run every test
+# Build folder: build/ (LOOKOUT_BUILD_DIR overrides). Demo output: demo-out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode="${1:-}"
+case "$mode" in
+  --demo|--test|--build) ;;
+  *) echo "usage: bash scripts/setup.sh --demo | --test | --build" >&2; exit 2 ;;
+esac
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libopencv-dev opencv-doc libeigen3-dev libtbb-dev
+  libboost-program-options-dev libboost-iostreams-dev libboost-dev
+  nlohmann-json3-dev libyaml-cpp-dev zlib1g-dev
+  libgtest-dev libgmock-dev python3-numpy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build="${LOOKOUT_BUILD_DIR:-build}"
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)"
+
+case "$mode" in
+  --demo) "$build/tools/lookout" demo --out demo-out ;;
+  --test) ctest --test-dir "$build" --output-on-failure -j "$(nproc)" ;;
+  --build) ;;
+esac

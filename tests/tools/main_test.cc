@@ -1,0 +1,60 @@
+// The `lookout` program's contract: subcommands, --help everywhere, exit statuses.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "tests/test_support.h"
+
+namespace lookout {
+namespace {
+
+std::vector<std::string> ListedCommands() {
+  const auto r = testing::RunLookout("--help");
+  std::vector<std::string> names;
+  std::istringstream in(r.output);
+  std::string line;
+  bool in_list = false;
+  while (std::getline(in, line)) {
+    if (line == "commands:") {
+      in_list = true;
+      continue;
+    }
+    if (!in_list || line.size() < 3 || line[0] != ' ') continue;
+    std::istringstream words(line);
+    std::string first, second;
+    words >> first;
+    if (first == "bench") {
+      words >> second;
+      first += " " + second;
+    }
+    names.push_back(first);
+  }
+  return names;
+}
+
+TEST(LookoutProgramTest, HelpListsCommandsAndEachCommandHasHelp) {
+  const auto names = ListedCommands();
+  ASSERT_GE(names.size(), 3u);
+  EXPECT_NE(std::find(names.begin(), names.end(), "hog"), names.end());
+  for (const auto& n : names) {
+    const auto r = testing::RunLookout(n + " --help");
+    EXPECT_EQ(r.exit_code, 0) << n << ": " << r.output;
+    EXPECT_NE(r.output.find("usage: lookout " + n.substr(0, n.find(' '))), std::string::npos)
+        << n << ": " << r.output;
+  }
+}
+
+TEST(LookoutProgramTest, UsageErrorsExitWithStatusTwo) {
+  EXPECT_EQ(testing::RunLookout("").exit_code, 2);
+  const auto r = testing::RunLookout("no-such-command");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown command 'no-such-command'"), std::string::npos);
+  for (const auto& n : ListedCommands()) {
+    const auto u = testing::RunLookout(n + " --definitely-not-an-option");
+    EXPECT_EQ(u.exit_code, 2) << n << ": " << u.output;
+    EXPECT_NE(u.output.find("definitely-not-an-option"), std::string::npos) << n;
+  }
+}
+
+}  // namespace
+}  // namespace lookout
