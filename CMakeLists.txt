@@ -63,4 +63,4 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lookout)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lookout/models
-        FILES_MATCHING PATTERN "*.lkm" PATTERN "*.md")
+        FILES_MATCHING PATTERN "*.lkm" PATTERN "*.lsvm" PATTERN "*.md")

@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace lookout::testing {
 
@@ -17,13 +20,26 @@ inline std::filesystem::path DataRoot() {
   return std::filesystem::path(LOOKOUT_SOURCE_DIR) / ".." / "shared" / "datasets";
 }
 
-// A fresh, empty folder for one test, removed by the next run of the same test.
+// A fresh, empty folder for one test. The process id is part of the name, so that two
+// runs of the same test (two build folders, ctest -j) never share one.
 inline std::filesystem::path ScratchDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   auto dir = std::filesystem::temp_directory_path() / "lookout-tests" /
-             (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
+             (std::string(info->test_suite_name()) + "." + info->name() + "." + name + "." +
+              std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // Removed when the test program exits (set LOOKOUT_KEEP_SCRATCH=1 to keep them).
+  struct Cleaner {
+    std::vector<std::filesystem::path> dirs;
+    ~Cleaner() {
+      if (std::getenv("LOOKOUT_KEEP_SCRATCH")) return;
+      std::error_code ec;
+      for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+    }
+  };
+  static Cleaner cleaner;
+  cleaner.dirs.push_back(dir);
   return dir;
 }
 

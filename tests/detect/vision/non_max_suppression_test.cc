@@ -1,0 +1,63 @@
+#include "detect/vision/non_max_suppression.h"
+
+#include <gtest/gtest.h>
+
+namespace lookout::vision {
+namespace {
+
+Detection D(double x, double y, double w, double h, float score) {
+  Detection d;
+  d.box = {x, y, w, h};
+  d.score = score;
+  return d;
+}
+
+TEST(NonMaxSuppressionTest, IouOfKnownBoxes) {
+  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {0, 0, 10, 10}), 1.0);
+  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0);
+  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {20, 20, 5, 5}), 0.0);
+}
+
+TEST(NonMaxSuppressionTest, GreedyKeepsTheBestOfEachOverlappingSet) {
+  NmsOptions o;
+  o.iou_threshold = 0.5;
+  const auto kept = SuppressNonMaxima(
+      {D(0, 0, 64, 128, 0.7f), D(4, 4, 64, 128, 0.9f), D(200, 0, 64, 128, 0.5f),
+       D(40, 0, 64, 128, 0.8f)},  // IoU with the 0.9 box = 0.39: kept
+      o);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_FLOAT_EQ(kept[0].score, 0.9f);
+  EXPECT_FLOAT_EQ(kept[1].score, 0.8f);
+  EXPECT_FLOAT_EQ(kept[2].score, 0.5f);
+}
+
+TEST(NonMaxSuppressionTest, GroupingDropsLoneBoxesAndAveragesClusters) {
+  NmsOptions o;
+  o.method = NmsMethod::kOpenCvGrouping;
+  o.group_threshold = 1;
+  const auto kept = SuppressNonMaxima(
+      {D(100, 100, 64, 128, 0.6f), D(102, 98, 64, 128, 0.9f), D(400, 10, 64, 128, 0.99f)}, o);
+  ASSERT_EQ(kept.size(), 1u);  // the lone box has no neighbour
+  EXPECT_FLOAT_EQ(kept[0].score, 0.9f);
+  EXPECT_DOUBLE_EQ(kept[0].box.x, 101.0);
+  EXPECT_DOUBLE_EQ(kept[0].box.y, 99.0);
+}
+
+TEST(NonMaxSuppressionTest, EqualScoresAreOrderedByPosition) {
+  NmsOptions o;
+  o.method = NmsMethod::kNone;
+  const auto a = SuppressNonMaxima({D(50, 0, 10, 10, 1.f), D(10, 0, 10, 10, 1.f)}, o);
+  const auto b = SuppressNonMaxima({D(10, 0, 10, 10, 1.f), D(50, 0, 10, 10, 1.f)}, o);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].box, b[0].box);
+  EXPECT_DOUBLE_EQ(a[0].box.x, 10.0);
+}
+
+TEST(NonMaxSuppressionTest, RejectsBadOptions) {
+  NmsOptions o;
+  o.iou_threshold = 0;
+  EXPECT_THROW(SuppressNonMaxima({}, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout::vision

@@ -1,0 +1,116 @@
+// `lookout bench detect`: frames of vtest.avi resized to 572x434, stride 8, scale step
+// 1.05: lookout's weighted and classical cascades against cv::HOGDescriptor's
+// detectMultiScale with the default people detector, same frames, same run, 1 and 2
+// threads. Median frames per second of each, the ratios, and where each rule rejects.
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "tools/command.h"
+#include "tools/detector_flags.h"
+#include "tools/hog_flags.h"
+
+namespace {
+
+double MedianFps(const std::vector<cv::Mat>& frames, const std::function<void(const cv::Mat&)>& fn) {
+  fn(frames.front());  // warm-up (buffers, caches)
+  std::vector<double> t;
+  for (const auto& f : frames) {
+    const auto a = std::chrono::steady_clock::now();
+    fn(f);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return 1.0 / t[t.size() / 2];
+}
+
+}  // namespace
+
+LOOKOUT_COMMAND(BenchDetect, "bench detect",
+                "runtime detector fps vs cv::HOGDescriptor::detectMultiScale (572x434)") {
+  namespace po = lookout::tools::po;
+  std::string video, size;
+  int nframes = 0;
+  po::options_description opts("options");
+  opts.add_options()
+      ("video", po::value(&video)->default_value("/usr/share/doc/opencv-doc/examples/data/vtest.avi"),
+       "input video")
+      ("frames", po::value(&nframes)->default_value(60), "frames to time (every 5th of the video)")
+      ("size", po::value(&size)->default_value("572x434"), "frame size WxH");
+  lookout::tools::AddDetectorFlags(opts);
+  po::variables_map vm;
+  if (!lookout::tools::ParseCommandLine(argc, argv, "bench detect [--model FILE] [--frames N]",
+                                        opts, vm))
+    return 0;
+  if (nframes < 1) throw lookout::tools::UsageError("--frames must be >= 1");
+  int w = 0, h = 0;
+  lookout::tools::ParseSize(size, "size", &w, &h);
+  cv::VideoCapture cap(video);
+  std::vector<cv::Mat> frames;
+  cv::Mat f;
+  for (int i = 0; int(frames.size()) < nframes && cap.read(f); ++i) {
+    if (i % 5) continue;
+    cv::Mat r;
+    cv::resize(f, r, {w, h}, 0, 0, cv::INTER_AREA);
+    frames.push_back(r);
+  }
+  if (frames.empty()) throw std::runtime_error(video + ": cannot read frames");
+  const lookout::cascade::Model model = lookout::cascade::LoadModel(lookout::tools::ModelPath(vm));
+  std::printf("lookout bench detect: %zu frames of %s at %dx%d, stride %d, scale step %.2f, "
+              "median over frames\n",
+              frames.size(), video.c_str(), w, h, vm["stride"].as<int>(), vm["scale-step"].as<double>());
+  std::printf("model %s: %zu stages, %zu stumps\n", lookout::tools::ModelPath(vm).c_str(),
+              model.classical.num_stages(), model.classical.num_stumps());
+  std::printf("%-8s %-34s %10s %12s %10s\n", "threads", "detector", "frames/s", "vs OpenCV", "dets/frame");
+  for (int threads : {1, 2}) {
+    cv::setNumThreads(threads);
+    cv::HOGDescriptor cvhog;
+    cvhog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+    size_t cv_dets = 0;
+    const double cv_fps = MedianFps(frames, [&](const cv::Mat& img) {
+      std::vector<cv::Rect> found;
+      cvhog.detectMultiScale(img, found, 0, {8, 8}, {0, 0}, 1.05, 2);
+      cv_dets += found.size();
+    });
+    std::printf("%-8d %-34s %10.1f %11.2fx %10.2f\n", threads,
+                "OpenCV HOG+SVM detectMultiScale", cv_fps, 1.0, double(cv_dets) / (frames.size() + 1));
+    struct Rule {
+      const char* name;
+      lookout::cascade::CascadeRule rule;
+    };
+    for (const Rule r : {Rule{"lookout weighted cascade", lookout::cascade::CascadeRule::kWeighted},
+                         Rule{"lookout classical cascade", lookout::cascade::CascadeRule::kClassical}}) {
+      if (r.rule == lookout::cascade::CascadeRule::kWeighted && !model.weighted) continue;
+      lookout::vision::DetectorOptions o;
+      o.scale_step = vm["scale-step"].as<double>();
+      o.stride = vm["stride"].as<int>();
+      o.threads = threads;
+      const lookout::vision::PedestrianDetector det(
+          r.rule == lookout::cascade::CascadeRule::kWeighted
+              ? lookout::cascade::CascadeEvaluator(*model.weighted)
+              : lookout::cascade::CascadeEvaluator(model.classical),
+          o);
+      lookout::vision::DetectionStats stats;
+      size_t dets = 0;
+      const double fps = MedianFps(frames, [&](const cv::Mat& img) {
+        lookout::vision::DetectionStats s;
+        dets += det.Detect(img, &s).size();
+        stats.Add(s);
+      });
+      std::printf("%-8d %-34s %10.1f %11.2fx %10.2f\n", threads, r.name, fps, fps / cv_fps,
+                  double(dets) / (frames.size() + 1));
+      if (threads == 1) {
+        std::printf("         rejected at stage (share of %lld windows):", (long long)stats.windows);
+        for (size_t s = 0; s < stats.rejected_at.size(); ++s)
+          std::printf(" %zu:%.4f", s + 1, double(stats.rejected_at[s]) / double(stats.windows));
+        std::printf(" accepted:%.6f\n", double(stats.accepted) / double(stats.windows));
+      }
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,64 @@
+#include "tools/detector_flags.h"
+
+#include "datasets/scorer_factory.h"
+
+namespace lookout::tools {
+
+void AddDetectorFlags(po::options_description& options) {
+  po::options_description d("detector options");
+  d.add_options()
+      ("model", po::value<std::string>(),
+       (std::string("cascade model file (.lkm); default: the shipped models/") + kDefaultModelFile)
+           .c_str())
+      ("rule", po::value<std::string>()->default_value("auto"),
+       "classical | weighted | auto (the model's own kind)")
+      ("scale-step", po::value<double>()->default_value(1.05), "pyramid scale step")
+      ("stride", po::value<int>()->default_value(8), "window stride, pixels (multiple of 8)")
+      ("min-size", po::value<int>()->default_value(0),
+       "smallest person height, pixels (0: the window height; smaller upsamples)")
+      ("max-size", po::value<int>()->default_value(0), "largest person height, pixels (0: any)")
+      ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")
+      ("nms-iou", po::value<double>()->default_value(0.5), "greedy NMS: suppress above this IoU")
+      ("group-threshold", po::value<int>()->default_value(1),
+       "opencv NMS: minimum neighbours of a group")
+      ("threads", po::value<int>()->default_value(1), "threads (pyramid levels in parallel)");
+  options.add(d);
+}
+
+std::string ModelPath(const po::variables_map& vm) {
+  if (vm.count("model")) return vm["model"].as<std::string>();
+  return datasets::FindShippedModel(kDefaultModelFile).string();
+}
+
+vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::CascadeRule* rule_used) {
+  vision::DetectorOptions o;
+  o.scale_step = vm["scale-step"].as<double>();
+  o.stride = vm["stride"].as<int>();
+  o.min_object_height = vm["min-size"].as<int>();
+  o.max_object_height = vm["max-size"].as<int>();
+  o.threads = vm["threads"].as<int>();
+  const std::string nms = vm["nms"].as<std::string>();
+  if (nms == "greedy") o.nms.method = vision::NmsMethod::kGreedyIoU;
+  else if (nms == "opencv") o.nms.method = vision::NmsMethod::kOpenCvGrouping;
+  else if (nms == "none") o.nms.method = vision::NmsMethod::kNone;
+  else throw UsageError("--nms '" + nms + "': expected greedy, opencv or none");
+  o.nms.iou_threshold = vm["nms-iou"].as<double>();
+  o.nms.group_threshold = vm["group-threshold"].as<int>();
+  const std::string rule = vm["rule"].as<std::string>();
+  if (rule != "auto" && rule != "classical" && rule != "weighted")
+    throw UsageError("--rule '" + rule + "': expected classical, weighted or auto");
+  const cascade::Model model = cascade::LoadModel(ModelPath(vm));
+  const bool weighted = rule == "weighted" || (rule == "auto" && model.weighted.has_value());
+  if (weighted && !model.weighted)
+    throw UsageError("--rule weighted: " + ModelPath(vm) +
+                     " holds a classical cascade (convert it with lookout convert)");
+  if (rule_used) *rule_used = weighted ? cascade::CascadeRule::kWeighted : cascade::CascadeRule::kClassical;
+  try {
+    return weighted ? vision::PedestrianDetector(cascade::CascadeEvaluator(*model.weighted), o)
+                    : vision::PedestrianDetector(cascade::CascadeEvaluator(model.classical), o);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+}  // namespace lookout::tools

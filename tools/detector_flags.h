@@ -1,0 +1,28 @@
+// Command-line flags for the runtime detector (detect and bench detect share them).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "cascade/model_file.h"
+#include "detect/vision/pedestrian_detector.h"
+#include "tools/command.h"
+
+namespace lookout::tools {
+
+// The model shipped in models/ and used when --model is not given.
+inline constexpr const char* kDefaultModelFile = "pedestrian-inria.lkm";
+
+// --model, --rule, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,
+// --group-threshold, --threads.
+void AddDetectorFlags(po::options_description& options);
+
+// The model file named by --model, or the shipped default.
+std::string ModelPath(const po::variables_map& vm);
+
+// Loads the model and builds the detector the flags describe (bad values: UsageError;
+// unreadable model: the ModelFileError naming the file).
+vision::PedestrianDetector MakeDetector(const po::variables_map& vm,
+                                        cascade::CascadeRule* rule_used = nullptr);
+
+}  // namespace lookout::tools
