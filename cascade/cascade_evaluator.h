@@ -1,0 +1,81 @@
+// CascadeEvaluator: the fast per-window evaluation of a cascade on a dense HOG grid, for
+// the runtime detector, negative mining and evaluation. The stumps are flattened into one
+// array whose entries hold their feature's offset split as row * blocks_x + col, so one
+// window of any grid (any image size) costs one multiply-add and one load per stump, and
+// evaluation stops at the first stage the window fails (early rejection).
+//
+// Rules: kClassical (stage k passes when r_k >= alpha_k) and kWeighted (stage l passes
+// when C_l >= beta_l, SPEC §4 Eq. 6-8). Both give bit-identical decisions to
+// ClassicalCascade::StagesPassed / WeightedCascade::StagesPassed on the window's
+// descriptor (tested).
+//
+// Score (for ranking and DET curves, also of rejected windows): with e the stage at which
+// evaluation stopped (the failed stage, or the last stage when accepted) and m that stage's
+// margin (classical: r_e - alpha_e; weighted: (C_e - beta_e) * omega_max, in the same
+// units), score = e + 1 / (1 + exp(-m)). A window rejected at stage e scores in
+// [e, e + 0.5); an accepted one in [L - 0.5, L), so more stages passed always ranks
+// higher, and DecisionThreshold() = L - 0.5 separates accepted from rejected.
+//
+// Immutable after construction; Evaluate is const and thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "cascade/classical_cascade.h"
+#include "cascade/weighted_cascade.h"
+#include "hogcore/hog_grid.h"
+
+namespace lookout::cascade {
+
+enum class CascadeRule { kClassical, kWeighted };
+
+struct WindowResult {
+  int stages_passed = 0;   // 0..num_stages
+  bool accepted = false;   // stages_passed == num_stages
+  float margin = 0.f;      // at the stage where evaluation stopped (see above)
+  float score = 0.f;       // stage-ordered score (see above)
+};
+
+class CascadeEvaluator {
+ public:
+  explicit CascadeEvaluator(const ClassicalCascade& cascade);   // classical rule
+  explicit CascadeEvaluator(const WeightedCascade& cascade);    // weighted rule
+
+  CascadeRule rule() const { return rule_; }
+  const hog::HogOptions& hog() const { return hog_; }
+  int num_stages() const { return static_cast<int>(stage_end_.size()); }
+  float DecisionThreshold() const { return num_stages() - 0.5f; }
+
+  // Evaluates the window whose top-left cell is (cx, cy). Requires grid.options() == hog(),
+  // 0 <= cx < grid.windows_x(), 0 <= cy < grid.windows_y() (checked only in debug builds).
+  // A cascade with no stage accepts every window with score 0.5.
+  WindowResult Evaluate(const hog::HogGrid& grid, int cx, int cy) const;
+
+  // Evaluates every window of the grid, scores[cy * windows_x + cx] (WindowScorer layout),
+  // and optionally the stages passed by each.
+  void EvaluateAll(const hog::HogGrid& grid, std::vector<float>* scores,
+                   std::vector<int16_t>* stages_passed = nullptr) const;
+
+  // The stage-ordered score from the stopping stage and its margin (see above).
+  static float StageOrderedScore(int stop_stage, float margin);
+
+ private:
+  void Flatten(const ClassicalCascade& c);
+
+  struct FlatStump {
+    int32_t row;   // by * (block_stride / cell) * block_size: multiplied by blocks_x
+    int32_t col;   // bx * (block_stride / cell) * block_size + k
+    float threshold, v1, v2, positive_value;
+    bool positive_when_low;  // the positive decision is x <= threshold
+  };
+  CascadeRule rule_ = CascadeRule::kClassical;
+  hog::HogOptions hog_;
+  std::vector<FlatStump> stumps_;
+  std::vector<uint32_t> stage_end_;   // one past the stage's last stump
+  std::vector<float> threshold_;      // alpha (classical) or beta (weighted) per stage
+  float omega_max_ = 1.f;
+};
+
+}  // namespace lookout::cascade

@@ -1,0 +1,56 @@
+// WeightedCascade: the paper's weighted form of a trained cascade (SPEC §4, Eq. 6-8).
+//   omega_max = sum over every stump of every stage of its positive-decision value (Eq. 7)
+//   omega_i   = sum of the positive-decision values of stage i's stumps that gave the
+//               positive decision for the window (Eq. 8)
+//   C_l       = (1 / omega_max) * sum_{i<=l} omega_i (Eq. 6), in [0, 1], non-decreasing in l
+// A window is rejected at the first stage l with C_l < beta_l; the final C is its score.
+// The positive-decision value of a stump is its larger output clipped at 0
+// (Stump::PositiveValue; SPEC names it v2). The stages' alphas are kept but unused by
+// this rule. The betas come from calibration on positives (train/beta_calibration.h).
+// An immutable value; thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "cascade/classical_cascade.h"
+
+namespace lookout::cascade {
+
+class WeightedCascade {
+ public:
+  WeightedCascade() = default;
+  // Computes omega_max from the stages. Requires beta.size() == classical.num_stages(),
+  // at least one stage, omega_max > 0 and finite betas (throws std::invalid_argument).
+  WeightedCascade(ClassicalCascade classical, std::vector<float> beta);
+
+  const ClassicalCascade& classical() const { return classical_; }
+  const hog::HogOptions& hog() const { return classical_.hog(); }
+  const std::vector<Stage>& stages() const { return classical_.stages(); }
+  const std::vector<float>& beta() const { return beta_; }
+  float omega_max() const { return omega_max_; }
+  size_t num_stages() const { return classical_.num_stages(); }
+  const Provenance& provenance() const { return classical_.provenance(); }
+  WeightedCascade WithProvenance(Provenance p) const;
+
+  // omega_max of Eq. 7 for a set of stages (summed in stage and stump order, in float).
+  static float OmegaMax(const std::vector<Stage>& stages);
+
+  // Writes C_1..C_L of a descriptor (no early rejection) into `confidences`.
+  void Confidences(const float* descriptor, std::vector<float>* confidences) const;
+  // Number of stages passed under the weighted rule (num_stages() when accepted).
+  size_t StagesPassed(const float* descriptor) const;
+
+  bool SameClassifier(const WeightedCascade& o) const {
+    return classical_.SameClassifier(o.classical_) && beta_ == o.beta_ &&
+           omega_max_ == o.omega_max_;
+  }
+  bool operator==(const WeightedCascade&) const = default;
+
+ private:
+  ClassicalCascade classical_;
+  std::vector<float> beta_;
+  float omega_max_ = 0.f;
+};
+
+}  // namespace lookout::cascade

@@ -1,0 +1,22 @@
+// Writes scans as a CARMEN ROBOTLASER1 log in the layout of the shared exports
+// (../shared/datasets/laser/.../carmen_export): a no-return reading is written as the
+// maximum range, an invalid one as 0.0; ranges in millimetres precision. Optionally gzip
+// (Boost.Iostreams). The file is written atomically (common/atomic_file.h).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "detect/grid/laser_scan.h"
+
+namespace lookout::datasets {
+
+// Throws std::runtime_error naming the file when it cannot be written.
+void WriteRobotLaser1Log(const std::filesystem::path& path, const std::vector<grid::LaserScan>& scans,
+                         bool gzip, const std::string& comment = "");
+
+// One ROBOTLASER1 line (no newline).
+std::string FormatRobotLaser1(const grid::LaserScan& scan, const std::string& host = "lookout_sim");
+
+}  // namespace lookout::datasets

@@ -1,0 +1,83 @@
+#include "datasets/laser_track_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace lookout::datasets {
+
+void TrackScoreOptions::Validate() const {
+  if (!(match_radius_m > 0) || !std::isfinite(match_radius_m))
+    throw std::invalid_argument("TrackScoreOptions.match_radius_m = " + std::to_string(match_radius_m) +
+                                ": must be > 0");
+  if (!(max_range_m >= 0)) throw std::invalid_argument("TrackScoreOptions.max_range_m must be >= 0");
+  if (roi && !((*roi)[0] < (*roi)[2] && (*roi)[1] < (*roi)[3]))
+    throw std::invalid_argument("TrackScoreOptions.roi: need x0 < x1 and y0 < y1");
+}
+
+TrackScorer::TrackScorer(const TrackScoreOptions& options) : options_(options) { options_.Validate(); }
+
+bool TrackScorer::Inside(const Eigen::Vector2d& laser, const Eigen::Vector2d& p) const {
+  if (options_.roi) {
+    const auto& r = *options_.roi;
+    if (p.x() < r[0] || p.x() > r[2] || p.y() < r[1] || p.y() > r[3]) return false;
+  }
+  return options_.max_range_m <= 0 || (p - laser).norm() <= options_.max_range_m;
+}
+
+int TrackScorer::AddScan(const Eigen::Vector2d& laser, const std::vector<Eigen::Vector2d>& truths_in,
+                         const std::vector<Eigen::Vector2d>& detections_in) {
+  std::vector<Eigen::Vector2d> truths, dets;
+  for (const auto& p : truths_in)
+    if (Inside(laser, p)) truths.push_back(p);
+  for (const auto& p : detections_in)
+    if (Inside(laser, p)) dets.push_back(p);
+  std::vector<std::tuple<double, int, int>> pairs;
+  const double r = options_.match_radius_m;
+  for (int i = 0; i < static_cast<int>(truths.size()); ++i)
+    for (int j = 0; j < static_cast<int>(dets.size()); ++j) {
+      const double d = (truths[i] - dets[j]).norm();
+      if (d < r) pairs.emplace_back(d, i, j);
+    }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> used_t(truths.size(), 0), used_d(dets.size(), 0);
+  int tp = 0;
+  for (const auto& [d, i, j] : pairs) {
+    if (used_t[i] || used_d[j]) continue;
+    used_t[i] = used_d[j] = 1;
+    ++tp;
+    errors_.push_back(d);
+  }
+  ++score_.scored_scans;
+  score_.true_positives += tp;
+  score_.false_negatives += static_cast<int64_t>(truths.size()) - tp;
+  score_.false_positives += static_cast<int64_t>(dets.size()) - tp;
+  return tp;
+}
+
+TrackScore TrackScorer::Result() const {
+  TrackScore s = score_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double tp = static_cast<double>(s.true_positives);
+  s.precision = s.true_positives + s.false_positives > 0 ? tp / (s.true_positives + s.false_positives) : nan;
+  s.recall = s.true_positives + s.false_negatives > 0 ? tp / (s.true_positives + s.false_negatives) : nan;
+  s.f1 = (s.precision + s.recall > 0) ? 2 * s.precision * s.recall / (s.precision + s.recall) : nan;
+  if (errors_.empty()) {
+    s.median_position_error_m = s.mean_position_error_m = nan;
+  } else {
+    std::vector<double> e = errors_;
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    double med = e[e.size() / 2];
+    if (e.size() % 2 == 0) med = 0.5 * (med + *std::max_element(e.begin(), e.begin() + e.size() / 2));
+    s.median_position_error_m = med;
+    double sum = 0;
+    for (double v : errors_) sum += v;
+    s.mean_position_error_m = sum / errors_.size();
+  }
+  return s;
+}
+
+}  // namespace lookout::datasets

@@ -1,0 +1,147 @@
+#include "datasets/window_evaluator.h"
+
+#include <opencv2/core.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace lookout::datasets {
+
+WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
+                                 const std::vector<ListEntry>& positives,
+                                 const std::vector<ListEntry>& negatives,
+                                 const WindowEvalOptions& options,
+                                 const ProgressCallback& progress) {
+  options.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  const hog::HogExtractor extractor(scorer.Hog());
+  WindowEvalResult r;
+  r.scorer = scorer.Name();
+  const int64_t total = int64_t(positives.size() + negatives.size());
+
+  // Positives: the crop's grid is placed so that its window is on the lattice; the
+  // scorer scores the grid and we read that one window's score.
+  const int per = options.crops.mirror ? 2 : 1;
+  std::vector<std::vector<float>> pos(positives.size());
+  std::vector<std::string> pos_err(positives.size());
+  const size_t pchunk = 64;
+  for (size_t b = 0; b < positives.size(); b += pchunk) {
+    const size_t e = std::min(positives.size(), b + pchunk);
+    tbb::parallel_for(b, e, [&](size_t i) {
+      cv::Mat img = ReadImageForHog(positives[i].path);
+      if (img.empty()) {
+        pos_err[i] = "missing or unreadable image";
+        return;
+      }
+      try {
+        std::vector<float> scores;
+        for (int m = 0; m < per; ++m) {
+          if (m == 1) cv::flip(img, img, 1);
+          const CropGrid g = ComputeCropGrid(img, extractor, options.crops);
+          scorer.ScoreWindows(g.grid, &scores);
+          pos[i].push_back(scores[size_t(g.cy) * g.grid.windows_x() + g.cx]);
+        }
+      } catch (const std::exception& ex) {
+        pos[i].clear();
+        pos_err[i] = ex.what();
+      }
+    });
+    if (progress) progress({"evaluating " + r.scorer, int64_t(e), total});
+  }
+  for (size_t i = 0; i < positives.size(); ++i) {
+    if (!pos_err[i].empty()) {
+      r.skipped.push_back(positives[i].path.string() + " (list line " +
+                          std::to_string(positives[i].line) + "): " + pos_err[i]);
+      continue;
+    }
+    ++r.positive_images;
+    r.positive_scores.insert(r.positive_scores.end(), pos[i].begin(), pos[i].end());
+  }
+
+  // Negatives: every window of every level.
+  std::vector<std::vector<float>> neg(negatives.size());
+  std::vector<std::string> neg_err(negatives.size());
+  const size_t nchunk = 16;
+  for (size_t b = 0; b < negatives.size(); b += nchunk) {
+    const size_t e = std::min(negatives.size(), b + nchunk);
+    tbb::parallel_for(b, e, [&](size_t i) {
+      const cv::Mat img = ReadImageForHog(negatives[i].path);
+      if (img.empty()) {
+        neg_err[i] = "missing or unreadable image";
+        return;
+      }
+      try {
+        std::vector<float> scores;
+        ForEachPyramidLevel(img, extractor, options.pyramid, [&](double, const hog::HogGrid& g) {
+          scorer.ScoreWindows(g, &scores);
+          neg[i].insert(neg[i].end(), scores.begin(), scores.end());
+        });
+      } catch (const std::exception& ex) {
+        neg[i].clear();
+        neg_err[i] = ex.what();
+      }
+    });
+    if (progress)
+      progress({"evaluating " + r.scorer, int64_t(positives.size() + e), total});
+  }
+  for (size_t i = 0; i < negatives.size(); ++i) {
+    if (!neg_err[i].empty()) {
+      r.skipped.push_back(negatives[i].path.string() + " (list line " +
+                          std::to_string(negatives[i].line) + "): " + neg_err[i]);
+      continue;
+    }
+    ++r.negative_images;
+    r.negative_scores.insert(r.negative_scores.end(), neg[i].begin(), neg[i].end());
+    std::vector<float>().swap(neg[i]);
+  }
+  std::sort(r.negative_scores.begin(), r.negative_scores.end(), std::greater<float>());
+  r.positives = int64_t(r.positive_scores.size());
+  r.negative_windows = int64_t(r.negative_scores.size());
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+FppwPoint MissRateAtFppw(const WindowEvalResult& r, double fppw) {
+  FppwPoint p;
+  p.fppw = fppw;
+  const int64_t n = r.negative_windows;
+  if (n == 0 || r.positives == 0) return p;
+  // Allowed false positives; the small slack keeps 1e-3 * 1000 from rounding to 0.999.
+  const int64_t k = int64_t(std::floor(fppw * double(n) * (1 + 1e-12)));
+  p.reachable = k >= 1;
+  if (k >= n) {
+    p.threshold = -std::numeric_limits<float>::max();
+    p.miss_rate = 0;
+    return p;
+  }
+  const float t = r.negative_scores[size_t(k)];  // the (k+1)-th highest
+  // Ties: every negative equal to t must be rejected too, so a positive needs > t.
+  int64_t missed = 0;
+  for (float s : r.positive_scores) missed += s <= t;
+  p.threshold = t;
+  p.miss_rate = double(missed) / double(r.positives);
+  return p;
+}
+
+std::vector<DetPoint> WindowDetCurve(const WindowEvalResult& r) {
+  std::vector<DetPoint> curve;
+  if (r.positives == 0 || r.negative_windows == 0) return curve;
+  std::vector<float> pos = r.positive_scores;
+  std::sort(pos.begin(), pos.end(), std::greater<float>());
+  const auto& neg = r.negative_scores;  // descending
+  const double P = double(pos.size()), N = double(neg.size());
+  curve.push_back({0.0, 1.0});
+  size_t j = 0;  // negatives with score >= current threshold
+  for (size_t i = 0; i < pos.size(); ++i) {
+    if (i + 1 < pos.size() && pos[i + 1] == pos[i]) continue;  // one corner per score
+    while (j < neg.size() && neg[j] >= pos[i]) ++j;
+    curve.push_back({double(j) / N, 1.0 - double(i + 1) / P});
+  }
+  return curve;
+}
+
+}  // namespace lookout::datasets

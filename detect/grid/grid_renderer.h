@@ -1,0 +1,32 @@
+// Draws the grid like the paper's Fig. 8: unknown (grey), free (white), occupied (black),
+// moving cells (red), moving objects (green boxes with their id), the robot pose (blue,
+// with heading) and the nearest target (a yellow ring joined to the robot).
+// Pure function of its inputs; thread-safe.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+
+#include "detect/grid/moving_object_detector.h"
+#include "detect/grid/occupancy_grid.h"
+
+namespace lookout::grid {
+
+struct GridRenderOptions {
+  Eigen::Vector2d center{0, 0};  // global point at the image centre
+  double width_m = 20.0;
+  double height_m = 20.0;
+  double metres_per_pixel = 0.04;
+
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+// Index into detection.objects of the object nearest to `robot` (Euclidean), if any.
+std::optional<int> NearestObject(const MovingDetection& detection, const Pose2D& robot);
+
+// A BGR image of the window described by options.
+cv::Mat RenderGrid(const OccupancyGrid& grid, const MovingDetection& detection,
+                   const Pose2D& robot, const GridRenderOptions& options);
+
+}  // namespace lookout::grid

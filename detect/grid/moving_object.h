@@ -1,0 +1,16 @@
+// One moving object found in one scan (SPEC §3): a cluster of moving cells.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace lookout::grid {
+
+struct MovingObject {
+  int id = 0;                  // index within its scan (0, 1, ...), not a track id
+  Eigen::Vector2d centroid{0, 0};  // global frame, metres: mean of the cell centres
+  Eigen::Vector2d min{0, 0};   // global frame extent (cell-centre bounding box)
+  Eigen::Vector2d max{0, 0};
+  int cells = 0;               // number of moving cells in the cluster
+};
+
+}  // namespace lookout::grid

@@ -1,0 +1,71 @@
+// Moving cells and moving objects of SPEC §3, computed on an OccupancyGrid after each scan.
+//
+// A candidate cell is moving when sigma > N * mu and OG > 0.5 (Eq. 3, on the grid after
+// scan k). Candidates are either the cells hit by the latest scan (kHitOnly) or, in
+// addition, the cells the latest scan crossed free that are still OG > 0.5 (kAllObserved,
+// the literal "all cells with OG > 0.5" among the cells that scan observed; requires the
+// grid option collect_observed_occupied). A moving cell with a static occupied cell
+// (OG > 0.5, not Eq. 3-moving, OG >= static_min_probability, sigma <= static_max_free) within static_neighbour_radius cells (Chebyshev; 1 =
+// the 8 neighbours) is re-labelled static. Remaining moving cells closer than
+// cluster_distance_m are one object (single linkage); objects under min_cells are dropped.
+//
+// Thread safety: Detect reuses scratch buffers, so one detector per thread.
+#pragma once
+
+#include <vector>
+
+#include "detect/grid/moving_object.h"
+#include "detect/grid/occupancy_grid.h"
+
+namespace lookout::grid {
+
+enum class CandidateCells { kHitOnly, kAllObserved };
+
+struct MovingObjectOptions {
+  int ratio_n = 2;  // N of Eq. 3
+  CandidateCells candidates = CandidateCells::kHitOnly;
+  int static_neighbour_radius = 2;  // cells; 0 disables the filter (2: measured, docs/GRID.md)
+  // A neighbour is "static occupied" when OG > 0.5, it is not Eq. 3-moving and its OG is
+  // at least this. 0.5 is SPEC §3 read literally; higher values (confidently occupied)
+  // stop a walker's own cells from the previous scans from vetoing its moving cells.
+  double static_min_probability = 0.9;
+  // ... and it was observed free in at most this many of the last J scans. 0 keeps a
+  // walker's own recent cells (free before it came) from counting as static structure.
+  // Negative: no limit (SPEC §3 read literally).
+  int static_max_free = -1;
+  double cluster_distance_m = 0.25;
+  int min_cells = 3;
+
+  // Throws std::invalid_argument naming the field and value that are wrong.
+  void Validate() const;
+};
+
+struct MovingDetection {
+  std::vector<CellIndex> moving_cells;  // after the static-neighbour filter
+  std::vector<MovingObject> objects;    // sorted by id
+  int candidates = 0;
+  int eq3_moving = 0;           // candidates passing Eq. 3
+  int relabelled_static = 0;    // removed by the static-neighbour filter
+  int dropped_small = 0;        // clusters under min_cells
+};
+
+class MovingObjectDetector {
+ public:
+  explicit MovingObjectDetector(const MovingObjectOptions& options);
+
+  // Requires grid.options().collect_observed_occupied when candidates == kAllObserved
+  // (throws std::invalid_argument otherwise).
+  MovingDetection Detect(const OccupancyGrid& grid);
+
+  // Eq. 3 for one cell of the grid as of its latest scan.
+  static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
+
+  const MovingObjectOptions& options() const { return options_; }
+
+ private:
+  MovingObjectOptions options_;
+  std::vector<int> order_, parent_;
+  std::vector<CellIndex> candidates_;
+};
+
+}  // namespace lookout::grid

@@ -1,0 +1,72 @@
+// Tracks of moving objects across scans (beyond the paper, which names multi-target
+// tracking with prediction as future work): each scan's object centroids (global frame)
+// are associated with the existing tracks, every track has a stable id and a constant-
+// velocity Kalman filter (state x, y, vx, vy; white-acceleration process noise), tracks
+// coast through short occlusions on their prediction and are dropped after `max_coast_s`
+// without a measurement. The input is a plain list of 2D centroids plus a time, so the
+// tracker does not depend on how the objects were found.
+//
+// Association: global nearest neighbour, greedy on the distance between each track's
+// prediction and each centroid, within a gate that widens with the time a track has
+// coasted; an unmatched centroid starts a tentative track, confirmed after
+// `confirm_hits` measurements.
+//
+// Thread safety: none; one thread owns a tracker. Predict() is const.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lookout::grid {
+
+struct ObjectTrackerOptions {
+  double gate_m = 0.8;               // association radius around a track's prediction
+  double gate_growth_m_per_s = 1.0;  // extra radius per second of coasting
+  double accel_noise = 2.0;          // process noise, m/s^2 (std of white acceleration)
+  double measurement_noise_m = 0.05; // centroid noise (std), metres
+  double initial_speed_std = 1.5;    // velocity std of a new track, m/s
+  double max_coast_s = 1.0;          // dropped after this long without a measurement
+  int confirm_hits = 3;              // measurements before a track is confirmed
+
+  // Throws std::invalid_argument naming the field and the bad value.
+  void Validate() const;
+};
+
+struct Track {
+  int id = 0;                       // unique over the tracker's life, from 1
+  Eigen::Vector2d position{0, 0};   // filtered, global frame, at last_update
+  Eigen::Vector2d velocity{0, 0};   // m/s
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Identity();
+  double last_update = 0;           // time of the state above (a measurement or coasting)
+  double last_measurement = 0;      // time of the last associated centroid
+  int hits = 0;                     // measurements associated so far
+  bool confirmed = false;
+  bool measured = false;            // associated with a centroid in the latest Update
+  int measurement_index = -1;       // that centroid's index in the latest Update, or -1
+};
+
+class ObjectTracker {
+ public:
+  explicit ObjectTracker(const ObjectTrackerOptions& options = {});
+
+  // One scan at time `t` (seconds, non-decreasing; an earlier time is treated as equal to
+  // the last one). Returns the live tracks, confirmed or not, ordered by id.
+  const std::vector<Track>& Update(double t, const std::vector<Eigen::Vector2d>& centroids);
+
+  const std::vector<Track>& tracks() const { return tracks_; }
+  // The track's state propagated to time t (t >= track.last_update; earlier t: unchanged).
+  static Track Predict(const Track& track, double t, double accel_noise);
+  Track Predict(const Track& track, double t) const { return Predict(track, t, options_.accel_noise); }
+
+  const ObjectTrackerOptions& options() const { return options_; }
+
+ private:
+  ObjectTrackerOptions options_;
+  std::vector<Track> tracks_;
+  int next_id_ = 1;
+  double last_t_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace lookout::grid

@@ -1,0 +1,74 @@
+#include "detect/pointing/grid_laser_source.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace lookout::pointing {
+
+ScanProvider SimulatorScans(datasets::Simulator& simulator) {
+  return [&simulator](grid::LaserScan* scan, std::vector<TruthPerson>* truth, bool* has_truth) {
+    datasets::SimulatedScan s;
+    if (!simulator.Next(&s)) return false;
+    *scan = std::move(s.scan);
+    truth->clear();
+    for (const auto& p : s.people) truth->push_back({p.id, p.odom});
+    *has_truth = true;
+    return true;
+  };
+}
+
+ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate_hz) {
+  auto next = std::make_shared<size_t>(0);
+  auto last_t = std::make_shared<double>(-1);
+  return [log, next, last_t, rate_hz](grid::LaserScan* scan, std::vector<TruthPerson>* truth,
+                                      bool* has_truth) {
+    if (*next >= log->scans.size()) return false;
+    *scan = log->scans[*next];
+    if (!(scan->timestamp > *last_t)) scan->timestamp = *last_t < 0 ? 0 : *last_t + 1.0 / rate_hz;
+    *last_t = scan->timestamp;
+    ++*next;
+    truth->clear();
+    *has_truth = false;
+    return true;
+  };
+}
+
+GridLaserSource::GridLaserSource(const GridLaserSourceOptions& options, ScanProvider provider)
+    : options_(options),
+      provider_(std::move(provider)),
+      grid_(options.grid),
+      detector_(options.objects) {}
+
+bool GridLaserSource::Next(LaserFrame* frame) {
+  std::vector<TruthPerson> truth;
+  bool has_truth = false;
+  if (!provider_(&scan_, &truth, &has_truth)) return false;
+  grid_.InsertScan(scan_);
+  detection_ = detector_.Detect(grid_);
+  frame->t = scan_.timestamp;
+  frame->robot = {scan_.robot_pose.x, scan_.robot_pose.y, scan_.robot_pose.theta};
+  frame->objects.clear();
+  for (const auto& o : detection_.objects) frame->objects.push_back(o.centroid);
+  frame->has_truth = has_truth;
+  frame->truth = std::move(truth);
+  return true;
+}
+
+cv::Mat GridLaserSource::RenderView(const Pose2D& robot,
+                                    const std::optional<Eigen::Vector2d>& target) {
+  grid::GridRenderOptions r;
+  r.center = {robot.x, robot.y};
+  r.width_m = r.height_m = options_.view_width_m;
+  r.metres_per_pixel = options_.view_metres_per_pixel;
+  const grid::Pose2D pose{robot.x, robot.y, robot.theta};
+  cv::Mat img = grid::RenderGrid(grid_, detection_, pose, r);
+  if (target) {
+    // The tracked target (magenta cross), on top of the grid renderer's nearest object.
+    const double s = 1.0 / r.metres_per_pixel;
+    const cv::Point p(static_cast<int>((target->x() - r.center.x()) * s + img.cols / 2.0),
+                      static_cast<int>(img.rows / 2.0 - (target->y() - r.center.y()) * s));
+    cv::drawMarker(img, p, cv::Scalar(255, 0, 255), cv::MARKER_CROSS, 18, 2);
+  }
+  return img;
+}
+
+}  // namespace lookout::pointing

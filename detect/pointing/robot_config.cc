@@ -1,0 +1,168 @@
+#include "detect/pointing/robot_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "common/atomic_file.h"
+
+namespace lookout::pointing {
+namespace {
+
+[[noreturn]] void Fail(const std::string& name, const YAML::Node& node, const std::string& what) {
+  std::string where = name;
+  if (node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
+  throw std::runtime_error(where + ": " + what);
+}
+
+template <typename T>
+T As(const std::string& name, const std::string& key, const YAML::Node& node) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    Fail(name, node, "'" + key + "' has a value of the wrong type");
+  }
+}
+
+using Setter = std::function<void(const YAML::Node&)>;
+
+void Section(const std::string& name, const YAML::Node& root, const std::string& section,
+             const std::map<std::string, Setter>& keys) {
+  const YAML::Node node = root[section];
+  if (!node) return;
+  if (!node.IsMap()) Fail(name, node, "'" + section + "' must be a map");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const auto it = keys.find(key);
+    if (it == keys.end()) Fail(name, kv.first, "unknown key '" + section + "." + key + "'");
+    try {
+      it->second(kv.second);
+    } catch (const std::invalid_argument& e) {
+      Fail(name, kv.second, "'" + section + "." + key + "': " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+void RobotConfig::Validate() const {
+  auto bad = [](const std::string& f, const std::string& v) {
+    throw std::invalid_argument("robot config: " + f + " = " + v + " is not valid");
+  };
+  if (laser_source != "simulator" && laser_source != "log") bad("laser.source", laser_source);
+  if (laser_source == "log" && log.empty()) bad("laser.log", "''");
+  if (scenario != "static" && scenario != "moving" && scenario != "crowded")
+    bad("laser.scenario", scenario);
+  if (!(laser_rate_hz > 0)) bad("laser.rate_hz", std::to_string(laser_rate_hz));
+  if (!(duration_s >= 0)) bad("laser.duration_s", std::to_string(duration_s));
+  if (camera_source != "simulated" && camera_source != "video" && camera_source != "index" &&
+      camera_source != "none")
+    bad("camera.source", camera_source);
+  if (camera_source == "simulated" && laser_source != "simulator")
+    bad("camera.source", "simulated (needs laser.source: simulator)");
+  if (camera_source == "video" && video.empty()) bad("camera.video", "''");
+  if (width < 16) bad("camera.width", std::to_string(width));
+  if (height < 16) bad("camera.height", std::to_string(height));
+  if (!(fov_deg > 0 && fov_deg < 170)) bad("camera.fov_deg", std::to_string(fov_deg));
+  if (detector_peer != "opencv-default" && detector_peer != "dt-svm" && detector_peer != "none")
+    bad("detector.peer", detector_peer);
+  if (!(scale_step > 1)) bad("detector.scale_step", std::to_string(scale_step));
+  if (ptu_device.empty()) bad("ptu.device", "''");
+  if (ptu_timeout_ms < 1) bad("ptu.timeout_ms", std::to_string(ptu_timeout_ms));
+  if (!(resolution_arcsec > 0)) bad("ptu.resolution_arcsec", std::to_string(resolution_arcsec));
+  if (!(speed_steps > 0)) bad("ptu.speed_steps", std::to_string(speed_steps));
+  if (!(acceleration_steps > 0)) bad("ptu.acceleration_steps", std::to_string(acceleration_steps));
+  if (!(th_u_px > 0)) bad("pointing.th_u_px", std::to_string(th_u_px));
+  if (!(deadband_fraction >= 0 && deadband_fraction < 1))
+    bad("pointing.deadband_fraction", std::to_string(deadband_fraction));
+  if (render_every < 1) bad("output.render_every", std::to_string(render_every));
+}
+
+RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(name + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  RobotConfig c;
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw std::runtime_error(name + ": the configuration must be a YAML map");
+  static const char* kSections[] = {"laser", "camera", "detector", "ptu", "pointing", "output"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections))
+      Fail(name, kv.first, "unknown key '" + key + "'");
+  }
+  auto str = [&](std::string* out, const std::string& k) {
+    return [&, out, k](const YAML::Node& n) { *out = As<std::string>(name, k, n); };
+  };
+  auto num = [&](double* out, const std::string& k) {
+    return [&, out, k](const YAML::Node& n) { *out = As<double>(name, k, n); };
+  };
+  auto integer = [&](int* out, const std::string& k) {
+    return [&, out, k](const YAML::Node& n) { *out = As<int>(name, k, n); };
+  };
+  Section(name, root, "laser",
+          {{"source", str(&c.laser_source, "laser.source")},
+           {"scenario", str(&c.scenario, "laser.scenario")},
+           {"seed", [&](const YAML::Node& n) { c.seed = As<unsigned long>(name, "laser.seed", n); }},
+           {"duration_s", num(&c.duration_s, "laser.duration_s")},
+           {"log", str(&c.log, "laser.log")},
+           {"rate_hz", num(&c.laser_rate_hz, "laser.rate_hz")}});
+  Section(name, root, "camera",
+          {{"source", str(&c.camera_source, "camera.source")},
+           {"video", str(&c.video, "camera.video")},
+           {"index", integer(&c.camera_index, "camera.index")},
+           {"people_crops", str(&c.people_crops, "camera.people_crops")},
+           {"width", integer(&c.width, "camera.width")},
+           {"height", integer(&c.height, "camera.height")},
+           {"fov_deg", num(&c.fov_deg, "camera.fov_deg")}});
+  Section(name, root, "detector",
+          {{"peer", str(&c.detector_peer, "detector.peer")},
+           {"model", str(&c.detector_model, "detector.model")},
+           {"scale_step", num(&c.scale_step, "detector.scale_step")}});
+  Section(name, root, "ptu",
+          {{"device", str(&c.ptu_device, "ptu.device")},
+           {"timeout_ms", integer(&c.ptu_timeout_ms, "ptu.timeout_ms")},
+           {"reconnect_interval_ms", integer(&c.ptu_reconnect_interval_ms, "ptu.reconnect_interval_ms")},
+           {"resolution_arcsec", num(&c.resolution_arcsec, "ptu.resolution_arcsec")},
+           {"speed_steps", num(&c.speed_steps, "ptu.speed_steps")},
+           {"acceleration_steps", num(&c.acceleration_steps, "ptu.acceleration_steps")}});
+  Section(name, root, "pointing",
+          {{"rule", [&](const YAML::Node& n) {
+              c.rule = ParsePointingRule(As<std::string>(name, "pointing.rule", n)); }},
+           {"column_model", [&](const YAML::Node& n) {
+              c.column_model = ParseColumnModel(As<std::string>(name, "pointing.column_model", n)); }},
+           {"th_u_px", num(&c.th_u_px, "pointing.th_u_px")},
+           {"roi_detection", [&](const YAML::Node& n) {
+              c.roi_detection = As<bool>(name, "pointing.roi_detection", n); }},
+           {"mount", [&](const YAML::Node& n) {
+              if (!n.IsSequence() || n.size() != 3)
+                Fail(name, n, "'pointing.mount' must be [x, y, theta_deg]");
+              c.mount = {As<double>(name, "pointing.mount", n[0]), As<double>(name, "pointing.mount", n[1]),
+                         As<double>(name, "pointing.mount", n[2]) * std::numbers::pi / 180};
+            }},
+           {"deadband_fraction", num(&c.deadband_fraction, "pointing.deadband_fraction")}});
+  Section(name, root, "output",
+          {{"json", str(&c.json, "output.json")},
+           {"summary", str(&c.summary, "output.summary")},
+           {"render", str(&c.render, "output.render")},
+           {"render_every", integer(&c.render_every, "output.render_every")}});
+  try {
+    c.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(name + ": " + e.what());
+  }
+  return c;
+}
+
+RobotConfig ReadRobotConfig(const std::filesystem::path& path) {
+  return ParseRobotConfig(ReadFile(path), path.string());
+}
+
+}  // namespace lookout::pointing

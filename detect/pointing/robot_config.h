@@ -1,0 +1,77 @@
+// The configuration of `lookout run`: which laser source, camera, detector and PTU the
+// runtime wires together, and the pointing parameters. Read from YAML; every key is
+// checked, an unknown key is an error naming it (and the file), so a misspelt option never
+// silently falls back to a default.
+//
+// YAML layout (all keys optional; defaults shown in the struct below):
+//   laser:    {source: simulator|log, scenario: static|moving|crowded, seed: 1,
+//              duration_s: 0, log: FILE, rate_hz: 40}
+//   camera:   {source: simulated|video|index|none, video: FILE, index: 0,
+//              people_crops: LIST, width: 572, height: 434, fov_deg: 60}
+//   detector: {peer: opencv-default|dt-svm|none, model: FILE, scale_step: 1.1}
+//   ptu:      {device: emulator|PATH, timeout_ms: 200, reconnect_interval_ms: 1000,
+//              resolution_arcsec: 185.1428, speed_steps: 1800, acceleration_steps: 4000}
+//   pointing: {rule: paper|predictive, column_model: linear|pinhole, th_u_px: 40,
+//              roi_detection: true, mount: [x, y, theta_deg], deadband_fraction: 0.3}
+//   output:   {json: FILE, summary: FILE, render: DIR, render_every: 25}
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "detect/pointing/camera_geometry.h"
+#include "detect/pointing/pan_planner.h"
+
+namespace lookout::pointing {
+
+struct RobotConfig {
+  // laser
+  std::string laser_source = "simulator";
+  std::string scenario = "static";
+  unsigned long seed = 1;
+  double duration_s = 0;  // 0: the scenario's own
+  std::string log;
+  double laser_rate_hz = 40;
+  // camera
+  std::string camera_source = "simulated";
+  std::string video;
+  int camera_index = 0;
+  std::string people_crops;
+  int width = 572;
+  int height = 434;
+  double fov_deg = 60;
+  // detector
+  std::string detector_peer = "opencv-default";
+  std::string detector_model;
+  double scale_step = 1.1;
+  // ptu
+  std::string ptu_device = "emulator";
+  int ptu_timeout_ms = 200;
+  int ptu_reconnect_interval_ms = 1000;
+  double resolution_arcsec = 185.1428;
+  double speed_steps = 1800;
+  double acceleration_steps = 4000;
+  // pointing
+  PointingRule rule = PointingRule::kPaper;
+  ColumnModel column_model = ColumnModel::kLinear;
+  double th_u_px = 40;
+  bool roi_detection = true;
+  Pose2D mount;
+  double deadband_fraction = 0.3;
+  // output
+  std::string json;
+  std::string summary;
+  std::string render;
+  int render_every = 25;
+
+  // Throws std::invalid_argument naming the field and the bad value.
+  void Validate() const;
+};
+
+// Reads `path`. Throws std::runtime_error "FILE: ..." naming the unknown key or the key
+// whose value is wrong (with its line), or when the file cannot be read or parsed.
+RobotConfig ReadRobotConfig(const std::filesystem::path& path);
+// The same from YAML text; `name` prefixes the messages.
+RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name);
+
+}  // namespace lookout::pointing

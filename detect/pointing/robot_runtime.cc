@@ -1,0 +1,242 @@
+#include "detect/pointing/robot_runtime.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "detect/pointing/pedestrian_fusion.h"
+
+namespace lookout::pointing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+[[noreturn]] void Bad(const std::string& field, double v, const std::string& why) {
+  throw std::invalid_argument("runtime: " + field + " = " + std::to_string(v) + " " + why);
+}
+
+}  // namespace
+
+void RuntimeOptions::Validate() const {
+  camera.Validate();
+  planner.Validate();
+  tracker.Validate();
+  if (!(th_u_px > 0)) Bad("th_u_px", th_u_px, "must be > 0");
+  if (!(camera_rate_hz > 0)) Bad("camera_rate_hz", camera_rate_hz, "must be > 0");
+  if (!(person_height_m > camera_height_m && camera_height_m > 0))
+    Bad("person_height_m", person_height_m, "must exceed camera_height_m > 0");
+  if (!(warmup_s >= 0)) Bad("warmup_s", warmup_s, "must be >= 0");
+  if (!(truth_match_m > 0)) Bad("truth_match_m", truth_match_m, "must be > 0");
+  if (max_cycles < 0) Bad("max_cycles", max_cycles, "must be >= 0");
+}
+
+double RuntimeSummary::target_correct_fraction() const {
+  return scored_cycles ? static_cast<double>(target_correct) / scored_cycles : 0.0;
+}
+double RuntimeSummary::target_in_view_fraction() const {
+  return scored_cycles ? static_cast<double>(truth_in_view) / scored_cycles : 0.0;
+}
+std::optional<double> RuntimeSummary::identified_fraction() const {
+  if (!camera_people || identification_frames == 0) return std::nullopt;
+  return static_cast<double>(identified) / identification_frames;
+}
+double RuntimeSummary::realtime_factor() const {
+  return wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0;
+}
+
+RobotRuntime::RobotRuntime(const RuntimeOptions& options, LaserSource& laser,
+                           CameraSource* camera, PedestrianDetector detector, PanUnit& ptu,
+                           std::function<void(double)> set_time)
+    : options_(options),
+      geometry_(options.camera),
+      planner_(options.planner),
+      laser_(laser),
+      camera_(camera),
+      detector_(std::move(detector)),
+      ptu_(ptu),
+      set_time_(std::move(set_time)) {
+  options_.Validate();
+}
+
+std::vector<cv::Rect> RobotRuntime::Detect(const cv::Mat& image, const TargetView& view,
+                                           cv::Rect* roi) {
+  const cv::Rect whole(0, 0, image.cols, image.rows);
+  if (!options_.roi_detection || !view.in_view) {
+    *roi = whole;
+    return detector_(image);
+  }
+  // Laser-guided search: the laser gives the range, so the person's height in pixels is
+  // known (pinhole, flat ground, camera at camera_height_m), and only columns near Tu can
+  // satisfy the fusion rule.
+  const double f = geometry_.focal_px();
+  const double z = std::max(0.3, view.range * std::cos(view.alpha_cam));
+  const double h = f * options_.person_height_m / z;
+  const double v_feet = image.rows / 2.0 + f * options_.camera_height_m / z;
+  const double v_mid = v_feet - h / 2;
+  const double half_w = options_.th_u_px + 0.6 * h;
+  cv::Rect r(cv::Point(static_cast<int>(std::floor(view.column - half_w)),
+                       static_cast<int>(std::floor(v_mid - 0.85 * h))),
+             cv::Point(static_cast<int>(std::ceil(view.column + half_w)),
+                       static_cast<int>(std::ceil(v_mid + 0.85 * h))));
+  r &= whole;
+  *roi = r;
+  if (r.width < 8 || r.height < 8) return {};
+  const double scale = 96.0 / h;  // person -> 96 px, the H96 convention of the window
+  cv::Mat patch;
+  cv::resize(image(r), patch, cv::Size(), scale, scale,
+             scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  std::vector<cv::Rect> boxes = detector_(patch);
+  for (cv::Rect& b : boxes) {
+    b = cv::Rect(cv::Point(static_cast<int>(std::lround(b.x / scale)) + r.x,
+                           static_cast<int>(std::lround(b.y / scale)) + r.y),
+                 cv::Size(static_cast<int>(std::lround(b.width / scale)),
+                          static_cast<int>(std::lround(b.height / scale))));
+  }
+  return boxes;
+}
+
+RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& on_cycle,
+                                 const ProgressCallback& progress) {
+  RuntimeSummary s;
+  grid::ObjectTracker tracker(options_.tracker);
+  const auto wall0 = Clock::now();
+  double t_first = std::numeric_limits<double>::quiet_NaN();
+  double t_last = 0;
+  double next_frame_t = std::numeric_limits<double>::quiet_NaN();
+  double known_pan = 0;
+  double last_command = std::numeric_limits<double>::quiet_NaN();
+  PanUnitDynamics dyn{ptu_.pan_speed_rad_s(), ptu_.pan_acceleration_rad_s2()};
+  LaserFrame lf;
+  CameraFrame cf;
+
+  for (;;) {
+    if (options_.max_cycles > 0 && s.cycles >= options_.max_cycles) break;
+    auto t0 = Clock::now();
+    if (!laser_.Next(&lf)) break;
+    s.laser_seconds += Since(t0);
+    if (std::isnan(t_first)) t_first = lf.t;
+    t_last = lf.t;
+
+    CycleRecord rec;
+    rec.cycle = s.cycles;
+    rec.t = lf.t;
+    rec.robot = lf.robot;
+    tracker.Update(lf.t, lf.objects);
+
+    if (set_time_) set_time_(lf.t);
+    if (const auto pan = ptu_.ReadPan()) {
+      known_pan = *pan;
+      rec.ptu_ok = true;
+      if (std::isnan(last_command)) last_command = known_pan;
+    } else {
+      ++s.ptu_failures;
+    }
+    rec.pan = known_pan;
+    if (std::isnan(last_command)) last_command = known_pan;
+
+    // Target (SPEC §5): the confirmed track nearest to the robot.
+    const grid::Track* target = nullptr;
+    double best = std::numeric_limits<double>::infinity();
+    const Eigen::Vector2d robot_xy(lf.robot.x, lf.robot.y);
+    for (const grid::Track& tr : tracker.tracks()) {
+      if (!tr.confirmed) continue;
+      rec.tracks.push_back(tr);
+      const double d = (tr.position - robot_xy).norm();
+      if (d < best) {
+        best = d;
+        target = &tr;
+      }
+    }
+
+    TargetView view;
+    if (target) {
+      rec.target_id = target->id;
+      rec.target_position = target->position;
+      rec.target_velocity = target->velocity;
+      const PanDecision dec = planner_.Plan(geometry_, lf.robot, *target, lf.t, known_pan,
+                                            last_command, dyn, options_.tracker.accel_noise);
+      rec.aim_bearing = dec.aim_bearing;
+      if (dec.command) {
+        rec.pan_command = dec.command;
+        ++s.pan_commands;
+        // A command the unit did not take is retried next cycle (last_command unchanged).
+        if (ptu_.CommandPan(*dec.command)) last_command = *dec.command;
+        else rec.ptu_ok = false;
+      }
+      view = geometry_.View(lf.robot, target->position, known_pan);
+      rec.target_range = view.range;
+      rec.target_in_view = view.in_view;
+      rec.predicted_column = view.column;
+    }
+
+    // Camera frames at camera_rate_hz of laser time.
+    cf = CameraFrame{};
+    bool have_frame = false;
+    if (camera_ && (std::isnan(next_frame_t) || lf.t + 1e-9 >= next_frame_t)) {
+      // The next frame one period after this one's due time (not after lf.t), so that
+      // the frame rate holds on average when scan and frame periods do not divide.
+      next_frame_t = std::isnan(next_frame_t) ? lf.t : next_frame_t;
+      next_frame_t += 1.0 / options_.camera_rate_hz;
+      if (next_frame_t < lf.t) next_frame_t = lf.t + 1.0 / options_.camera_rate_hz;
+      t0 = Clock::now();
+      have_frame = camera_->Grab(lf.t, lf.robot, known_pan, &cf);
+      s.camera_seconds += Since(t0);
+      if (have_frame) {
+        ++s.camera_frames;
+        rec.camera_frame = true;
+        rec.frame = &cf;
+        if (cf.has_people_truth) s.camera_people = true;
+        if (detector_ && target && view.in_view) {
+          t0 = Clock::now();
+          rec.boxes = Detect(cf.image, view, &rec.roi);
+          s.detect_seconds += Since(t0);
+          rec.is_pedestrian = FuseTarget(view.column, rec.boxes, options_.th_u_px).is_pedestrian;
+        }
+      }
+    }
+
+    // Scoring against the truth, after the warm-up (the grid needs J scans to see motion).
+    if (lf.has_truth && !lf.truth.empty() && lf.t - t_first >= options_.warmup_s) {
+      const TruthPerson* nearest = nullptr;
+      double nd = std::numeric_limits<double>::infinity();
+      for (const TruthPerson& p : lf.truth) {
+        const double d = (p.position - robot_xy).norm();
+        if (d < nd) {
+          nd = d;
+          nearest = &p;
+        }
+      }
+      rec.scored = true;
+      rec.truth_nearest_id = nearest->id;
+      rec.target_correct =
+          target && (target->position - nearest->position).norm() < options_.truth_match_m;
+      rec.truth_in_view = geometry_.View(lf.robot, nearest->position, known_pan).in_view;
+      ++s.scored_cycles;
+      s.target_correct += rec.target_correct;
+      s.truth_in_view += rec.truth_in_view;
+      if (have_frame && cf.has_people_truth) {
+        for (const VisiblePerson& vp : cf.people) {
+          if (vp.id != nearest->id || !vp.unoccluded) continue;
+          rec.identification_scored = true;
+          ++s.identification_frames;
+          s.identified += rec.is_pedestrian && rec.target_correct;
+        }
+      }
+    }
+
+    ++s.cycles;
+    if (on_cycle) on_cycle(rec);
+    if (progress && s.cycles % 100 == 0) progress({"run", s.cycles, 0});
+  }
+  s.sim_seconds = std::isnan(t_first) ? 0.0 : t_last - t_first;
+  s.wall_seconds = Since(wall0);
+  return s;
+}
+
+}  // namespace lookout::pointing

@@ -1,0 +1,178 @@
+// The robot runtime (SPEC §5, paper Fig. 5): one loop that takes moving objects from the
+// laser side, tracks them (ObjectTracker), chooses the target (the track nearest to the
+// robot), points the camera with the selected rule (PanPlanner) through a PanUnit,
+// predicts the target's image column and, on camera frames, fuses the visual detector's
+// boxes with it (|Pu - Tu| < Th_u).
+//
+// The loop sees its inputs through small interfaces so that each side can be the
+// simulator, a log, a camera or a fake in tests:
+//  - LaserSource: one LaserFrame per scan (time, robot pose, moving-object centroids in
+//    the global frame, and ground truth when known);
+//  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
+//    known, for scoring);
+//  - PedestrianDetector: boxes in an image;
+//  - PanUnit: the PTU.
+// The loop never stops because the PTU does not answer: the cycle goes on with the last
+// known pan and records ptu_ok = false.
+//
+// Thread safety: a RobotRuntime runs on the calling thread; its sources are used from it.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "common/progress.h"
+#include "detect/grid/object_tracker.h"
+#include "detect/pointing/camera_geometry.h"
+#include "detect/pointing/pan_planner.h"
+#include "detect/pointing/pan_unit.h"
+
+namespace lookout::pointing {
+
+struct TruthPerson {
+  int id = 0;
+  Eigen::Vector2d position{0, 0};  // global frame
+};
+
+struct LaserFrame {
+  double t = 0;                             // seconds
+  Pose2D robot;                             // global frame
+  std::vector<Eigen::Vector2d> objects;     // moving-object centroids, global frame
+  bool has_truth = false;
+  std::vector<TruthPerson> truth;           // people the laser sees (simulation)
+};
+
+class LaserSource {
+ public:
+  virtual ~LaserSource() = default;
+  // The next scan's frame; false at the end.
+  virtual bool Next(LaserFrame* frame) = 0;
+  // A top view of the latest state for renders (BGR), marking `target` when given; may be
+  // empty when the source cannot draw.
+  virtual cv::Mat RenderView(const Pose2D& robot, const std::optional<Eigen::Vector2d>& target) {
+    return {};
+  }
+};
+
+struct VisiblePerson {
+  int id = 0;
+  cv::Rect box;             // the person's extent in the image (clipped)
+  bool unoccluded = false;  // fully in the image and not hidden by a wall or a nearer person
+};
+
+struct CameraFrame {
+  cv::Mat image;                    // BGR
+  bool has_people_truth = false;    // people were rendered and `people` lists them
+  std::vector<VisiblePerson> people;
+};
+
+class CameraSource {
+ public:
+  virtual ~CameraSource() = default;
+  // The frame at time t with the robot at `robot` and the camera at pan `pan` (mount
+  // frame). False when no frame is available (end of a video, camera error).
+  virtual bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* frame) = 0;
+};
+
+using PedestrianDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
+
+struct RuntimeOptions {
+  CameraGeometryOptions camera;
+  PanPlannerOptions planner;
+  grid::ObjectTrackerOptions tracker;
+  double th_u_px = 40;             // fusion threshold Th_u
+  double camera_rate_hz = 25;      // frames grabbed at most this often (laser time)
+  // Laser-guided detection: search only a strip around Tu, rescaled so that a person at
+  // the target's range is 96 px tall (the H96 window convention). Off: whole frames.
+  bool roi_detection = true;
+  double person_height_m = 1.75;
+  double camera_height_m = 1.0;    // Assumption (1): flat ground, camera 1 m high
+  double warmup_s = 1.0;           // scoring starts this long after the first scan
+  double truth_match_m = 0.5;      // a target within this of the true nearest is correct
+  int max_cycles = 0;              // 0: until the laser source ends
+
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct CycleRecord {
+  int cycle = 0;
+  double t = 0;
+  Pose2D robot;
+  double pan = 0;                  // reported by the unit (or last known when !ptu_ok)
+  bool ptu_ok = false;
+  std::vector<grid::Track> tracks; // confirmed tracks
+  int target_id = -1;              // chosen track, -1 when none
+  Eigen::Vector2d target_position{0, 0};
+  Eigen::Vector2d target_velocity{0, 0};
+  double target_range = 0;
+  std::optional<double> pan_command;  // sent this cycle
+  double aim_bearing = 0;
+  bool target_in_view = false;     // by the track and the reported pan
+  double predicted_column = 0;     // Tu, valid when target_in_view
+  bool camera_frame = false;       // a frame was grabbed and searched this cycle
+  std::vector<cv::Rect> boxes;     // detector boxes (full-image pixels)
+  bool is_pedestrian = false;      // fusion result for the target on this frame
+  cv::Rect roi;                    // the searched region (roi_detection)
+  // Scoring, when the laser source has truth (after warm-up).
+  bool scored = false;
+  int truth_nearest_id = -1;
+  bool target_correct = false;
+  bool truth_in_view = false;
+  bool identification_scored = false;  // frame shows the true nearest unoccluded
+  const CameraFrame* frame = nullptr;  // valid during the callback only
+};
+
+struct RuntimeSummary {
+  int cycles = 0;
+  int camera_frames = 0;
+  int scored_cycles = 0;
+  int target_correct = 0;
+  int truth_in_view = 0;
+  int identification_frames = 0;
+  int identified = 0;
+  bool camera_people = false;      // some frame had rendered people (identified_fraction)
+  int ptu_failures = 0;            // cycles where the unit did not answer
+  int pan_commands = 0;
+  double sim_seconds = 0;          // laser time covered
+  double wall_seconds = 0;
+  double detect_seconds = 0;       // time in the detector
+  double camera_seconds = 0;       // time grabbing frames
+  double laser_seconds = 0;        // time in the laser source (simulation, grid)
+
+  double target_correct_fraction() const;
+  double target_in_view_fraction() const;
+  std::optional<double> identified_fraction() const;
+  double realtime_factor() const;
+};
+
+class RobotRuntime {
+ public:
+  // `camera` and `detector` may be null/empty (laser-only pointing). `set_time`, when
+  // given, is called with each scan's time before the PTU is talked to (an emulated unit
+  // on a simulated clock). The sources must outlive the runtime.
+  RobotRuntime(const RuntimeOptions& options, LaserSource& laser, CameraSource* camera,
+               PedestrianDetector detector, PanUnit& ptu,
+               std::function<void(double)> set_time = {});
+
+  RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
+                     const ProgressCallback& progress = {});
+
+  const CameraGeometry& camera_geometry() const { return geometry_; }
+
+ private:
+  std::vector<cv::Rect> Detect(const cv::Mat& image, const TargetView& view, cv::Rect* roi);
+
+  RuntimeOptions options_;
+  CameraGeometry geometry_;
+  PanPlanner planner_;
+  LaserSource& laser_;
+  CameraSource* camera_;
+  PedestrianDetector detector_;
+  PanUnit& ptu_;
+  std::function<void(double)> set_time_;
+};
+
+}  // namespace lookout::pointing

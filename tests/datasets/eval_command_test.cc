@@ -1,0 +1,102 @@
+// `lookout eval` end to end on small datasets the test writes itself.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <fstream>
+
+#include "common/atomic_file.h"
+#include "datasets/image_pyramid.h"
+#include "tests/test_support.h"
+
+namespace lookout::datasets {
+namespace {
+
+cv::Mat Noise(int w, int h, uint32_t seed) {
+  cv::Mat m(h, w, CV_8UC3);
+  cv::RNG(seed).fill(m, cv::RNG::UNIFORM, 0, 255);
+  return m;
+}
+
+std::filesystem::path WriteWindowSet() {
+  const auto dir = testing::ScratchDir("set");
+  std::ofstream pos(dir / "pos.lst"), neg(dir / "neg.lst");
+  for (int i = 0; i < 3; ++i) {
+    cv::imwrite((dir / ("p" + std::to_string(i) + ".png")).string(), Noise(96, 160, i));
+    pos << "p" << i << ".png\n";
+  }
+  for (int i = 0; i < 2; ++i) {
+    cv::imwrite((dir / ("n" + std::to_string(i) + ".png")).string(), Noise(200, 200, 5 + i));
+    neg << "n" << i << ".png\n";
+  }
+  neg << "no_such_image.png\n";
+  return dir;
+}
+
+TEST(EvalCommandTest, WindowLevelWritesJsonPlotAndCsv) {
+  const auto d = WriteWindowSet();
+  const auto r = testing::RunLookout(
+      "eval --peer opencv-default --pos-list " + (d / "pos.lst").string() + " --pos-root " +
+      d.string() + " --neg-list " + (d / "neg.lst").string() + " --neg-root " + d.string() +
+      " --json " + (d / "r.json").string() + " --plot " + (d / "det.png").string() +
+      " --threads 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no_such_image.png (list line 3)"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(d / "r.json"));
+  EXPECT_EQ(j["positives"], 3);
+  EXPECT_EQ(j["images"], 2);
+  EXPECT_EQ(j["skipped_images"], 1);
+  EXPECT_EQ(j["negative_windows"],
+            2 * CountPyramidWindows({200, 200}, hog::HogOptions::OpenCvCompatible(), {1.2, 2.0, 64}));
+  for (const char* k : {"1e-2", "1e-3", "1e-4", "1e-5"}) {
+    ASSERT_TRUE(j["miss_rate_at_fppw"][k].is_number()) << k;
+    EXPECT_GE(j["miss_rate_at_fppw"][k].get<double>(), 0.0);
+    EXPECT_LE(j["miss_rate_at_fppw"][k].get<double>(), 1.0);
+  }
+  // 2 x 3,000-odd windows: 1e-2 and 1e-3 are reachable, 1e-4 and 1e-5 are not.
+  EXPECT_EQ(j["unreachable_fppw"], nlohmann::json::array({"1e-4", "1e-5"}));
+  EXPECT_FALSE(cv::imread((d / "det.png").string()).empty());
+  EXPECT_TRUE(std::filesystem::exists(d / "det.csv"));
+}
+
+TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
+  const auto d = testing::ScratchDir("img");
+  cv::imwrite((d / "a.png").string(), Noise(160, 200, 1));
+  std::ofstream(d / "a.csv") << "image,x,y,width,height,label\na.png,40,40,40,100,person\n"
+                                "b.png,,,,,\n";
+  const auto r = testing::RunLookout("eval --peer opencv-default --annotations " +
+                                     (d / "a.csv").string() + " --json " +
+                                     (d / "r.json").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(d / "r.json"));
+  EXPECT_EQ(j["images"], 1);  // b.png is missing: reported, counted, left out
+  EXPECT_EQ(j["skipped_images"], 1);
+  EXPECT_EQ(j["positives"], 1);
+  ASSERT_TRUE(j["log_average_miss_rate"].is_number());
+  EXPECT_GT(j["log_average_miss_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["log_average_miss_rate"].get<double>(), 1.0);
+}
+
+TEST(EvalCommandTest, UsageErrorsAndUnreadableModels) {
+  const auto d = WriteWindowSet();
+  const std::string lists = " --pos-list " + (d / "pos.lst").string() + " --pos-root " +
+                            d.string() + " --neg-list " + (d / "neg.lst").string() +
+                            " --neg-root " + d.string();
+  EXPECT_EQ(testing::RunLookout("eval" + lists).exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("eval --peer nobody" + lists).exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("eval --peer dt-svm --model m.lkm" + lists).exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("eval --peer dt-svm --pos-list x").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("eval --peer dt-svm --bogus 1" + lists).exit_code, 2);
+  const auto m = testing::RunLookout("eval --model no-such-cascade.lkm" + lists);
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.output.find("no-such-cascade.lkm"), std::string::npos) << m.output;
+  const auto notmodel = testing::RunLookout("eval --model " + (d / "pos.lst").string() + lists);
+  EXPECT_EQ(notmodel.exit_code, 1);
+  EXPECT_NE(notmodel.output.find("pos.lst"), std::string::npos) << notmodel.output;
+  const auto bad = testing::RunLookout("eval --peer dt-svm --peer-model " + (d / "pos.lst").string() + lists);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("pos.lst:1:"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace lookout::datasets

@@ -1,0 +1,63 @@
+#include "datasets/laser_ground_truth.h"
+
+#include <gtest/gtest.h>
+
+#include "common/atomic_file.h"
+#include "datasets/laser_track_metrics.h"
+#include "tests/test_support.h"
+
+namespace lookout::datasets {
+
+TEST(LaserGroundTruthTest, PrefersTheOdometryFrameAndFindsTheIdColumn) {
+  const auto dir = testing::ScratchDir("gt");
+  WriteFileAtomically(dir / "g.csv",
+                      "# note\nscan_index,stamp,person_id,x_odom,y_odom,x_laser,y_laser\n"
+                      "3,0.1,7,1.0,2.0,9,9\n3,0.1,8,3.0,4.0,9,9\nbad,row\n4,0.2,x,1,1,1,1\n");
+  const GroundTruth gt = ReadGroundTruthCsv(dir / "g.csv");
+  EXPECT_EQ(gt.frame, GroundTruthFrame::kGlobal);
+  EXPECT_EQ(gt.id_column, "person_id");
+  EXPECT_EQ(gt.rows, 2);
+  EXPECT_EQ(gt.skipped, 2);
+  ASSERT_EQ(gt.by_scan.at(3).size(), 2u);
+  EXPECT_EQ(gt.by_scan.at(3)[1].object_id, 8);
+  EXPECT_DOUBLE_EQ(gt.by_scan.at(3)[1].position.x(), 3.0);
+  EXPECT_NE(gt.problems[0].find("g.csv:5"), std::string::npos);
+}
+
+TEST(LaserGroundTruthTest, ReadsLaserFrameLegLabels) {
+  const auto dir = testing::ScratchDir("legs");
+  WriteFileAtomically(dir / "l.csv", "scan_index,scan_stamp,leg_index,x_laser,y_laser\n2,1.5,0,1.9889,0.0976\n");
+  const GroundTruth gt = ReadGroundTruthCsv(dir / "l.csv");
+  EXPECT_EQ(gt.frame, GroundTruthFrame::kLaser);
+  EXPECT_EQ(gt.id_column, "leg_index");
+  EXPECT_EQ(gt.by_scan.at(2)[0].position.y(), 0.0976);
+  WriteFileAtomically(dir / "n.csv", "scan,x,y\n1,2,3\n");
+  EXPECT_THROW(ReadGroundTruthCsv(dir / "n.csv"), std::runtime_error);
+}
+
+TEST(LaserTrackMetricsTest, MatchesOneToOneWithinTheRadius) {
+  TrackScoreOptions o;
+  o.match_radius_m = 0.5;
+  TrackScorer s(o);
+  // Two truths, three detections: one good match (0.1 m), one too far, one spare.
+  s.AddScan({0, 0}, {{1, 0}, {5, 0}}, {{1.1, 0}, {1.2, 0}, {5.6, 0}});
+  const TrackScore r = s.Result();
+  EXPECT_EQ(r.true_positives, 1);
+  EXPECT_EQ(r.false_positives, 2);
+  EXPECT_EQ(r.false_negatives, 1);
+  EXPECT_NEAR(r.precision, 1.0 / 3, 1e-12);
+  EXPECT_NEAR(r.recall, 0.5, 1e-12);
+  EXPECT_NEAR(r.median_position_error_m, 0.1, 1e-12);
+}
+
+TEST(LaserTrackMetricsTest, RoiAndRangeExcludeBothSides) {
+  TrackScoreOptions o;
+  o.roi = Eigen::Vector4d(0, -1, 2, 1);
+  TrackScorer s(o);
+  s.AddScan({0, 0}, {{1, 0}, {5, 0}}, {{1, 0}, {7, 0}});
+  EXPECT_EQ(s.Result().false_positives, 0);
+  EXPECT_EQ(s.Result().false_negatives, 0);
+  EXPECT_EQ(s.Result().true_positives, 1);
+}
+
+}  // namespace lookout::datasets

@@ -1,0 +1,147 @@
+#include "datasets/laser_log_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "common/atomic_file.h"
+#include "datasets/laser_log_writer.h"
+#include "tests/test_support.h"
+
+namespace lookout::datasets {
+namespace {
+
+grid::LaserScan ThreeBeams() {
+  grid::LaserScan s;
+  s.start_angle = -0.5;
+  s.angle_increment = 0.5;
+  s.max_range = 30;
+  s.ranges = {1.5f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()};
+  s.laser_pose = {1.2, -0.5, 0.3};
+  s.robot_pose = {1.0, -0.5, 0.3};
+  s.timestamp = 12.5;
+  return s;
+}
+
+LaserLog ParseText(const std::string& text) {
+  std::istringstream in(text);
+  return ParseLaserLog(in, "mem.log");
+}
+
+}  // namespace
+
+TEST(LaserLogReaderTest, RobotLaser1RoundTripsThroughTheWriterPlainAndGzip) {
+  const auto dir = testing::ScratchDir("rl1");
+  for (bool gz : {false, true}) {
+    const auto path = dir / (gz ? "a.log.gz" : "a.log");
+    WriteRobotLaser1Log(path, {ThreeBeams(), ThreeBeams()}, gz);
+    const LaserLog log = ReadLaserLog(path);
+    EXPECT_EQ(log.report.format, LaserLogFormat::kCarmen);
+    ASSERT_EQ(log.scans.size(), 2u);
+    const auto& s = log.scans[0];
+    ASSERT_EQ(s.ranges.size(), 3u);
+    EXPECT_NEAR(s.ranges[0], 1.5, 1e-3);
+    EXPECT_EQ(s.Kind(1), grid::BeamKind::kNoReturn);
+    EXPECT_EQ(s.Kind(2), grid::BeamKind::kInvalid);
+    EXPECT_NEAR(s.Angle(2), 0.5, 1e-6);
+    EXPECT_NEAR(s.laser_pose.x, 1.2, 1e-4);
+    EXPECT_NEAR(s.robot_pose.x, 1.0, 1e-4);
+    EXPECT_NEAR(s.timestamp, 12.5, 1e-6);
+    EXPECT_EQ(log.report.skipped, 0);
+  }
+}
+
+TEST(LaserLogReaderTest, ReadsFlaserWithMountAndNoReturnValues) {
+  LaserLogReadOptions o;
+  o.mount = {0.5, 0.0, 0.0};
+  std::istringstream in("FLASER 3 1.0 81.91 2.0 1 2 1.5707963 0 0 0 5.0 host 5.0\n");
+  const LaserLog log = ParseLaserLog(in, "f.log", o);
+  ASSERT_EQ(log.scans.size(), 1u);
+  const auto& s = log.scans[0];
+  EXPECT_NEAR(s.start_angle, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(s.angle_increment, M_PI / 2, 1e-12);  // 3 readings over 180 deg
+  EXPECT_EQ(s.Kind(1), grid::BeamKind::kNoReturn);
+  EXPECT_NEAR(s.laser_pose.x, 1.0, 1e-6);  // mount 0.5 m forward, robot facing +y
+  EXPECT_NEAR(s.laser_pose.y, 2.5, 1e-6);
+}
+
+TEST(LaserLogReaderTest, ReadsCmuInCentimetres) {
+  std::string line = "L 100 200 0.5 110 200 0.5";
+  for (int i = 0; i < 180; ++i) line += i == 0 ? " 8183" : " 250";
+  line += " 3.25\nO 100 200 0.5 3.2\n";
+  const LaserLog log = ParseText(line);
+  EXPECT_EQ(log.report.format, LaserLogFormat::kCmu);
+  ASSERT_EQ(log.scans.size(), 1u);
+  EXPECT_EQ(log.report.odometry, 1);
+  EXPECT_EQ(log.scans[0].Kind(0), grid::BeamKind::kNoReturn);
+  EXPECT_NEAR(log.scans[0].ranges[1], 2.5, 1e-6);
+  EXPECT_NEAR(log.scans[0].laser_pose.x, 1.1, 1e-9);
+  EXPECT_NEAR(log.scans[0].angle_increment, M_PI / 180, 1e-12);
+}
+
+TEST(LaserLogReaderTest, CountsMalformedLinesAndReadsTheRest) {
+  const std::string good = FormatRobotLaser1(ThreeBeams());
+  const std::string text = "# comment\n" + good + "\n" +
+                           "ROBOTLASER1 0 -0.5 1.0 0.5 30 0.01 0 5 1 2 3\n" +   // beam count mismatch
+                           "ROBOTLASER1 0 -0.5 1.0 0.5 30 0.01 0 x 1 2 3\n" +   // bad number
+                           "ROBOTLASER1 0 -0.5 1.0 0.5 30 0.01 0 3 nan inf -2 0 nan 0 0 0 0 0 0 0 0 0 0 1 h 1\n" +
+                           "FLASER 2 1.0\n" +  // short
+                           good + "\n";
+  const LaserLog log = ParseText(text);
+  EXPECT_EQ(log.scans.size(), 2u);
+  EXPECT_EQ(log.report.skipped, 4);
+  EXPECT_EQ(log.report.beam_count_mismatch, 2);
+  EXPECT_EQ(log.report.bad_number, 1);
+  EXPECT_EQ(log.report.bad_pose, 1);  // the NaN pose
+  EXPECT_GE(log.report.invalid_ranges, 3);
+  ASSERT_FALSE(log.report.problems.empty());
+  EXPECT_NE(log.report.problems[0].find("mem.log:3:"), std::string::npos);
+}
+
+TEST(LaserLogReaderTest, NanInfAndNegativeRangesBecomeInvalidOrNoReturn) {
+  const LaserLog log =
+      ParseText("ROBOTLASER1 0 -0.5 1.0 0.5 30 0.01 0 3 nan inf -2 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1\n");
+  ASSERT_EQ(log.scans.size(), 1u);
+  EXPECT_EQ(log.scans[0].Kind(0), grid::BeamKind::kInvalid);
+  EXPECT_EQ(log.scans[0].Kind(1), grid::BeamKind::kNoReturn);
+  EXPECT_EQ(log.scans[0].Kind(2), grid::BeamKind::kInvalid);
+}
+
+TEST(LaserLogReaderTest, TruncatedGzipIsReportedNotFatal) {
+  const auto dir = testing::ScratchDir("trunc");
+  std::vector<grid::LaserScan> scans(3000, ThreeBeams());
+  for (size_t k = 0; k < scans.size(); ++k) scans[k].ranges[0] = 1.0f + 0.001f * static_cast<float>(k * 7919 % 1000);
+  WriteRobotLaser1Log(dir / "full.log.gz", scans, true);
+  const std::string bytes = ReadFile(dir / "full.log.gz");
+  WriteFileAtomically(dir / "cut.log.gz", bytes.substr(0, bytes.size() * 2 / 3));
+  const LaserLog log = ReadLaserLog(dir / "cut.log.gz");
+  EXPECT_TRUE(log.report.truncated);
+  EXPECT_GT(log.scans.size(), 0u);
+  EXPECT_LT(log.scans.size(), 3000u);
+}
+
+TEST(LaserLogReaderTest, UnknownContentAndMissingFilesThrowNamingTheFile) {
+  const auto dir = testing::ScratchDir("bad");
+  WriteFileAtomically(dir / "x.log", "hello world\n1 2 3\n");
+  try {
+    ReadLaserLog(dir / "x.log");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.log"), std::string::npos);
+  }
+  EXPECT_THROW(ReadLaserLog(dir / "missing.log"), std::runtime_error);
+}
+
+TEST(LaserLogReaderTest, ReadsTheSharedLegTrackerExport) {
+  LOOKOUT_REQUIRE_DATA("laser/leg_tracker_bags/carmen_export/positive_1.robotlaser1.log.gz");
+  const LaserLog log = ReadLaserLog(testing::DataRoot() /
+                                    "laser/leg_tracker_bags/carmen_export/positive_1.robotlaser1.log.gz");
+  ASSERT_GT(log.scans.size(), 100u);
+  EXPECT_EQ(log.report.skipped, 0);
+  EXPECT_EQ(log.scans[0].ranges.size(), 768u);
+  EXPECT_NEAR(log.scans[0].max_range, 11.0, 1e-6);
+}
+
+}  // namespace lookout::datasets

@@ -1,0 +1,78 @@
+#include "detect/pointing/ptu_motion_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lookout::pointing {
+namespace {
+
+TEST(PtuMotionModelTest, ReachesTargetWithinSpeedLimitAndStops) {
+  PtuMotionModel m({-3000, 3000, 1000, 2000});
+  m.SetTarget(2000);
+  double peak = 0, t = 0;
+  while (m.moving() && t < 10) {
+    m.Advance(0.01);
+    t += 0.01;
+    peak = std::max(peak, std::abs(m.velocity()));
+  }
+  EXPECT_EQ(m.position(), 2000);
+  EXPECT_EQ(m.velocity(), 0);
+  EXPECT_LE(peak, 1000 + 1e-9);
+  EXPECT_GT(peak, 990);
+  // Trapezoid: 2000/1000 + 1000/2000 = 2.5 s.
+  // The 1 ms integration ends the braking ramp a few sub-steps early (within 2 %).
+  EXPECT_NEAR(t, PtuMotionModel::TravelTime(2000, 1000, 2000), 0.05);
+  EXPECT_NEAR(PtuMotionModel::TravelTime(2000, 1000, 2000), 2.5, 1e-12);
+}
+
+TEST(PtuMotionModelTest, ShortMoveIsTriangular) {
+  EXPECT_NEAR(PtuMotionModel::TravelTime(100, 1000, 2000), 2 * std::sqrt(100.0 / 2000), 1e-12);
+  PtuMotionModel m({-3000, 3000, 1000, 2000});
+  m.SetTarget(-100);
+  double t = 0;
+  while (m.moving() && t < 5) { m.Advance(0.005); t += 0.005; }
+  EXPECT_EQ(m.position(), -100);
+  EXPECT_NEAR(t, 2 * std::sqrt(100.0 / 2000), 0.02);
+}
+
+TEST(PtuMotionModelTest, TargetsAreClampedAndReversalHasNoOvershootPastLimits) {
+  PtuMotionModel m({-500, 500, 1000, 2000});
+  m.SetTarget(9999);
+  EXPECT_EQ(m.target(), 500);
+  m.Advance(0.3);
+  const double mid = m.position();
+  EXPECT_GT(mid, 0);
+  m.SetTarget(-500);  // reverse while moving
+  for (int i = 0; i < 400 && m.moving(); ++i) {
+    m.Advance(0.01);
+    EXPECT_GE(m.position(), -500);
+    EXPECT_LE(m.position(), 500);
+  }
+  EXPECT_EQ(m.position(), -500);
+}
+
+TEST(PtuMotionModelTest, HaltStopsWithinBrakingDistance) {
+  PtuMotionModel m({-3000, 3000, 1000, 2000});
+  m.SetTarget(3000);
+  m.Advance(1.0);  // cruising at 1000 steps/s
+  const double at = m.position();
+  m.Halt();
+  for (int i = 0; i < 200 && m.moving(); ++i) m.Advance(0.01);
+  EXPECT_FALSE(m.moving());
+  EXPECT_NEAR(m.position() - at, 1000.0 * 1000 / (2 * 2000), 2);
+}
+
+TEST(PtuMotionModelTest, ValidateNamesTheField) {
+  PtuAxisOptions o;
+  o.speed = 0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("speed"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace lookout::pointing

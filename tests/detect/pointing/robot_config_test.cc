@@ -1,0 +1,81 @@
+#include "detect/pointing/robot_config.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "common/atomic_file.h"
+#include "tests/test_support.h"
+
+namespace lookout::pointing {
+namespace {
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseRobotConfig(yaml, "robot.yml");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobotConfigTest, ReadsEverySection) {
+  const RobotConfig c = ParseRobotConfig(
+      "laser: {source: simulator, scenario: moving, seed: 4}\n"
+      "camera: {source: simulated, width: 320, height: 240, fov_deg: 50}\n"
+      "detector: {peer: none}\n"
+      "ptu: {device: emulator, timeout_ms: 50}\n"
+      "pointing: {rule: predictive, column_model: pinhole, th_u_px: 25, mount: [0.1, 0, 90]}\n"
+      "output: {render_every: 5}\n",
+      "robot.yml");
+  EXPECT_EQ(c.scenario, "moving");
+  EXPECT_EQ(c.seed, 4u);
+  EXPECT_EQ(c.width, 320);
+  EXPECT_EQ(c.detector_peer, "none");
+  EXPECT_EQ(c.ptu_timeout_ms, 50);
+  EXPECT_EQ(c.rule, PointingRule::kPredictive);
+  EXPECT_EQ(c.column_model, ColumnModel::kPinhole);
+  EXPECT_DOUBLE_EQ(c.th_u_px, 25);
+  EXPECT_NEAR(c.mount.theta, 1.5707963, 1e-6);
+  EXPECT_EQ(c.render_every, 5);
+}
+
+TEST(RobotConfigTest, UnknownKeysAreErrorsNamingTheKeyAndLine) {
+  EXPECT_NE(ErrorOf("laser: {source: simulator}\npointing:\n  th_u: 3\n").find("unknown key 'pointing.th_u'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: simulator}\npointing:\n  th_u: 3\n").find("robot.yml:3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("lazer: {}\n").find("unknown key 'lazer'"), std::string::npos);
+}
+
+TEST(RobotConfigTest, BadValuesNameTheField) {
+  EXPECT_NE(ErrorOf("pointing: {rule: sideways}\n").find("pointing.rule"), std::string::npos);
+  EXPECT_NE(ErrorOf("pointing: {th_u_px: -1}\n").find("pointing.th_u_px"), std::string::npos);
+  EXPECT_NE(ErrorOf("camera: {width: wide}\n").find("camera.width"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: log}\n").find("laser.log"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: [1, 2\n").find("robot.yml"), std::string::npos);
+}
+
+TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
+  const auto dir = testing::ScratchDir("run");
+  const auto r = testing::RunLookout(
+      "run --scenario static --duration 2 --quiet --summary '" + (dir / "s.json").string() +
+      "' --json '" + (dir / "c.jsonl").string() + "' --ptu emulator");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary = ReadFile(dir / "s.json");
+  for (const char* key : {"target_correct_fraction", "target_in_view_fraction",
+                          "identified_fraction", "cycles", "realtime_factor"})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
+}
+
+TEST(RunCommandTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(testing::RunLookout("run").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --rule sideways").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --config x.yml").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace lookout::pointing

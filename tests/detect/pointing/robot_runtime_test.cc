@@ -1,0 +1,197 @@
+#include "detect/pointing/robot_runtime.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include "detect/pointing/ptu_driver.h"
+#include "detect/pointing/ptu_emulator.h"
+#include "detect/pointing/ptu_motion_model.h"
+
+namespace lookout::pointing {
+namespace {
+
+// One walker circling the robot at 4 m, 1 m/s, seen every 25 ms; truth = the walker.
+class CircleLaser : public LaserSource {
+ public:
+  explicit CircleLaser(int scans) : scans_(scans) {}
+  bool Next(LaserFrame* f) override {
+    if (k_ >= scans_) return false;
+    f->t = k_ * 0.025;
+    const double a = 0.25 * f->t + 0.3;  // 1 m/s at 4 m
+    f->robot = {};
+    f->objects = {{4 * std::cos(a), 4 * std::sin(a)}};
+    f->has_truth = true;
+    f->truth = {{7, f->objects[0]}};
+    ++k_;
+    return true;
+  }
+
+ private:
+  int scans_, k_ = 0;
+};
+
+// A pan unit that follows the motion model on the loop's clock.
+class ModelUnit : public PanUnit {
+ public:
+  bool CommandPan(double p) override {
+    model_.SetTarget(p * 1000);
+    ++commands;
+    return true;
+  }
+  std::optional<double> ReadPan() override {
+    if (silent) return std::nullopt;
+    return model_.position() / 1000;
+  }
+  void SetTime(double t) {
+    if (t > t_) model_.Advance(t - t_);
+    t_ = t;
+  }
+  double pan_speed_rad_s() const override { return 1.5; }
+  double pan_acceleration_rad_s2() const override { return 3.0; }
+  bool silent = false;
+  int commands = 0;
+
+ private:
+  PtuMotionModel model_{{-3000, 3000, 1500, 3000}};  // milliradians
+  double t_ = 0;
+};
+
+// Frames whose only content is the truth person's box where the geometry puts it.
+class BoxCamera : public CameraSource {
+ public:
+  explicit BoxCamera(const CameraGeometry& g) : g_(g) {}
+  bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* f) override {
+    f->image = cv::Mat(434, 572, CV_8UC3, cv::Scalar(0, 0, 0));
+    f->has_people_truth = true;
+    const double a = 0.25 * t + 0.3;
+    const TargetView v = g_.View(robot, {4 * std::cos(a), 4 * std::sin(a)}, pan);
+    if (v.in_view) {
+      const cv::Rect box(static_cast<int>(v.column) - 20, 100, 40, 200);
+      f->people = {{7, box, true}};
+      cv::rectangle(f->image, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    } else {
+      f->people.clear();
+    }
+    ++frames;
+    return true;
+  }
+  int frames = 0;
+
+ private:
+  CameraGeometry g_;
+};
+
+// Finds white columns: a box around the white region, if any.
+std::vector<cv::Rect> WhiteBoxes(const cv::Mat& img) {
+  cv::Mat grey, mask;
+  cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, mask, 128, 255, cv::THRESH_BINARY);
+  const cv::Rect r = cv::boundingRect(mask);
+  if (r.area() == 0) return {};
+  return {r};
+}
+
+RuntimeOptions Options(PointingRule rule) {
+  RuntimeOptions o;
+  o.planner.rule = rule;
+  o.roi_detection = false;
+  return o;
+}
+
+TEST(RobotRuntimeTest, KeepsACirclingWalkerInViewAndIdentifiesItWithBothRules) {
+  for (PointingRule rule : {PointingRule::kPaper, PointingRule::kPredictive}) {
+    CircleLaser laser(400);
+    ModelUnit unit;
+    const RuntimeOptions o = Options(rule);
+    BoxCamera camera{CameraGeometry(o.camera)};
+    RobotRuntime rt(o, laser, &camera, WhiteBoxes, unit, [&](double t) { unit.SetTime(t); });
+    int with_target = 0;
+    const RuntimeSummary s = rt.Run([&](const CycleRecord& r) {
+      if (r.target_id >= 0) {
+        ++with_target;
+        EXPECT_EQ(r.target_id, 1);
+      }
+    });
+    EXPECT_EQ(s.cycles, 400);
+    EXPECT_EQ(camera.frames, 250);  // 25 Hz over 10 s of 40 Hz scans
+    EXPECT_GE(with_target, 395);
+    EXPECT_GT(s.scored_cycles, 300);
+    EXPECT_EQ(s.target_correct, s.scored_cycles) << ToString(rule);
+    // The paper's rule lets the target leave the view before turning, so it loses it for
+    // a few cycles at every edge crossing; the predictive rule turns ahead of it.
+    EXPECT_GE(s.target_in_view_fraction(), rule == PointingRule::kPaper ? 0.85 : 0.97)
+        << ToString(rule);
+    ASSERT_TRUE(s.identified_fraction());
+    EXPECT_GE(*s.identified_fraction(), 0.9) << ToString(rule);
+    EXPECT_GT(unit.commands, 0);
+  }
+}
+
+TEST(RobotRuntimeTest, PredictiveRuleKeepsTheTargetNearerTheCentre) {
+  double mean_offset[2];
+  for (int i = 0; i < 2; ++i) {
+    const PointingRule rule = i == 0 ? PointingRule::kPaper : PointingRule::kPredictive;
+    CircleLaser laser(400);
+    ModelUnit unit;
+    RobotRuntime rt(Options(rule), laser, nullptr, {}, unit, [&](double t) { unit.SetTime(t); });
+    double sum = 0;
+    int n = 0;
+    rt.Run([&](const CycleRecord& r) {
+      if (!r.target_in_view) return;
+      sum += std::abs(r.predicted_column - 286);
+      ++n;
+    });
+    mean_offset[i] = sum / n;
+  }
+  EXPECT_LT(mean_offset[1], mean_offset[0]);
+}
+
+TEST(RobotRuntimeTest, LoopKeepsRunningWhenThePanUnitIsSilent) {
+  CircleLaser laser(120);
+  ModelUnit unit;
+  unit.silent = true;
+  RobotRuntime rt(Options(PointingRule::kPaper), laser, nullptr, {}, unit);
+  const RuntimeSummary s = rt.Run();
+  EXPECT_EQ(s.cycles, 120);
+  EXPECT_EQ(s.ptu_failures, 120);
+}
+
+TEST(RobotRuntimeTest, LoopKeepsRunningWithASilentEmulatedPtu) {
+  PtuEmulator emu;
+  emu.Start();
+  PtuDriverOptions d;
+  d.device = emu.slave_path();
+  d.timeout_ms = 50;
+  d.reconnect_interval_ms = 200;
+  PtuDriver ptu(d);
+  ptu.Connect();
+  emu.SetSilent(true);
+  CircleLaser laser(80);
+  RobotRuntime rt(Options(PointingRule::kPaper), laser, nullptr, {}, ptu);
+  int answered = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RuntimeSummary s = rt.Run([&](const CycleRecord& r) { answered += r.ptu_ok; });
+  EXPECT_EQ(s.cycles, 80);
+  EXPECT_EQ(answered, 0);
+  EXPECT_EQ(s.ptu_failures, 80);
+  // Fails fast between reconnect attempts: far less than one timeout per cycle.
+  EXPECT_LT(ptu.timeouts(), 10);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+}
+
+TEST(RobotRuntimeTest, ValidateNamesTheField) {
+  RuntimeOptions o;
+  o.th_u_px = 0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("th_u_px"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace lookout::pointing

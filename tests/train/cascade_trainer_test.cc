@@ -1,0 +1,146 @@
+#include "train/cascade_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cascade/cascade_evaluator.h"
+#include "cascade/model_file.h"
+#include "datasets/list_file.h"
+#include "hogcore/hog_extractor.h"
+#include "tests/test_support.h"
+#include "tests/train/synthetic_data.h"
+#include "train/checkpoint.h"
+
+namespace lookout::train {
+namespace {
+
+using testing::FastOptions;
+using testing::WriteSyntheticSet;
+
+TEST(CascadeTrainerTest, SeparatesTheSyntheticClasses) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 80, 40, 1);
+  const auto held = WriteSyntheticSet(dir / "held", 40, 8, 2);
+  TrainOptions o = FastOptions(set, dir / "out");
+  o.num_negatives = 250;
+  o.max_weak_per_stage = 20;
+  const TrainResult r = TrainCascade(o, LoadTrainingData(o), false);
+  ASSERT_EQ(r.stop, StopReason::kCompleted) << r.message;
+  ASSERT_EQ(r.cascade.num_stages(), 3u);
+  for (const StageStats& s : r.stages) {
+    EXPECT_GE(s.hit_rate, o.min_hit_rate);  // each stage keeps d of its positives
+    EXPECT_LE(s.weak, o.max_weak_per_stage);
+  }
+  // Held-out data: positives kept, negative windows rejected.
+  const auto pos = LoadPositiveWindows(held.pos_list, held.pos_list.parent_path(), o.hog, false);
+  int kept = 0;
+  for (int i = 0; i < pos.count; ++i) kept += r.cascade.Accepts(pos.descriptors.data() + size_t(i) * pos.descriptor_size);
+  EXPECT_GE(kept, 0.9 * pos.count) << StageStatsCsv(r.stages);
+  const cascade::CascadeEvaluator ev(r.cascade);
+  const hog::HogExtractor hog(o.hog);
+  int64_t windows = 0, accepted = 0;
+  for (const auto& e : datasets::ReadListFile(held.neg_list, held.neg_list.parent_path())) {
+    const hog::HogGrid g = hog.Compute(cv::imread(e.path.string(), cv::IMREAD_GRAYSCALE));
+    for (int cy = 0; cy < g.windows_y(); ++cy)
+      for (int cx = 0; cx < g.windows_x(); ++cx, ++windows) accepted += ev.Evaluate(g, cx, cy).accepted;
+  }
+  EXPECT_LE(accepted, 0.1 * windows) << accepted << " of " << windows;
+  // The saved model is the returned one.
+  EXPECT_TRUE(cascade::LoadModel(r.model_path).classical.SameClassifier(r.cascade));
+}
+
+TEST(CascadeTrainerTest, SameModelWhateverTheThreadCount) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 60, 12, 3);
+  TrainOptions a = FastOptions(set, dir / "one");
+  a.threads = 1;
+  TrainOptions b = FastOptions(set, dir / "two");
+  b.threads = 2;
+  const TrainingData data = LoadTrainingData(a);
+  const TrainResult ra = TrainCascade(a, data, false);
+  const TrainResult rb = TrainCascade(b, LoadTrainingData(b), false);
+  ASSERT_GT(ra.cascade.num_stumps(), 3u);
+  EXPECT_TRUE(ra.cascade.SameClassifier(rb.cascade));
+  EXPECT_EQ(cascade::SerializeModel(ra.cascade.WithProvenance({})),
+            cascade::SerializeModel(rb.cascade.WithProvenance({})));
+  // A different seed draws other negatives, hence another model.
+  TrainOptions c = FastOptions(set, dir / "seed");
+  c.seed = 99;
+  EXPECT_FALSE(TrainCascade(c, data, false).cascade.SameClassifier(ra.cascade));
+}
+
+TEST(CascadeTrainerTest, StopsWithAValidModelWhenNegativesRunOut) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 60, 6, 4);
+  TrainOptions o = FastOptions(set, dir / "out");
+  o.num_stages = 40;
+  o.num_negatives = 100;
+  const TrainResult r = TrainCascade(o, LoadTrainingData(o), false);
+  ASSERT_EQ(r.stop, StopReason::kNegativesExhausted);
+  const size_t k = r.cascade.num_stages();
+  EXPECT_LT(k, 40u);
+  EXPECT_NE(r.message.find("exhausted at stage " + std::to_string(k + 1)), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("windows"), std::string::npos);
+  const cascade::Model m = cascade::LoadModel(r.model_path);
+  EXPECT_EQ(m.classical.num_stages(), k);
+  EXPECT_TRUE(m.classical.SameClassifier(r.cascade));
+  const Checkpoint ck = Checkpoint::Load(o.output_dir);
+  EXPECT_TRUE(ck.finished);
+  EXPECT_EQ(ck.stages_done, static_cast<int>(k));
+}
+
+TEST(CascadeTrainerTest, AcceptanceBoundStopsTraining) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 60, 16, 5);
+  TrainOptions o = FastOptions(set, dir / "out");
+  o.num_stages = 10;
+  o.min_acceptance_ratio = 0.3;
+  const TrainResult r = TrainCascade(o, LoadTrainingData(o), false);
+  ASSERT_EQ(r.stop, StopReason::kAcceptanceBelowBound) << r.message;
+  EXPECT_NE(r.message.find("below --min-acceptance"), std::string::npos);
+}
+
+TEST(CascadeTrainerTest, ResumeRefusesOtherOptionsAndAnOccupiedFolder) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 40, 8, 6);
+  TrainOptions o = FastOptions(set, dir / "out");
+  o.num_stages = 1;
+  const TrainingData data = LoadTrainingData(o);
+  TrainCascade(o, data, false);
+  try {
+    TrainCascade(o, data, false);
+    FAIL() << "a second run into the same folder must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--resume"), std::string::npos);
+  }
+  TrainOptions other = o;
+  other.max_false_alarm = 0.4;
+  try {
+    TrainCascade(other, data, true);
+    FAIL() << "resume with other options must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("f=0.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("f=0.4"), std::string::npos) << e.what();
+  }
+  TrainingData changed = data;
+  changed.hash ^= 1;
+  EXPECT_THROW(TrainCascade(o, changed, true), std::runtime_error);
+  // Same options and data: a finished run resumes to the same model.
+  EXPECT_NE(TrainCascade(o, data, true).message.find("already finished"), std::string::npos);
+}
+
+TEST(CascadeTrainerTest, TooFewPositivesAreRefusedWithTheReason) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 10, 2, 7);
+  TrainOptions o = FastOptions(set, dir / "out");
+  try {
+    LoadTrainingData(o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("too few positives: 10"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lookout::train

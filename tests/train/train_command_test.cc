@@ -1,0 +1,137 @@
+// `lookout train` and `lookout convert` as a user runs them: a training run really killed
+// after its first checkpoint and resumed gives the same model as an uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "cascade/model_file.h"
+#include "tests/test_support.h"
+#include "tests/train/synthetic_data.h"
+#include "train/checkpoint.h"
+
+extern char** environ;
+
+namespace lookout::train {
+namespace {
+
+std::string TrainArgs(const testing::SyntheticSet& set, int stages = 4, int min_positives = 20) {
+  return "train --pos-list " + set.pos_list.string() + " --neg-list " + set.neg_list.string() +
+         " --stages " + std::to_string(stages) + " --min-positives " +
+         std::to_string(min_positives) + " --max-weak 8 --negatives 100 --neg-scale-max 1.5 --quiet";
+}
+
+TEST(TrainCommandTest, KillAndResumeGivesTheIdenticalModel) {
+  const auto dir = lookout::testing::ScratchDir("k");
+  const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 11);
+  const std::string args = TrainArgs(set);
+
+  const auto whole = lookout::testing::RunLookout(args + " --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+  // The interrupted run pauses 3 s after each checkpoint so the kill lands between stages
+  // 1 and 4; it is killed with SIGKILL (no chance to clean up) once checkpoint 1 exists.
+  const auto out = dir / "killed";
+  std::vector<std::string> argv = {LOOKOUT_BINARY};
+  std::istringstream in(args + " --checkpoint-pause-ms 3000 --out " + out.string());
+  for (std::string w; in >> w;) argv.push_back(w);
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(Checkpoint::PathIn(out)) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(std::filesystem::exists(Checkpoint::PathIn(out)));
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const Checkpoint at_kill = Checkpoint::Load(out);
+  ASSERT_FALSE(at_kill.finished);
+  ASSERT_GE(at_kill.stages_done, 1);
+  ASSERT_LT(at_kill.stages_done, 4);
+
+  // Without --resume the folder is refused; with it, training continues.
+  const auto refused = lookout::testing::RunLookout(args + " --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("--resume"), std::string::npos) << refused.output;
+  const auto resumed = lookout::testing::RunLookout(args + " --resume " + out.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed after"), std::string::npos) << resumed.output;
+
+  const auto a = cascade::LoadModel(dir / "whole" / "cascade.lkm").classical;
+  const auto b = cascade::LoadModel(out / "cascade.lkm").classical;
+  ASSERT_GE(a.num_stages(), 2u);
+  EXPECT_TRUE(a.SameClassifier(b));
+  EXPECT_EQ(Checkpoint::Load(out).stats.size(), a.num_stages());
+
+  // Resuming with other options is refused, naming the option.
+  const auto other = lookout::testing::RunLookout(args + " --max-false-alarm 0.4 --resume " + out.string());
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.output.find("options differ"), std::string::npos) << other.output;
+}
+
+TEST(TrainCommandTest, ListsUnreadableImagesAndRefusesTooFewPositives) {
+  const auto dir = lookout::testing::ScratchDir("d");
+  const auto set = testing::WriteSyntheticSet(dir / "data", 30, 4, 12);
+  std::ofstream(dir / "data" / "pos" / "broken.png") << "not a png";
+  std::ofstream(set.pos_list, std::ios::app) << "pos/broken.png\npos/missing.png\n";
+  const auto r = lookout::testing::RunLookout(TrainArgs(set, 4, 40) + " --out " +
+                                              (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("too few positives: 30"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("broken.png: not a decodable image"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing.png: cannot be read"), std::string::npos) << r.output;
+  // With enough positives the same data trains, and the skipped files are listed.
+  const auto ok = lookout::testing::RunLookout(TrainArgs(set, 1) + " --out " + (dir / "ok").string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("skipped " + (dir / "data" / "pos" / "broken.png").string()), std::string::npos)
+      << ok.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "ok" / "stages.csv"));
+}
+
+TEST(TrainCommandTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(lookout::testing::RunLookout("train --pos-list a --neg-list b").exit_code, 2);  // no --out
+  EXPECT_EQ(lookout::testing::RunLookout("train --pos-list a --neg-list b --out x --stages 0").exit_code, 2);
+  EXPECT_EQ(lookout::testing::RunLookout("train --bogus").exit_code, 2);
+  EXPECT_EQ(lookout::testing::RunLookout("convert --model x.lkm").exit_code, 2);
+}
+
+TEST(ConvertCommandTest, WritesACalibratedWeightedCascade) {
+  const auto dir = lookout::testing::ScratchDir("c");
+  const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 13);
+  ASSERT_EQ(lookout::testing::RunLookout(TrainArgs(set) + " --out " + (dir / "t").string()).exit_code, 0);
+  const auto r = lookout::testing::RunLookout(
+      "convert --model " + (dir / "t" / "cascade.lkm").string() + " --out " +
+      (dir / "w.lkm").string() + " --pos-list " + set.pos_list.string() + " --neg-list " +
+      set.neg_list.string() + " --target-hit-rate 0.95");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("target 0.95000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("accepted (FPPW)"), std::string::npos) << r.output;
+  const auto m = cascade::LoadModel(dir / "w.lkm");
+  ASSERT_TRUE(m.weighted.has_value());
+  EXPECT_NE(m.weighted->provenance().notes.find("target hit rate 0.95"), std::string::npos);
+  // Converting a file that is not a model fails naming the file.
+  const auto bad = lookout::testing::RunLookout("convert --model " + set.pos_list.string() +
+                                                " --out " + (dir / "x.lkm").string() +
+                                                " --pos-list " + set.pos_list.string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("not a lookout model"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace lookout::train

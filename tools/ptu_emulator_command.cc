@@ -1,0 +1,54 @@
+// `lookout ptu-emulator`: an emulated PTU-D46 on a pseudo-terminal, for demos and for
+// driving the runtime without hardware.
+#include <csignal>
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "common/atomic_file.h"
+#include "detect/pointing/ptu_emulator.h"
+#include "tools/command.h"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+}  // namespace
+
+LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-terminal") {
+  namespace po = lookout::tools::po;
+  namespace lp = lookout::pointing;
+  lp::PtuEmulatorOptions o;
+  std::string path_file;
+  double duration = 0;
+  po::options_description opts("options");
+  opts.add_options()
+      ("link", po::value(&o.link_path), "create this symlink to the pseudo-terminal")
+      ("path-file", po::value(&path_file), "write the pseudo-terminal's path to this file")
+      ("resolution", po::value(&o.resolution_arcsec)->default_value(185.1428), "arc-seconds per step")
+      ("speed", po::value(&o.pan.speed)->default_value(1800), "pan speed, steps/s")
+      ("acceleration", po::value(&o.pan.acceleration)->default_value(4000), "pan acceleration, steps/s^2")
+      ("pan-min", po::value(&o.pan.min_steps)->default_value(-3090), "pan limit, steps")
+      ("pan-max", po::value(&o.pan.max_steps)->default_value(3090), "pan limit, steps")
+      ("duration", po::value(&duration)->default_value(0), "seconds to run (0: until SIGINT/SIGTERM)");
+  po::variables_map vm;
+  if (!lookout::tools::ParseCommandLine(argc, argv, "ptu-emulator [options]", opts, vm)) return 0;
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
+  if (duration < 0) throw lookout::tools::UsageError("--duration must be >= 0");
+  lp::PtuEmulator emu(o);
+  emu.Start();
+  std::cout << emu.slave_path() << std::endl;
+  if (!path_file.empty()) lookout::WriteFileAtomically(path_file, emu.slave_path() + "\n");
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!g_stop && (duration == 0 || std::chrono::steady_clock::now() - t0 <
+                                          std::chrono::duration<double>(duration)))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  emu.Stop();
+  std::cerr << "ptu-emulator: " << emu.commands() << " commands\n";
+  return 0;
+}

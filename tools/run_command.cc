@@ -1,0 +1,67 @@
+// `lookout run`: the robot runtime (laser -> tracks -> pointing -> camera -> fusion).
+#include <iostream>
+
+#include "common/progress.h"
+#include "detect/pointing/robot_config.h"
+#include "detect/pointing/robot_session.h"
+#include "tools/command.h"
+
+LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, camera fusion") {
+  namespace po = lookout::tools::po;
+  namespace lp = lookout::pointing;
+  po::options_description opts("options");
+  std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu;
+  unsigned long seed = 1;
+  double duration = 0;
+  opts.add_options()
+      ("config", po::value(&config_file), "robot configuration (YAML)")
+      ("scenario", po::value(&scenario), "static|moving|crowded: simulator, its camera, emulated PTU")
+      ("people-crops", po::value(&crops), "crop list (as in ../shared/datasets) for the simulated camera")
+      ("json", po::value(&json), "per-cycle JSON lines")
+      ("summary", po::value(&summary), "summary JSON")
+      ("render", po::value(&render), "folder for side-by-side PNG renders")
+      ("rule", po::value(&rule), "pointing rule: paper|predictive (overrides the config)")
+      ("column-model", po::value(&column_model), "linear|pinhole (overrides the config)")
+      ("seed", po::value(&seed), "simulator seed (with --scenario)")
+      ("duration", po::value(&duration), "seconds to simulate (0: the scenario's)")
+      ("ptu", po::value(&ptu), "PTU device, or 'emulator'")
+      ("no-roi", "search whole frames instead of the laser-guided strip")
+      ("quiet", "no progress line");
+  po::variables_map vm;
+  if (!lookout::tools::ParseCommandLine(
+          argc, argv, "run (--config FILE | --scenario static|moving|crowded) [options]", opts, vm))
+    return 0;
+  lookout::tools::RequireOneOf(vm, {"config", "scenario"});
+
+  lp::RobotConfig c;
+  if (vm.count("config")) {
+    c = lp::ReadRobotConfig(config_file);
+  } else {
+    c.laser_source = "simulator";
+    c.scenario = scenario;
+    c.camera_source = "simulated";
+    c.ptu_device = "emulator";
+  }
+  try {
+    if (vm.count("seed")) c.seed = seed;
+    if (vm.count("duration")) c.duration_s = duration;
+    if (vm.count("people-crops")) c.people_crops = crops;
+    if (vm.count("json")) c.json = json;
+    if (vm.count("summary")) c.summary = summary;
+    if (vm.count("render")) c.render = render;
+    if (vm.count("rule")) c.rule = lp::ParsePointingRule(rule);
+    if (vm.count("column-model")) c.column_model = lp::ParseColumnModel(column_model);
+    if (vm.count("ptu")) c.ptu_device = ptu;
+    if (vm.count("no-roi")) c.roi_detection = false;
+    c.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
+
+  lookout::ConsoleProgress console(!vm.count("quiet"));
+  const lp::SessionResult r = lp::RunRobotSession(c, console.Callback());
+  console.Finish();
+  for (const auto& n : r.notes) std::cerr << "note: " << n << "\n";
+  std::cout << r.summary_json.dump(2) << "\n";
+  return 0;
+}

@@ -1,0 +1,258 @@
+// `lookout track`: replays a laser log through the occupancy grid and the moving-object
+// detector (detect/grid), optionally scores against ground truth and renders frames.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "datasets/laser_ground_truth.h"
+#include "datasets/laser_log_reader.h"
+#include "datasets/laser_static_map.h"
+#include "datasets/laser_track_metrics.h"
+#include "detect/grid/grid_renderer.h"
+#include "detect/grid/moving_object_detector.h"
+#include "detect/grid/occupancy_grid.h"
+#include "tools/command.h"
+
+namespace {
+
+std::vector<double> ParseList(const std::string& flag, const std::string& text, size_t n) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw lookout::tools::UsageError("--" + flag + " '" + text + "': not a number: '" + part + "'");
+    }
+  }
+  if (v.size() != n)
+    throw lookout::tools::UsageError("--" + flag + " '" + text + "': expected " + std::to_string(n) +
+                                     " comma-separated numbers");
+  return v;
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, renders") {
+  namespace po = lookout::tools::po;
+  namespace ds = lookout::datasets;
+  namespace lg = lookout::grid;
+  std::string log_path, gt_path, json_path, render_dir, objects_path, video_path, roi_text, origin_text,
+      mount_text, candidates = "hit";
+  lg::OccupancyGridOptions g;
+  lg::MovingObjectOptions m;
+  ds::TrackScoreOptions score;
+  int render_every = 10;
+  double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
+  po::options_description opts("options");
+  opts.add_options()
+      ("log", po::value(&log_path)->required(), "laser log (FLASER, ROBOTLASER1 or CMU; gzip ok)")
+      ("gt", po::value(&gt_path), "ground-truth CSV (scan_index, x_odom,y_odom or x_laser,y_laser)")
+      ("json", po::value(&json_path), "write metrics JSON here")
+      ("objects", po::value(&objects_path), "write per-scan moving objects as JSON lines ('-': stdout)")
+      ("render", po::value(&render_dir), "write PNG frames of the grid into this folder")
+      ("video", po::value(&video_path), "write the rendered frames as an MJPG .avi")
+      ("render-every", po::value(&render_every)->default_value(render_every), "render every Nth scan")
+      ("render-size", po::value(&render_size)->default_value(render_size), "rendered window side, m (centred on the robot)")
+      ("render-mpp", po::value(&render_mpp)->default_value(render_mpp), "rendered metres per pixel")
+      ("match-radius", po::value(&score.match_radius_m)->default_value(score.match_radius_m), "match radius, m")
+      ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame)")
+      ("max-range", po::value(&score.max_range_m)->default_value(0.0), "score only within this range of the laser, m (0: all)")
+      ("static-radius", po::value(&static_radius)->default_value(static_radius), "an object this close to static structure counts as false, m")
+      ("mount", po::value(&mount_text), "x,y,theta laser mount for FLASER logs")
+      ("origin", po::value(&origin_text), "x0,y0 grid corner (default: the first laser pose minus half the size)")
+      ("width", po::value(&g.width_m)->default_value(g.width_m), "grid width, m")
+      ("height", po::value(&g.height_m)->default_value(g.height_m), "grid height, m")
+      ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side, m")
+      ("p-occ", po::value(&g.p_occ)->default_value(g.p_occ), "inverse sensor model, hit")
+      ("p-free", po::value(&g.p_free)->default_value(g.p_free), "inverse sensor model, miss")
+      ("p-min", po::value(&g.p_min)->default_value(g.p_min), "lower clamp (probability)")
+      ("p-max", po::value(&g.p_max)->default_value(g.p_max), "upper clamp (probability)")
+      ("clearing", po::value(&g.no_return_clearing_m)->default_value(g.no_return_clearing_m), "free ray length of no-return beams, m")
+      ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J: scans the counters remember (1-16)")
+      ("ratio", po::value(&m.ratio_n)->default_value(m.ratio_n), "N of Eq. 3")
+      ("candidates", po::value(&candidates)->default_value(candidates), "hit | all: candidate cells for Eq. 3")
+      ("neighbour-radius", po::value(&m.static_neighbour_radius)->default_value(m.static_neighbour_radius), "static-neighbour filter radius, cells (0: off)")
+      ("static-min-p", po::value(&m.static_min_probability)->default_value(m.static_min_probability), "OG a neighbour needs to count as static (0.5: SPEC literal)")
+      ("static-max-free", po::value(&m.static_max_free)->default_value(m.static_max_free), "free observations (of J) a static neighbour may have (-1: any, SPEC literal)")
+      ("cluster-distance", po::value(&m.cluster_distance_m)->default_value(m.cluster_distance_m), "clustering distance, m")
+      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object, cells");
+  po::variables_map vm;
+  if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--render DIR]", opts, vm))
+    return 0;
+  if (candidates == "hit") m.candidates = lg::CandidateCells::kHitOnly;
+  else if (candidates == "all") m.candidates = lg::CandidateCells::kAllObserved;
+  else throw lookout::tools::UsageError("--candidates '" + candidates + "': expected hit or all");
+  g.collect_observed_occupied = m.candidates == lg::CandidateCells::kAllObserved;
+  if (!roi_text.empty()) {
+    const auto v = ParseList("roi", roi_text, 4);
+    score.roi = Eigen::Vector4d(v[0], v[1], v[2], v[3]);
+  }
+  ds::LaserLogReadOptions read;
+  if (!mount_text.empty()) {
+    const auto v = ParseList("mount", mount_text, 3);
+    read.mount = {v[0], v[1], v[2]};
+  }
+  if (render_every < 1) throw lookout::tools::UsageError("--render-every must be >= 1");
+  lg::GridRenderOptions ro;
+  ro.width_m = ro.height_m = render_size;
+  ro.metres_per_pixel = render_mpp;
+  try {
+    m.Validate();
+    score.Validate();
+    ro.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
+
+  ds::LaserLog log = ds::ReadLaserLog(log_path, read);
+  std::cerr << log_path << ": " << log.report.Summary() << "\n";
+  for (const auto& p : log.report.problems) std::cerr << "  " << p << "\n";
+  if (log.scans.empty()) throw std::runtime_error(log_path + ": no usable scans");
+  if (!origin_text.empty()) {
+    const auto v = ParseList("origin", origin_text, 2);
+    g.origin_x_m = v[0];
+    g.origin_y_m = v[1];
+  } else {
+    g.origin_x_m = log.scans[0].laser_pose.x - g.width_m / 2;
+    g.origin_y_m = log.scans[0].laser_pose.y - g.height_m / 2;
+  }
+  try {
+    g.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
+
+  std::optional<ds::GroundTruth> gt;
+  if (!gt_path.empty()) {
+    gt = ds::ReadGroundTruthCsv(gt_path);
+    std::cerr << gt_path << ": " << gt->rows << " rows, " << gt->skipped << " skipped, "
+              << gt->by_scan.size() << " scans labelled, frame "
+              << (gt->frame == ds::GroundTruthFrame::kGlobal ? "odom" : "laser") << "\n";
+    for (const auto& p : gt->problems) std::cerr << "  " << p << "\n";
+  }
+  const ds::LaserStaticMap static_map = ds::LaserStaticMap::Build(log.scans);
+
+  lg::OccupancyGrid grid(g);
+  lg::MovingObjectDetector detector(m);
+  ds::TrackScorer scorer(score);
+  std::ofstream objects_file;
+  std::ostream* objects = nullptr;
+  if (objects_path == "-") objects = &std::cout;
+  else if (!objects_path.empty()) {
+    objects_file.open(objects_path);
+    if (!objects_file) throw std::runtime_error(objects_path + ": cannot write");
+    objects = &objects_file;
+  }
+  cv::VideoWriter video;
+  if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
+
+  double busy_s = 0.0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0;
+  for (size_t k = 0; k < log.scans.size(); ++k) {
+    const auto& scan = log.scans[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto stats = grid.InsertScan(scan);
+    const auto det = detector.Detect(grid);
+    busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (stats.pose_outside_map) ++skipped_pose;
+    total_objects += static_cast<int64_t>(det.objects.size());
+    std::vector<Eigen::Vector2d> centroids;
+    for (const auto& o : det.objects) {
+      centroids.push_back(o.centroid);
+      if (static_map.NearStatic(o.centroid, static_radius)) ++static_false;
+    }
+    if (objects) {
+      nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp}};
+      auto& arr = line["objects"] = nlohmann::json::array();
+      for (const auto& o : det.objects)
+        arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells},
+                       {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}}});
+      *objects << line.dump() << "\n";
+    }
+    if (gt) {
+      const auto it = gt->by_scan.find(static_cast<int64_t>(k));
+      if (it != gt->by_scan.end()) {
+        std::vector<Eigen::Vector2d> truths;
+        for (const auto& p : it->second)
+          truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? scan.laser_pose.ToParent(p.position)
+                                                                     : p.position);
+        scorer.AddScan({scan.laser_pose.x, scan.laser_pose.y}, truths, centroids);
+      }
+    }
+    if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
+      ro.center = {scan.robot_pose.x, scan.robot_pose.y};
+      const cv::Mat img = lg::RenderGrid(grid, det, scan.robot_pose, ro);
+      if (!render_dir.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof name, "frame_%06zu.png", k);
+        std::vector<uchar> png;
+        cv::imencode(".png", img, png);
+        lookout::WriteFileAtomically(std::filesystem::path(render_dir) / name,
+                                     std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      }
+      if (!video_path.empty()) {
+        if (!video.isOpened() &&
+            !video.open(video_path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, img.size()))
+          throw std::runtime_error(video_path + ": cannot open video writer");
+        video << img;
+      }
+      ++frames;
+    }
+  }
+  const double n = static_cast<double>(log.scans.size());
+  const double rate = busy_s > 0 ? n / busy_s : 0.0;
+  std::cout << log.scans.size() << " scans, " << rate << " scans/s (grid + moving objects, one thread), "
+            << total_objects / n << " objects/scan, " << static_false / n
+            << " objects/scan on static structure";
+  if (skipped_pose) std::cout << ", " << skipped_pose << " scans skipped (laser outside the grid)";
+  if (frames) std::cout << ", " << frames << " frames rendered";
+  std::cout << "\n";
+  nlohmann::json j;
+  if (gt) {
+    const auto s = scorer.Result();
+    std::cout << "precision " << s.precision << " recall " << s.recall << " f1 " << s.f1
+              << " median error " << s.median_position_error_m << " m over " << s.scored_scans
+              << " scored scans (match radius " << score.match_radius_m << " m)\n";
+    j["precision"] = Number(s.precision);
+    j["recall"] = Number(s.recall);
+    j["f1"] = Number(s.f1);
+    j["median_position_error_m"] = Number(s.median_position_error_m);
+    j["mean_position_error_m"] = Number(s.mean_position_error_m);
+    j["true_positives"] = s.true_positives;
+    j["false_positives"] = s.false_positives;
+    j["false_negatives"] = s.false_negatives;
+    j["scored_scans"] = s.scored_scans;
+  } else {
+    j["scored_scans"] = 0;
+  }
+  j["match_radius_m"] = score.match_radius_m;
+  j["scans"] = log.scans.size();
+  j["scans_per_second"] = rate;
+  j["objects_per_scan"] = total_objects / n;
+  j["static_false_objects_per_scan"] = static_false / n;
+  j["skipped_lines"] = log.report.skipped;
+  j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},
+                  {"candidates", candidates}, {"neighbour_radius", m.static_neighbour_radius}, {"static_min_probability", m.static_min_probability}, {"static_max_free", m.static_max_free},
+                  {"cluster_distance_m", m.cluster_distance_m}, {"min_cells", m.min_cells},
+                  {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
+  if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
+  if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
+  if (!json_path.empty()) lookout::WriteFileAtomically(json_path, j.dump(2) + "\n");
+  return 0;
+}

@@ -1,0 +1,68 @@
+// `lookout train-svm`: trains the Dalal-Triggs peer (HOG + linear SVM, one round of hard
+// negatives; train/linear_svm.h) on list files and writes its weights file.
+#include <tbb/global_control.h>
+
+#include <iostream>
+#include <optional>
+
+#include "common/progress.h"
+#include "datasets/list_file.h"
+#include "train/linear_svm.h"
+#include "tools/command.h"
+
+LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM peer") {
+  namespace po = lookout::tools::po;
+  lookout::train::DalalTriggsOptions o;
+  po::options_description opts("options");
+  opts.add_options()
+    ("pos-list", po::value<std::string>()->required(), "list of positive crops (H96 convention)")
+    ("pos-root", po::value<std::string>()->required(), "folder the positive list is relative to")
+    ("neg-list", po::value<std::string>()->required(), "list of person-free images")
+    ("neg-root", po::value<std::string>()->required(), "folder the negative list is relative to")
+    ("out", po::value<std::string>()->required(), "weights file to write (.lsvm)")
+    ("name", po::value<std::string>(&o.name)->default_value("dt-svm"), "scorer name")
+    ("seed", po::value<uint64_t>(&o.negatives.seed)->default_value(1), "random seed (negatives, solver)")
+    ("c", po::value<double>(&o.svm.c)->default_value(0.01), "SVM C")
+    ("negatives-per-image", po::value<int>(&o.negatives.windows_per_image)->default_value(10),
+     "random negative windows per image")
+    ("hard-per-image", po::value<int>(&o.hard_per_image)->default_value(20), "hard negatives kept per image")
+    ("max-hard", po::value<int>(&o.max_hard)->default_value(20000), "hard negatives in all")
+    ("hard-threshold", po::value<float>(&o.hard_threshold)->default_value(-1.f),
+     "windows scoring above this are hard")
+    ("scale-step", po::value<double>(&o.negatives.pyramid.scale_step)->default_value(1.2), "pyramid scale step")
+    ("max-upscale", po::value<double>(&o.negatives.pyramid.max_upscale)->default_value(2.0),
+     "largest pyramid factor")
+    ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)")
+    ("quiet", po::bool_switch(), "no progress line");
+  po::variables_map vm;
+  if (!lookout::tools::ParseCommandLine(argc, argv, "train-svm --pos-list F --pos-root D --neg-list F --neg-root D --out FILE", opts, vm))
+    return 0;
+  o.svm.seed = o.negatives.seed;
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
+  const int threads = vm["threads"].as<int>();
+  if (threads < 0) throw lookout::tools::UsageError("--threads must be >= 0");
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const auto pos = lookout::datasets::ReadListFile(vm["pos-list"].as<std::string>(), vm["pos-root"].as<std::string>());
+  const auto neg = lookout::datasets::ReadListFile(vm["neg-list"].as<std::string>(), vm["neg-root"].as<std::string>());
+  lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
+  const auto r = lookout::train::TrainDalalTriggs(pos, neg, o, console.Callback());
+  console.Finish();
+  r.scorer.Save(vm["out"].as<std::string>());
+  std::cout << "positives " << r.positives << ", random negatives " << r.random_negatives
+            << ", hard negatives " << r.hard_negatives << " (of " << r.hard_candidates
+            << " windows above " << o.hard_threshold << " among " << r.negative_windows_scanned
+            << " scanned)\nSVM 1: " << r.first.epochs << " epochs"
+            << (r.first.converged ? "" : " (not converged)") << "; SVM 2: " << r.second.epochs
+            << " epochs" << (r.second.converged ? "" : " (not converged)") << "\n"
+            << "wrote " << vm["out"].as<std::string>() << " in " << r.seconds << " s\n";
+  if (!r.skipped.empty()) {
+    std::cerr << "skipped " << r.skipped.size() << " image(s):\n";
+    for (size_t i = 0; i < r.skipped.size() && i < 20; ++i) std::cerr << "  " << r.skipped[i] << "\n";
+  }
+  return 0;
+}

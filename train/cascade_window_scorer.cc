@@ -1,0 +1,21 @@
+#include "train/cascade_window_scorer.h"
+
+#include <stdexcept>
+
+namespace lookout::train {
+
+CascadeWindowScorer::CascadeWindowScorer(const cascade::ClassicalCascade& c, std::string name)
+    : evaluator_(c), name_(std::move(name)) {}
+
+CascadeWindowScorer::CascadeWindowScorer(const cascade::WeightedCascade& c, std::string name)
+    : evaluator_(c), name_(std::move(name)) {}
+
+void CascadeWindowScorer::ScoreWindows(const hog::HogGrid& grid, std::vector<float>* scores) const {
+  if (!(grid.options() == evaluator_.hog()))
+    throw std::invalid_argument("CascadeWindowScorer " + name_ + ": grid HOG options [" +
+                                grid.options().ToString() + "] differ from the model's [" +
+                                evaluator_.hog().ToString() + "]");
+  evaluator_.EvaluateAll(grid, scores);
+}
+
+}  // namespace lookout::train

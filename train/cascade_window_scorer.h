@@ -1,0 +1,33 @@
+// CascadeWindowScorer: a cascade (classical or weighted rule) as a datasets::WindowScorer,
+// for evaluation (DET curves, FPPW) and mining. Scores are CascadeEvaluator's
+// stage-ordered scores (cascade/cascade_evaluator.h): a window rejected at stage e scores
+// in [e, e + 0.5), an accepted one in [L - 0.5, L), so rejected windows stay ordered by how
+// far they got and by their margin there; DecisionThreshold() = L - 0.5.
+// Immutable; ScoreWindows is const and thread-safe.
+#pragma once
+
+#include <string>
+
+#include "cascade/cascade_evaluator.h"
+#include "datasets/window_scorer.h"
+
+namespace lookout::train {
+
+class CascadeWindowScorer : public datasets::WindowScorer {
+ public:
+  CascadeWindowScorer(const cascade::ClassicalCascade& cascade, std::string name);
+  CascadeWindowScorer(const cascade::WeightedCascade& cascade, std::string name);
+
+  std::string Name() const override { return name_; }
+  const hog::HogOptions& Hog() const override { return evaluator_.hog(); }
+  void ScoreWindows(const hog::HogGrid& grid, std::vector<float>* scores) const override;
+  float DecisionThreshold() const override { return evaluator_.DecisionThreshold(); }
+
+  const cascade::CascadeEvaluator& evaluator() const { return evaluator_; }
+
+ private:
+  cascade::CascadeEvaluator evaluator_;
+  std::string name_;
+};
+
+}  // namespace lookout::train

@@ -1,0 +1,45 @@
+#include "train/rejection_profile.h"
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "hogcore/hog_extractor.h"
+
+namespace lookout::train {
+
+RejectionProfile MeasureRejection(const cascade::CascadeEvaluator& ev,
+                                  const std::vector<cv::Mat>& images, double step) {
+  const int L = ev.num_stages();
+  const hog::HogExtractor extractor(ev.hog());
+  const int W = ev.hog().window_width, H = ev.hog().window_height;
+  std::vector<std::vector<int64_t>> per(images.size(), std::vector<int64_t>(L + 1, 0));
+  tbb::parallel_for(size_t(0), images.size(), [&](size_t i) {
+    cv::Mat level;
+    hog::HogGrid grid;
+    for (double s = 1.0;; s /= step) {
+      const cv::Size sz(int(std::lround(images[i].cols * s)), int(std::lround(images[i].rows * s)));
+      if (sz.width < W || sz.height < H) break;
+      if (sz == images[i].size()) level = images[i];
+      else cv::resize(images[i], level, sz, 0, 0, cv::INTER_LINEAR);
+      extractor.Compute(level, &grid);
+      for (int cy = 0; cy < grid.windows_y(); ++cy)
+        for (int cx = 0; cx < grid.windows_x(); ++cx) ++per[i][ev.Evaluate(grid, cx, cy).stages_passed];
+    }
+  });
+  RejectionProfile r;
+  r.rejected_at.assign(L, 0);
+  double stages = 0;
+  for (const auto& p : per)
+    for (int k = 0; k <= L; ++k) {
+      r.windows += p[k];
+      if (k < L) r.rejected_at[k] += p[k];
+      else r.accepted += p[k];
+      stages += double(p[k]) * std::min(k + 1, L);
+    }
+  r.mean_stages = r.windows ? stages / double(r.windows) : 0.0;
+  return r;
+}
+
+}  // namespace lookout::train

@@ -1,0 +1,57 @@
+// TrainOptions: everything that decides what `lookout train` learns (SPEC §4, 3.2.2),
+// with the paper's defaults (28 stages, d = 0.999, f = 0.5, 64x128 window).
+// Validate() names the bad field; Canonical() is the text that is hashed for --resume and
+// stored in the model's provenance (it leaves out what cannot change the model: threads,
+// output folder, progress).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "hogcore/hog_options.h"
+
+namespace lookout::train {
+
+struct TrainOptions {
+  // Data. Positives: crops holding the detection window at their centre (INRIA H96:
+  // 96x160 crops, window at (16, 16)). Negatives: images without people.
+  std::filesystem::path pos_list, pos_root;
+  std::filesystem::path neg_list, neg_root;
+  bool mirror_positives = false;   // add left-right mirrors (INRIA lists already hold them)
+  int num_positives = 0;           // use the first N positives of the list (0: all)
+  int min_positives = 100;         // refuse to train on fewer readable positives
+
+  hog::HogOptions hog;             // 64x128 window by default
+
+  int num_stages = 28;             // paper: 28
+  double min_hit_rate = 0.999;     // d, per stage, on the stage's positives
+  double max_false_alarm = 0.5;    // f, per stage, on the stage's negatives
+  int max_weak_per_stage = 200;    // a stage that reaches it stops short of f (reported)
+  int num_negatives = 4000;        // negatives per stage (bootstrapped windows)
+
+  // Negative windows: every cell-aligned position of every pyramid level of every image and
+  // of its mirror. Levels scale the image by step^j for integer j, from the largest
+  // <= neg_scale_max down to the smallest size that holds a window; scale 1 is always one
+  // (scales above 1 upsample).
+  bool mirror_negatives = true;
+  double neg_scale_max = 4.0;
+  double neg_scale_step = 1.25;
+  // Stop when the cascade so far accepts fewer than this share of the scanned negative
+  // windows (0: only stop when the images cannot supply num_negatives windows).
+  double min_acceptance_ratio = 0.0;
+
+  uint64_t seed = 1;
+
+  // Run-time only (not hashed).
+  int threads = 0;                 // 0: all cores
+  std::filesystem::path output_dir;
+  int checkpoint_pause_ms = 0;     // sleep after each checkpoint (to test interruption)
+
+  // Throws std::invalid_argument naming the field and the bad value.
+  void Validate() const;
+  // "stages=28 d=0.999 f=0.5 ..." (exact values; HOG options included).
+  std::string Canonical() const;
+};
+
+}  // namespace lookout::train
