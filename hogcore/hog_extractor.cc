@@ -10,10 +10,101 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#define LOOKOUT_HOG_AVX2 1
+#else
+#define LOOKOUT_HOG_AVX2 0
+#endif
+
 namespace lookout::hog {
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
+
+#if LOOKOUT_HOG_AVX2
+// 8-lane (AVX2) versions of the universal-intrinsics arithmetic below. OpenCV's universal
+// intrinsics stop at 128 bits for user code on Debian's build, so this path does the same
+// operations, in the same order, on 8 lanes: the values are identical to the 4-lane path
+// (v_fma is a fused multiply-add only when OpenCV's CV_FMA3 says so; mirrored here).
+inline __m256 Fma8(__m256 a, __m256 b, __m256 c) {
+#if CV_FMA3
+  return _mm256_fmadd_ps(a, b, c);
+#else
+  return _mm256_add_ps(_mm256_mul_ps(a, b), c);
+#endif
+}
+inline __m256 Select8(__m256 mask, __m256 a, __m256 b) { return _mm256_blendv_ps(b, a, mask); }
+
+struct VoteConsts8 {
+  __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f);
+  __m256 pi = _mm256_set1_ps(kPi), pi2 = _mm256_set1_ps(kPi / 2), pi4 = _mm256_set1_ps(kPi / 4);
+  __m256 tan8 = _mm256_set1_ps(0.41421356f), tiny = _mm256_set1_ps(1e-30f);
+  __m256 half = _mm256_set1_ps(0.5f);
+  __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  __m256 p0 = _mm256_set1_ps(8.05374449538e-2f), p1 = _mm256_set1_ps(-1.38776856032e-1f);
+  __m256 p2 = _mm256_set1_ps(1.99777106478e-1f), p3 = _mm256_set1_ps(-3.33329491539e-1f);
+  __m256 scale;
+  __m256i bins, bins_m1, izero = _mm256_setzero_si256(), ione = _mm256_set1_epi32(1);
+  explicit VoteConsts8(int nbins)
+      : scale(_mm256_set1_ps(float(nbins) / kPi)),
+        bins(_mm256_set1_epi32(nbins)),
+        bins_m1(_mm256_set1_epi32(nbins - 1)) {}
+};
+
+struct Votes8 {
+  __m256i b0;     // first bin, in [0, bins); the second is (b0 + 1) mod bins
+  __m256 m0, m1;  // magnitude * (1 - frac), magnitude * frac
+};
+
+// The votes of the 8 pixels x .. x+7 (see ComputeRowVotes for the method).
+inline Votes8 ComputeVotes8(const float* const* up, const float* const* mid,
+                            const float* const* down, int channels, int x,
+                            const VoteConsts8& k) {
+  __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(mid[0] + x + 1), _mm256_loadu_ps(mid[0] + x - 1));
+  __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(down[0] + x), _mm256_loadu_ps(up[0] + x));
+  __m256 m2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+  for (int c = 1; c < channels; ++c) {
+    const __m256 dxc =
+        _mm256_sub_ps(_mm256_loadu_ps(mid[c] + x + 1), _mm256_loadu_ps(mid[c] + x - 1));
+    const __m256 dyc = _mm256_sub_ps(_mm256_loadu_ps(down[c] + x), _mm256_loadu_ps(up[c] + x));
+    const __m256 m2c = _mm256_add_ps(_mm256_mul_ps(dxc, dxc), _mm256_mul_ps(dyc, dyc));
+    const __m256 better = _mm256_cmp_ps(m2c, m2, _CMP_GT_OQ);
+    dx = Select8(better, dxc, dx);
+    dy = Select8(better, dyc, dy);
+    m2 = Select8(better, m2c, m2);
+  }
+  const __m256 mag = _mm256_sqrt_ps(m2);
+  const __m256 neg_dy = _mm256_cmp_ps(dy, k.zero, _CMP_LT_OQ);
+  const __m256 sx = Select8(neg_dy, _mm256_sub_ps(k.zero, dx), dx);
+  const __m256 ay = _mm256_and_ps(dy, k.absmask), ax = _mm256_and_ps(sx, k.absmask);
+  const __m256 mn = _mm256_min_ps(ax, ay), mx = _mm256_max_ps(ax, ay);
+  const __m256 big = _mm256_cmp_ps(mn, _mm256_mul_ps(k.tan8, mx), _CMP_GT_OQ);
+  const __m256 t = _mm256_div_ps(Select8(big, _mm256_sub_ps(mn, mx), mn),
+                                 Select8(big, _mm256_add_ps(mn, mx), _mm256_max_ps(mx, k.tiny)));
+  const __m256 z = _mm256_mul_ps(t, t);
+  const __m256 poly = Fma8(Fma8(Fma8(k.p0, z, k.p1), z, k.p2), z, k.p3);
+  __m256 r = _mm256_add_ps(Fma8(_mm256_mul_ps(poly, z), t, t), _mm256_and_ps(big, k.pi4));
+  r = Select8(_mm256_cmp_ps(ay, ax, _CMP_GT_OQ), _mm256_sub_ps(k.pi2, r), r);
+  r = Select8(_mm256_cmp_ps(sx, k.zero, _CMP_LT_OQ), _mm256_sub_ps(k.pi, r), r);
+  const __m256 a = _mm256_sub_ps(_mm256_mul_ps(r, k.scale), k.half);
+  // floor as OpenCV's v_floor: round to nearest, then step down where that went up.
+  __m256i b0 = _mm256_cvtps_epi32(a);
+  b0 = _mm256_add_epi32(
+      b0, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(b0), a, _CMP_GT_OQ)));
+  const __m256 frac = _mm256_sub_ps(a, _mm256_cvtepi32_ps(b0));
+  b0 = _mm256_add_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(k.izero, b0), k.bins));
+  b0 = _mm256_sub_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(b0, k.bins_m1), k.bins));
+  return {b0, _mm256_mul_ps(mag, _mm256_sub_ps(k.one, frac)), _mm256_mul_ps(mag, frac)};
+}
+
+inline float HorizontalSum8(__m256 v) {
+  __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  s = _mm_add_ss(s, _mm_movehdup_ps(s));
+  return _mm_cvtss_f32(s);
+}
+#endif  // LOOKOUT_HOG_AVX2
 
 // Per-pixel votes of one row: the pixel's magnitude split between its two nearest bins.
 struct RowVotes {
@@ -27,8 +118,8 @@ struct RowVotes {
 // derivative in y needs y-1, y, y+1), keyed by source row.
 class GammaRows {
  public:
-  GammaRows(const cv::Mat& img, const float* lut)
-      : img_(img), lut_(lut), ch_(img.channels()), stride_(img.cols + 2 + 16) {
+  GammaRows(const cv::Mat& img, const float* lut, bool gamma)
+      : img_(img), lut_(lut), gamma_(gamma), ch_(img.channels()), stride_(img.cols + 2 + 16) {
     buf_.assign(size_t(3) * ch_ * stride_, 0.f);
   }
 
@@ -51,17 +142,50 @@ class GammaRows {
   void Fill(int slot, int y) {
     const uchar* src = img_.ptr<uchar>(y);
     const int w = img_.cols;
+    int x0 = 0;
+#if LOOKOUT_HOG_AVX2
+    // sqrtf is correctly rounded, so the vector square root of the converted pixel equals
+    // the LUT entry std::sqrt(float(i)) exactly, and costs less than the table look-ups.
+    float* d[3];
+    for (int c = 0; c < ch_; ++c) d[c] = buf_.data() + (size_t(slot) * ch_ + c) * stride_ + 1;
+    if (ch_ == 1) {
+      for (; x0 + 16 <= w; x0 += 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x0));
+        Store16(d[0] + x0, v);
+      }
+    } else {
+      for (; x0 + 16 <= w; x0 += 16) {
+        cv::v_uint8x16 b, g, r;
+        cv::v_load_deinterleave(src + 3 * x0, b, g, r);
+        Store16(d[0] + x0, b.val);
+        Store16(d[1] + x0, g.val);
+        Store16(d[2] + x0, r.val);
+      }
+    }
+#endif
     for (int c = 0; c < ch_; ++c) {
       float* dst = buf_.data() + (size_t(slot) * ch_ + c) * stride_;
-      for (int x = 0; x < w; ++x) dst[x + 1] = lut_[src[x * ch_ + c]];
+      for (int x = x0; x < w; ++x) dst[x + 1] = lut_[src[x * ch_ + c]];
       dst[0] = dst[w > 1 ? 2 : 1];
       dst[w + 1] = dst[w > 1 ? w - 1 : w];
     }
     tag_[slot] = y;
   }
 
+#if LOOKOUT_HOG_AVX2
+  // 16 bytes -> 16 floats (square-rooted when gamma is on).
+  void Store16(float* dst, __m128i v) const {
+    __m256 lo = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(v));
+    __m256 hi = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(v, 8)));
+    if (gamma_) lo = _mm256_sqrt_ps(lo), hi = _mm256_sqrt_ps(hi);
+    _mm256_storeu_ps(dst, lo);
+    _mm256_storeu_ps(dst + 8, hi);
+  }
+#endif
+
   const cv::Mat& img_;
   const float* lut_;
+  bool gamma_;
   int ch_;
   int stride_;
   int tag_[3] = {-1, -1, -1};
@@ -83,6 +207,20 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
   }
   const float bin_scale = float(bins) / kPi;
   int i = 0;
+#if LOOKOUT_HOG_AVX2
+  {
+    const VoteConsts8 k(bins);
+    for (; i + 8 <= n; i += 8) {
+      const Votes8 v = ComputeVotes8(up, mid, down, channels, x0 + i, k);
+      __m256i b1 = _mm256_add_epi32(v.b0, k.ione);
+      b1 = _mm256_andnot_si256(_mm256_cmpgt_epi32(b1, k.bins_m1), b1);
+      _mm256_storeu_ps(out->m0.data() + i, v.m0);
+      _mm256_storeu_ps(out->m1.data() + i, v.m1);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b0.data() + i), v.b0);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b1.data() + i), b1);
+    }
+  }
+#endif
 #if CV_SIMD
   const int vl = cv::v_float32::nlanes;
   const cv::v_float32 vzero = cv::vx_setzero_f32(), vone = cv::vx_setall_f32(1.f);
@@ -118,9 +256,11 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
     const cv::v_float32 sx = cv::v_select(neg_dy, vzero - dx, dx);
     const cv::v_float32 ay = cv::v_abs(dy), ax = cv::v_abs(sx);
     const cv::v_float32 mn = cv::v_min(ax, ay), mx = cv::v_max(ax, ay);
-    cv::v_float32 t = mn / cv::v_max(mx, vtiny);
-    const cv::v_float32 big = t > vtan8;
-    t = cv::v_select(big, (t - vone) / (t + vone), t);
+    // One division: where mn / mx > tan(pi/8), t = (mn - mx) / (mn + mx), which is
+    // tan(atan(mn / mx) - pi/4).
+    const cv::v_float32 big = mn > vtan8 * mx;
+    const cv::v_float32 t = cv::v_select(big, mn - mx, mn) /
+                            cv::v_select(big, mn + mx, cv::v_max(mx, vtiny));
     const cv::v_float32 z = t * t;
     const cv::v_float32 poly = cv::v_fma(cv::v_fma(cv::v_fma(p0, z, p1), z, p2), z, p3);
     cv::v_float32 r = cv::v_fma(poly * z, t, t) + (big & vpi4);
@@ -165,18 +305,98 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
   }
 }
 
+#if LOOKOUT_HOG_AVX2
+// Cell histograms for 8-pixel cells, one 8-lane vector per cell row: each cell keeps one
+// accumulator vector per bin (lane = column in the cell) over the 8 rows of its band, and
+// is reduced horizontally once per cell, instead of a scalar scatter per pixel. Since the
+// second bin is b0 + 1 mod bins, the mask b0 == k serves the first vote into bin k and the
+// second vote into bin k + 1. Sums differ from the pixel-order scalar sums only by
+// rounding (well inside the 1e-5 tolerance against the reference, tested).
+// kBins > 0 fixes the bin count at compile time (the loop over bins unrolls, the bin
+// constants stay in registers); kBins == 0 takes it from `bins`.
+template <int kBins>
+void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells_x,
+                      int cells_y, int bins, float* cells) {
+  if (kBins > 0) bins = kBins;
+  const VoteConsts8 k(bins);
+  std::vector<float> acc(size_t(cells_x) * bins * 8);  // per cell, per bin, 8 lanes
+  for (int cy = 0; cy < cells_y; ++cy) {
+    std::fill(acc.begin(), acc.end(), 0.f);
+    for (int r = 0; r < 8; ++r) {
+      const int y = origin.y + cy * 8 + r;
+      const float* up[3];
+      const float* mid[3];
+      const float* down[3];
+      for (int c = 0; c < channels; ++c) {
+        up[c] = rows.Row(y - 1, c) + 1;
+        mid[c] = rows.Row(y, c) + 1;
+        down[c] = rows.Row(y + 1, c) + 1;
+      }
+      for (int cx = 0; cx < cells_x; ++cx) {
+        const Votes8 v = ComputeVotes8(up, mid, down, channels, origin.x + cx * 8, k);
+        float* a = acc.data() + size_t(cx) * bins * 8;
+        // Bin 0 takes the second vote of the pixels whose first bin is bins - 1.
+        __m256 prev = _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0, k.bins_m1));
+        for (int b = 0; b < bins; ++b) {
+          const __m256 is_b =
+              _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0, _mm256_set1_epi32(b)));
+          const __m256 votes =
+              _mm256_add_ps(_mm256_and_ps(is_b, v.m0), _mm256_and_ps(prev, v.m1));
+          _mm256_storeu_ps(a + b * 8, _mm256_add_ps(_mm256_loadu_ps(a + b * 8), votes));
+          prev = is_b;
+        }
+      }
+    }
+    float* h = cells + size_t(cy) * cells_x * bins;
+    for (size_t j = 0; j < size_t(cells_x) * bins; ++j)
+      h[j] = HorizontalSum8(_mm256_loadu_ps(acc.data() + j * 8));
+  }
+}
+#endif  // LOOKOUT_HOG_AVX2
+
 // L2-Hys with cv::HOGDescriptor's constants: v / (|v| + 0.1 n), clip, v / (|v| + 1e-3).
+// Vectorised over 8 lanes where available (the sums then add in another order: rounding
+// only).
 void NormalizeL2Hys(float* v, int n, float clip) {
+  int k0 = 0;
   float sum = 0.f;
-  for (int k = 0; k < n; ++k) sum += v[k] * v[k];
+#if LOOKOUT_HOG_AVX2
+  const int n8 = n & ~7;
+  __m256 s8 = _mm256_setzero_ps();
+  for (int k = 0; k < n8; k += 8) {
+    const __m256 x = _mm256_loadu_ps(v + k);
+    s8 = _mm256_add_ps(s8, _mm256_mul_ps(x, x));
+  }
+  sum = HorizontalSum8(s8);
+  k0 = n8;
+#endif
+  for (int k = k0; k < n; ++k) sum += v[k] * v[k];
   float scale = 1.f / (std::sqrt(sum) + 0.1f * float(n));
   sum = 0.f;
-  for (int k = 0; k < n; ++k) {
+#if LOOKOUT_HOG_AVX2
+  {
+    const __m256 sc = _mm256_set1_ps(scale), cl = _mm256_set1_ps(clip);
+    s8 = _mm256_setzero_ps();
+    for (int k = 0; k < n8; k += 8) {
+      const __m256 x = _mm256_min_ps(_mm256_mul_ps(_mm256_loadu_ps(v + k), sc), cl);
+      _mm256_storeu_ps(v + k, x);
+      s8 = _mm256_add_ps(s8, _mm256_mul_ps(x, x));
+    }
+    sum = HorizontalSum8(s8);
+  }
+#endif
+  for (int k = k0; k < n; ++k) {
     v[k] = std::min(v[k] * scale, clip);
     sum += v[k] * v[k];
   }
   scale = 1.f / (std::sqrt(sum) + 1e-3f);
-  for (int k = 0; k < n; ++k) v[k] *= scale;
+#if LOOKOUT_HOG_AVX2
+  {
+    const __m256 sc = _mm256_set1_ps(scale);
+    for (int k = 0; k < n8; k += 8) _mm256_storeu_ps(v + k, _mm256_mul_ps(_mm256_loadu_ps(v + k), sc));
+  }
+#endif
+  for (int k = k0; k < n; ++k) v[k] *= scale;
 }
 
 void CheckImage(const cv::Mat& image, const char* where) {
@@ -250,7 +470,7 @@ void HogExtractor::Compute(const cv::Mat& image, HogGrid* grid, cv::Point origin
   grid->data_.resize(size_t(grid->blocks_x_) * grid->blocks_y_ * grid->block_size_);
 
   const int width = cells_x * cs, height = cells_y * cs;
-  GammaRows rows(image, gamma_lut_.data());
+  GammaRows rows(image, gamma_lut_.data(), options_.gamma_correction);
   RowVotes votes(width);
   const int bs = grid->block_size_;
 
@@ -258,6 +478,14 @@ void HogExtractor::Compute(const cv::Mat& image, HogGrid* grid, cv::Point origin
     // Each pixel votes into its own cell: accumulate cell histograms once, then copy
     // each block's cells and normalise.
     std::vector<float> cells(size_t(cells_x) * cells_y * bins, 0.f);
+#if LOOKOUT_HOG_AVX2
+    if (cs == 8) {
+      if (bins == 9)
+        AccumulateCells8<9>(rows, image.channels(), origin, cells_x, cells_y, bins, cells.data());
+      else
+        AccumulateCells8<0>(rows, image.channels(), origin, cells_x, cells_y, bins, cells.data());
+    } else
+#endif
     for (int yy = 0; yy < height; ++yy) {
       ComputeRowVotes(rows, image.channels(), origin.y + yy, origin.x, width, bins, &votes);
       float* hrow = cells.data() + size_t(yy / cs) * cells_x * bins;
@@ -348,7 +576,7 @@ cv::Mat HogExtractor::CellHistograms(const cv::Mat& image) const {
   if (cells_x < 1 || cells_y < 1)
     throw std::invalid_argument("HogExtractor::CellHistograms: image smaller than one cell");
   cv::Mat cells(cells_y, cells_x * bins, CV_32F, cv::Scalar(0));
-  GammaRows rows(image, gamma_lut_.data());
+  GammaRows rows(image, gamma_lut_.data(), options_.gamma_correction);
   RowVotes votes(cells_x * cs);
   for (int y = 0; y < cells_y * cs; ++y) {
     ComputeRowVotes(rows, image.channels(), y, 0, cells_x * cs, bins, &votes);

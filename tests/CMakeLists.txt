@@ -9,7 +9,8 @@ lookout_tests(NAME train    DIR ${CMAKE_CURRENT_SOURCE_DIR}/train    DEPS lookou
 lookout_tests(NAME grid     DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/grid     DEPS lookout::grid lookout::datasets)
 lookout_tests(NAME vision   DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/vision   DEPS lookout::vision lookout::datasets)
 lookout_tests(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/pointing DEPS lookout::pointing lookout::datasets)
-lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common lookout::hogcore ${OpenCV_LIBS})
+lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common lookout::hogcore ${OpenCV_LIBS}
+  nlohmann_json::nlohmann_json)
 
 # The installed package works for another project.
 add_test(NAME InstallTest.FindPackageAndLinkHogcore

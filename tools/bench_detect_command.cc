@@ -44,7 +44,7 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
       ("size", po::value(&size)->default_value("572x434"), "frame size WxH");
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
-  if (!lookout::tools::ParseCommandLine(argc, argv, "bench detect [--model FILE] [--frames N]",
+  if (!lookout::tools::ParseCommandLine(argc, argv, "bench detect [--model FILE] [--frames N] [detector options]",
                                         opts, vm))
     return 0;
   if (nframes < 1) throw lookout::tools::UsageError("--frames must be >= 1");
@@ -62,8 +62,10 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
   if (frames.empty()) throw std::runtime_error(video + ": cannot read frames");
   const lookout::cascade::Model model = lookout::cascade::LoadModel(lookout::tools::ModelPath(vm));
   std::printf("lookout bench detect: %zu frames of %s at %dx%d, stride %d, scale step %.2f, "
-              "median over frames\n",
-              frames.size(), video.c_str(), w, h, vm["stride"].as<int>(), vm["scale-step"].as<double>());
+              "min size %d, NMS %s; median over frames (OpenCV: same stride and step, "
+              "no upsampling, its own grouping)\n",
+              frames.size(), video.c_str(), w, h, vm["stride"].as<int>(), vm["scale-step"].as<double>(),
+              vm["min-size"].as<int>(), vm["nms"].as<std::string>().c_str());
   std::printf("model %s: %zu stages, %zu stumps\n", lookout::tools::ModelPath(vm).c_str(),
               model.classical.num_stages(), model.classical.num_stumps());
   std::printf("%-8s %-34s %10s %12s %10s\n", "threads", "detector", "frames/s", "vs OpenCV", "dets/frame");
@@ -86,9 +88,7 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
     for (const Rule r : {Rule{"lookout weighted cascade", lookout::cascade::CascadeRule::kWeighted},
                          Rule{"lookout classical cascade", lookout::cascade::CascadeRule::kClassical}}) {
       if (r.rule == lookout::cascade::CascadeRule::kWeighted && !model.weighted) continue;
-      lookout::vision::DetectorOptions o;
-      o.scale_step = vm["scale-step"].as<double>();
-      o.stride = vm["stride"].as<int>();
+      lookout::vision::DetectorOptions o = lookout::tools::DetectorOptionsFromFlags(vm);
       o.threads = threads;
       const lookout::vision::PedestrianDetector det(
           r.rule == lookout::cascade::CascadeRule::kWeighted

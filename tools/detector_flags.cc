@@ -30,7 +30,7 @@ std::string ModelPath(const po::variables_map& vm) {
   return datasets::FindShippedModel(kDefaultModelFile).string();
 }
 
-vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::CascadeRule* rule_used) {
+vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   vision::DetectorOptions o;
   o.scale_step = vm["scale-step"].as<double>();
   o.stride = vm["stride"].as<int>();
@@ -44,6 +44,11 @@ vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::Ca
   else throw UsageError("--nms '" + nms + "': expected greedy, opencv or none");
   o.nms.iou_threshold = vm["nms-iou"].as<double>();
   o.nms.group_threshold = vm["group-threshold"].as<int>();
+  return o;
+}
+
+vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::CascadeRule* rule_used) {
+  const vision::DetectorOptions o = DetectorOptionsFromFlags(vm);
   const std::string rule = vm["rule"].as<std::string>();
   if (rule != "auto" && rule != "classical" && rule != "weighted")
     throw UsageError("--rule '" + rule + "': expected classical, weighted or auto");

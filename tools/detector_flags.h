@@ -11,7 +11,7 @@
 namespace lookout::tools {
 
 // The model shipped in models/ and used when --model is not given.
-inline constexpr const char* kDefaultModelFile = "pedestrian-inria.lkm";
+inline constexpr const char* kDefaultModelFile = "inria_scene15_weighted.lkm";
 
 // --model, --rule, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,
 // --group-threshold, --threads.
@@ -19,6 +19,10 @@ void AddDetectorFlags(po::options_description& options);
 
 // The model file named by --model, or the shipped default.
 std::string ModelPath(const po::variables_map& vm);
+
+// The detector options the flags describe (bad --nms: UsageError; the values are
+// validated when a detector is built).
+vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm);
 
 // Loads the model and builds the detector the flags describe (bad values: UsageError;
 // unreadable model: the ModelFileError naming the file).

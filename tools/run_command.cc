@@ -4,7 +4,9 @@
 #include "common/progress.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_session.h"
+#include "datasets/scorer_factory.h"
 #include "tools/command.h"
+#include "tools/detector_flags.h"
 
 LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, camera fusion") {
   namespace po = lookout::tools::po;
@@ -25,6 +27,8 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("seed", po::value(&seed), "simulator seed (with --scenario)")
       ("duration", po::value(&duration), "seconds to simulate (0: the scenario's)")
       ("ptu", po::value(&ptu), "PTU device, or 'emulator'")
+      ("model", po::value<std::string>(), "pedestrian cascade model (.lkm; --scenario default: the shipped one)")
+      ("peer", po::value<std::string>(), "use a peer detector instead: opencv-default | dt-svm")
       ("no-roi", "search whole frames instead of the laser-guided strip")
       ("quiet", "no progress line");
   po::variables_map vm;
@@ -41,6 +45,13 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     c.scenario = scenario;
     c.camera_source = "simulated";
     c.ptu_device = "emulator";
+    c.detector_model = lookout::datasets::FindShippedModel(lookout::tools::kDefaultModelFile).string();
+  }
+  lookout::tools::RequireOneOf(vm, {"model", "peer"}, /*allow_none=*/true);
+  if (vm.count("model")) c.detector_model = vm["model"].as<std::string>();
+  if (vm.count("peer")) {
+    c.detector_model.clear();
+    c.detector_peer = vm["peer"].as<std::string>();
   }
   try {
     if (vm.count("seed")) c.seed = seed;

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace lookout::grid {
 namespace {
@@ -31,6 +32,8 @@ void MovingObjectOptions::Validate() const {
   if (min_cells < 1) Bad("min_cells", min_cells, "must be >= 1");
   if (!(static_min_probability >= 0.5 && static_min_probability < 1.0))
     Bad("static_min_probability", static_min_probability, "must lie in [0.5, 1)");
+  if (static_min_occupied < 1 || static_min_occupied > 16)
+    Bad("static_min_occupied", static_min_occupied, "must lie in [1, 16] scans");
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -58,12 +61,33 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
                        grid.ObservedOccupiedCells().end());
   }
   out.candidates = static_cast<int>(candidates_.size());
+  if (options_.static_rule == StaticNeighbourRule::kPersistent &&
+      options_.static_min_occupied > grid.options().history_scans)
+    throw std::invalid_argument("MovingObjectOptions.static_min_occupied = " +
+                                std::to_string(options_.static_min_occupied) +
+                                ": exceeds the grid's history_scans (J = " +
+                                std::to_string(grid.options().history_scans) + ")");
 
   const int r = options_.static_neighbour_radius;
   const int max_free = options_.static_max_free;
   // The quantised log-odds a static neighbour needs (> 0 in any case).
   const double l_static = OccupancyGrid::LogOddsFromProbability(options_.static_min_probability);
   const int q_static = std::max(1, static_cast<int>(std::ceil(l_static / OccupancyGrid::kLogOddsStep - 1e-9)));
+  const bool persistent = options_.static_rule == StaticNeighbourRule::kPersistent;
+  const int min_occ = options_.static_min_occupied;
+  // Is neighbour q static structure? kConfident reads SPEC §3's "static occupied cell" as
+  // a confidently occupied, non-moving cell; but a walker's own cells from the previous
+  // scans are confidently occupied too after a few hits, and veto the walker (docs/GRID.md).
+  // kPersistent asks for occupancy that has lasted: hit in most of the last J scans.
+  const auto is_static = [&](CellIndex q) {
+    const int lq = grid.QuantizedLogOdds(q);
+    if (lq <= 0) return false;
+    if (!persistent && lq < q_static) return false;
+    const auto k = grid.CountersAt(q);
+    if (k.free > n * k.occupied) return false;  // Eq. 3-moving
+    if (persistent) return k.occupied >= min_occ;
+    return max_free < 0 || k.free <= max_free;
+  };
   for (const CellIndex& c : candidates_) {
     if (!IsMoving(grid, c, n)) continue;
     ++out.eq3_moving;
@@ -73,10 +97,7 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
     for (int dy = -r; dy <= r && !near_static; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
         if (dx == 0 && dy == 0) continue;
-        const CellIndex q{c.x + dx, c.y + dy};
-        if (grid.QuantizedLogOdds(q) < q_static) continue;
-        const auto k = grid.CountersAt(q);
-        if (k.free <= n * k.occupied && (max_free < 0 || k.free <= max_free)) {
+        if (is_static({c.x + dx, c.y + dy})) {
           near_static = true;
           break;
         }

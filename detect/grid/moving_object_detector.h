@@ -4,10 +4,16 @@
 // scan k). Candidates are either the cells hit by the latest scan (kHitOnly) or, in
 // addition, the cells the latest scan crossed free that are still OG > 0.5 (kAllObserved,
 // the literal "all cells with OG > 0.5" among the cells that scan observed; requires the
-// grid option collect_observed_occupied). A moving cell with a static occupied cell
-// (OG > 0.5, not Eq. 3-moving, OG >= static_min_probability, sigma <= static_max_free) within static_neighbour_radius cells (Chebyshev; 1 =
-// the 8 neighbours) is re-labelled static. Remaining moving cells closer than
-// cluster_distance_m are one object (single linkage); objects under min_cells are dropped.
+// grid option collect_observed_occupied). A moving cell with a static occupied cell within
+// static_neighbour_radius cells (Chebyshev; 1 = the 8 neighbours) is re-labelled static.
+// What counts as a "static occupied" neighbour is static_rule:
+//   kConfident:  OG > 0.5, not Eq. 3-moving, OG >= static_min_probability and
+//                sigma <= static_max_free (with 0.5 and -1: SPEC §3 read literally);
+//   kPersistent: OG > 0.5, not Eq. 3-moving and observed occupied in at least
+//                static_min_occupied of the last J scans (long-lived structure: a walker's
+//                cells are hit in a few scans only, so they never veto the walker).
+// Remaining moving cells closer than cluster_distance_m are one object (single linkage);
+// objects under min_cells are dropped.
 //
 // Thread safety: Detect reuses scratch buffers, so one detector per thread.
 #pragma once
@@ -20,6 +26,7 @@
 namespace lookout::grid {
 
 enum class CandidateCells { kHitOnly, kAllObserved };
+enum class StaticNeighbourRule { kConfident, kPersistent };
 
 struct MovingObjectOptions {
   int ratio_n = 2;  // N of Eq. 3
@@ -33,6 +40,10 @@ struct MovingObjectOptions {
   // walker's own recent cells (free before it came) from counting as static structure.
   // Negative: no limit (SPEC §3 read literally).
   int static_max_free = -1;
+  StaticNeighbourRule static_rule = StaticNeighbourRule::kPersistent;
+  // kPersistent: a neighbour is static when observed occupied in at least this many of
+  // the last J scans (1..J; measured, docs/GRID.md).
+  int static_min_occupied = 6;
   double cluster_distance_m = 0.25;
   int min_cells = 3;
 

@@ -47,7 +47,7 @@ OccupancyGridOptions Grid() {
 
 // DISABLED: fails with the current defaults (28 of 72 scans found; see docs/GRID.md, "Known
 // defects"): the static-neighbour filter vetoes a laterally walking leg pair.
-TEST(MovingObjectDetectorTest, DISABLED_WalkerIsOneMovingObjectAtTheRightPlace) {
+TEST(MovingObjectDetectorTest, WalkerIsOneMovingObjectAtTheRightPlace) {
   OccupancyGrid grid(Grid());
   MovingObjectDetector detector({});
   std::mt19937 rng(3);

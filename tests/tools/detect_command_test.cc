@@ -1,0 +1,96 @@
+// `lookout detect` end to end with the shipped model: JSON lines, determinism across
+// threads and runs, the rate line, and errors.
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "tests/test_support.h"
+
+namespace lookout {
+namespace {
+
+std::filesystem::path Model() {
+  return std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "inria_scene15_weighted.lkm";
+}
+
+std::filesystem::path Frames() {
+  const auto dir = testing::ScratchDir("frames");
+  cv::RNG rng(3);
+  for (int i = 0; i < 3; ++i) {
+    cv::Mat img(240, 320, CV_8UC3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(img, img, {0, 0}, 2);
+    for (int k = 0; k < 8; ++k)
+      cv::rectangle(img, cv::Rect(rng.uniform(0, 300), rng.uniform(0, 120), 14, 110),
+                    cv::Scalar::all(rng.uniform(0, 255)), cv::FILLED);
+    cv::imwrite((dir / ("f" + std::to_string(i) + ".png")).string(), img);
+  }
+  std::ofstream(dir / "broken.png") << "not an image";
+  return dir;
+}
+
+TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
+  ASSERT_TRUE(std::filesystem::exists(Model())) << Model();
+  const auto frames = Frames();
+  const auto out = testing::ScratchDir("out");
+  std::string jsonl[3];
+  for (int run = 0; run < 3; ++run) {
+    const auto j = out / ("d" + std::to_string(run) + ".jsonl");
+    const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
+                                       frames.string() + "' --json '" + j.string() +
+                                       "' --min-size 100 --threads " + (run == 1 ? "2" : "1"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The broken file is reported and skipped; the last line is the rate.
+    EXPECT_NE(r.output.find("broken.png: skipped"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("3 frames"), std::string::npos) << r.output;
+    std::string last = r.output.substr(r.output.find_last_of('\n', r.output.size() - 2) + 1);
+    EXPECT_TRUE(std::regex_match(last, std::regex("[0-9.]+ frames/s\n"))) << last;
+    jsonl[run] = ReadFile(j);
+  }
+  EXPECT_EQ(jsonl[0], jsonl[1]);
+  EXPECT_EQ(jsonl[0], jsonl[2]);
+  std::istringstream lines(jsonl[0]);
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["frame"], n);
+    EXPECT_EQ(j["width"], 320);
+    for (const auto& d : j["detections"]) {
+      EXPECT_GE(d["h"].get<double>(), 100.0 * 0.99);
+      EXPECT_GT(d["w"].get<double>(), 0.0);
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+TEST(DetectCommandTest, BadModelOrInputFailsNamingIt) {
+  const auto dir = testing::ScratchDir("bad");
+  WriteFileAtomically(dir / "fake.lkm", std::string_view("LOOKOUT-CASCADE-MODEL 99\n"));
+  cv::imwrite((dir / "a.png").string(), cv::Mat(200, 200, CV_8UC3, cv::Scalar::all(7)));
+  auto r = testing::RunLookout("detect --model '" + (dir / "fake.lkm").string() + "' --input '" +
+                               (dir / "a.png").string() + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("fake.lkm"), std::string::npos) << r.output;
+  r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
+                          (dir / "nothing-here.avi").string() + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("nothing-here.avi"), std::string::npos) << r.output;
+  r = testing::RunLookout("detect --model '" + Model().string() + "' --input x --stride 12");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("stride"), std::string::npos) << r.output;
+  r = testing::RunLookout("detect --input x --size 572by434");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace lookout
