@@ -52,50 +52,79 @@ struct VoteConsts8 {
         bins_m1(_mm256_set1_epi32(nbins - 1)) {}
 };
 
+// N independent 8-lane groups (pixels x .. x + 8N - 1) computed statement by statement
+// side by side: the arctangent is a long dependency chain, and interleaving independent
+// groups lets the core overlap them (one group at a time is latency-bound).
+template <int N>
 struct Votes8 {
-  __m256i b0;     // first bin, in [0, bins); the second is (b0 + 1) mod bins
-  __m256 m0, m1;  // magnitude * (1 - frac), magnitude * frac
+  __m256i b0[N];     // first bin, in [0, bins); the second is (b0 + 1) mod bins
+  __m256 m0[N], m1[N];  // magnitude * (1 - frac), magnitude * frac
 };
 
-// The votes of the 8 pixels x .. x+7 (see ComputeRowVotes for the method).
-inline Votes8 ComputeVotes8(const float* const* up, const float* const* mid,
-                            const float* const* down, int channels, int x,
-                            const VoteConsts8& k) {
-  __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(mid[0] + x + 1), _mm256_loadu_ps(mid[0] + x - 1));
-  __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(down[0] + x), _mm256_loadu_ps(up[0] + x));
-  __m256 m2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
-  for (int c = 1; c < channels; ++c) {
-    const __m256 dxc =
-        _mm256_sub_ps(_mm256_loadu_ps(mid[c] + x + 1), _mm256_loadu_ps(mid[c] + x - 1));
-    const __m256 dyc = _mm256_sub_ps(_mm256_loadu_ps(down[c] + x), _mm256_loadu_ps(up[c] + x));
-    const __m256 m2c = _mm256_add_ps(_mm256_mul_ps(dxc, dxc), _mm256_mul_ps(dyc, dyc));
-    const __m256 better = _mm256_cmp_ps(m2c, m2, _CMP_GT_OQ);
-    dx = Select8(better, dxc, dx);
-    dy = Select8(better, dyc, dy);
-    m2 = Select8(better, m2c, m2);
+#define LOOKOUT_FOR_N for (int j = 0; j < N; ++j)
+
+// The votes of the pixels x .. x + 8N - 1 (see ComputeRowVotes for the method).
+template <int N>
+inline Votes8<N> ComputeVotes8(const float* const* up, const float* const* mid,
+                               const float* const* down, int channels, int x,
+                               const VoteConsts8& k) {
+  __m256 dx[N], dy[N], m2[N];
+  LOOKOUT_FOR_N {
+    const int xj = x + 8 * j;
+    dx[j] = _mm256_sub_ps(_mm256_loadu_ps(mid[0] + xj + 1), _mm256_loadu_ps(mid[0] + xj - 1));
+    dy[j] = _mm256_sub_ps(_mm256_loadu_ps(down[0] + xj), _mm256_loadu_ps(up[0] + xj));
+    m2[j] = _mm256_add_ps(_mm256_mul_ps(dx[j], dx[j]), _mm256_mul_ps(dy[j], dy[j]));
   }
-  const __m256 mag = _mm256_sqrt_ps(m2);
-  const __m256 neg_dy = _mm256_cmp_ps(dy, k.zero, _CMP_LT_OQ);
-  const __m256 sx = Select8(neg_dy, _mm256_sub_ps(k.zero, dx), dx);
-  const __m256 ay = _mm256_and_ps(dy, k.absmask), ax = _mm256_and_ps(sx, k.absmask);
-  const __m256 mn = _mm256_min_ps(ax, ay), mx = _mm256_max_ps(ax, ay);
-  const __m256 big = _mm256_cmp_ps(mn, _mm256_mul_ps(k.tan8, mx), _CMP_GT_OQ);
-  const __m256 t = _mm256_div_ps(Select8(big, _mm256_sub_ps(mn, mx), mn),
-                                 Select8(big, _mm256_add_ps(mn, mx), _mm256_max_ps(mx, k.tiny)));
-  const __m256 z = _mm256_mul_ps(t, t);
-  const __m256 poly = Fma8(Fma8(Fma8(k.p0, z, k.p1), z, k.p2), z, k.p3);
-  __m256 r = _mm256_add_ps(Fma8(_mm256_mul_ps(poly, z), t, t), _mm256_and_ps(big, k.pi4));
-  r = Select8(_mm256_cmp_ps(ay, ax, _CMP_GT_OQ), _mm256_sub_ps(k.pi2, r), r);
-  r = Select8(_mm256_cmp_ps(sx, k.zero, _CMP_LT_OQ), _mm256_sub_ps(k.pi, r), r);
-  const __m256 a = _mm256_sub_ps(_mm256_mul_ps(r, k.scale), k.half);
-  // floor as OpenCV's v_floor: round to nearest, then step down where that went up.
-  __m256i b0 = _mm256_cvtps_epi32(a);
-  b0 = _mm256_add_epi32(
-      b0, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(b0), a, _CMP_GT_OQ)));
-  const __m256 frac = _mm256_sub_ps(a, _mm256_cvtepi32_ps(b0));
-  b0 = _mm256_add_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(k.izero, b0), k.bins));
-  b0 = _mm256_sub_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(b0, k.bins_m1), k.bins));
-  return {b0, _mm256_mul_ps(mag, _mm256_sub_ps(k.one, frac)), _mm256_mul_ps(mag, frac)};
+  for (int c = 1; c < channels; ++c) {
+    LOOKOUT_FOR_N {
+      const int xj = x + 8 * j;
+      const __m256 dxc =
+          _mm256_sub_ps(_mm256_loadu_ps(mid[c] + xj + 1), _mm256_loadu_ps(mid[c] + xj - 1));
+      const __m256 dyc =
+          _mm256_sub_ps(_mm256_loadu_ps(down[c] + xj), _mm256_loadu_ps(up[c] + xj));
+      const __m256 m2c = _mm256_add_ps(_mm256_mul_ps(dxc, dxc), _mm256_mul_ps(dyc, dyc));
+      const __m256 better = _mm256_cmp_ps(m2c, m2[j], _CMP_GT_OQ);
+      dx[j] = Select8(better, dxc, dx[j]);
+      dy[j] = Select8(better, dyc, dy[j]);
+      m2[j] = Select8(better, m2c, m2[j]);
+    }
+  }
+  Votes8<N> out;
+  __m256 mag[N], sx[N], ay[N], ax[N], big[N], t[N], r[N];
+  LOOKOUT_FOR_N {
+    mag[j] = _mm256_sqrt_ps(m2[j]);
+    const __m256 neg_dy = _mm256_cmp_ps(dy[j], k.zero, _CMP_LT_OQ);
+    sx[j] = Select8(neg_dy, _mm256_sub_ps(k.zero, dx[j]), dx[j]);
+    ay[j] = _mm256_and_ps(dy[j], k.absmask);
+    ax[j] = _mm256_and_ps(sx[j], k.absmask);
+  }
+  LOOKOUT_FOR_N {
+    const __m256 mn = _mm256_min_ps(ax[j], ay[j]), mx = _mm256_max_ps(ax[j], ay[j]);
+    big[j] = _mm256_cmp_ps(mn, _mm256_mul_ps(k.tan8, mx), _CMP_GT_OQ);
+    t[j] = _mm256_div_ps(Select8(big[j], _mm256_sub_ps(mn, mx), mn),
+                         Select8(big[j], _mm256_add_ps(mn, mx), _mm256_max_ps(mx, k.tiny)));
+  }
+  LOOKOUT_FOR_N {
+    const __m256 z = _mm256_mul_ps(t[j], t[j]);
+    const __m256 poly = Fma8(Fma8(Fma8(k.p0, z, k.p1), z, k.p2), z, k.p3);
+    r[j] = _mm256_add_ps(Fma8(_mm256_mul_ps(poly, z), t[j], t[j]), _mm256_and_ps(big[j], k.pi4));
+  }
+  LOOKOUT_FOR_N {
+    r[j] = Select8(_mm256_cmp_ps(ay[j], ax[j], _CMP_GT_OQ), _mm256_sub_ps(k.pi2, r[j]), r[j]);
+    r[j] = Select8(_mm256_cmp_ps(sx[j], k.zero, _CMP_LT_OQ), _mm256_sub_ps(k.pi, r[j]), r[j]);
+    const __m256 a = _mm256_sub_ps(_mm256_mul_ps(r[j], k.scale), k.half);
+    // floor as OpenCV's v_floor: round to nearest, then step down where that went up.
+    __m256i b0 = _mm256_cvtps_epi32(a);
+    b0 = _mm256_add_epi32(
+        b0, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(b0), a, _CMP_GT_OQ)));
+    const __m256 frac = _mm256_sub_ps(a, _mm256_cvtepi32_ps(b0));
+    b0 = _mm256_add_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(k.izero, b0), k.bins));
+    out.b0[j] =
+        _mm256_sub_epi32(b0, _mm256_and_si256(_mm256_cmpgt_epi32(b0, k.bins_m1), k.bins));
+    out.m0[j] = _mm256_mul_ps(mag[j], _mm256_sub_ps(k.one, frac));
+    out.m1[j] = _mm256_mul_ps(mag[j], frac);
+  }
+  return out;
 }
 
 inline float HorizontalSum8(__m256 v) {
@@ -210,15 +239,20 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
 #if LOOKOUT_HOG_AVX2
   {
     const VoteConsts8 k(bins);
-    for (; i + 8 <= n; i += 8) {
-      const Votes8 v = ComputeVotes8(up, mid, down, channels, x0 + i, k);
-      __m256i b1 = _mm256_add_epi32(v.b0, k.ione);
+    auto store = [&](const auto& v, int j, int at) {
+      __m256i b1 = _mm256_add_epi32(v.b0[j], k.ione);
       b1 = _mm256_andnot_si256(_mm256_cmpgt_epi32(b1, k.bins_m1), b1);
-      _mm256_storeu_ps(out->m0.data() + i, v.m0);
-      _mm256_storeu_ps(out->m1.data() + i, v.m1);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b0.data() + i), v.b0);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b1.data() + i), b1);
+      _mm256_storeu_ps(out->m0.data() + at, v.m0[j]);
+      _mm256_storeu_ps(out->m1.data() + at, v.m1[j]);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b0.data() + at), v.b0[j]);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->b1.data() + at), b1);
+    };
+    for (; i + 16 <= n; i += 16) {
+      const Votes8<2> v = ComputeVotes8<2>(up, mid, down, channels, x0 + i, k);
+      store(v, 0, i);
+      store(v, 1, i + 8);
     }
+    for (; i + 8 <= n; i += 8) store(ComputeVotes8<1>(up, mid, down, channels, x0 + i, k), 0, i);
   }
 #endif
 #if CV_SIMD
@@ -312,6 +346,29 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
 // second bin is b0 + 1 mod bins, the mask b0 == k serves the first vote into bin k and the
 // second vote into bin k + 1. Sums differ from the pixel-order scalar sums only by
 // rounding (well inside the 1e-5 tolerance against the reference, tested).
+// Adds N cells' votes (8 lanes each) to their per-bin accumulators `a` (bins x 8 floats
+// per cell, cells consecutive).
+template <int N>
+inline void AddCellVotes(const Votes8<N>& v, const VoteConsts8& k, int bins, float* a) {
+  LOOKOUT_FOR_N {
+    float* aj = a + j * bins * 8;
+    // Bin 0 takes the second vote of the pixels whose first bin is bins - 1.
+    __m256 prev = _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0[j], k.bins_m1));
+    for (int b = 0; b < bins; ++b) {
+      const __m256 is_b = _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0[j], _mm256_set1_epi32(b)));
+      const __m256 votes =
+          _mm256_add_ps(_mm256_and_ps(is_b, v.m0[j]), _mm256_and_ps(prev, v.m1[j]));
+      _mm256_storeu_ps(aj + b * 8, _mm256_add_ps(_mm256_loadu_ps(aj + b * 8), votes));
+      prev = is_b;
+    }
+  }
+}
+
+// Cells computed side by side in the dense loop. Measured on a 572x434 colour frame
+// (thread CPU, grid accumulation only): 1 -> 1.6 ms, 2 -> 1.15 ms, 4 -> 1.0 ms, 8 -> 1.0 ms
+// (8 spills registers).
+constexpr int kGroups = 4;
+
 // kBins > 0 fixes the bin count at compile time (the loop over bins unrolls, the bin
 // constants stay in registers); kBins == 0 takes it from `bins`.
 template <int kBins>
@@ -332,20 +389,14 @@ void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells
         mid[c] = rows.Row(y, c) + 1;
         down[c] = rows.Row(y + 1, c) + 1;
       }
-      for (int cx = 0; cx < cells_x; ++cx) {
-        const Votes8 v = ComputeVotes8(up, mid, down, channels, origin.x + cx * 8, k);
-        float* a = acc.data() + size_t(cx) * bins * 8;
-        // Bin 0 takes the second vote of the pixels whose first bin is bins - 1.
-        __m256 prev = _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0, k.bins_m1));
-        for (int b = 0; b < bins; ++b) {
-          const __m256 is_b =
-              _mm256_castsi256_ps(_mm256_cmpeq_epi32(v.b0, _mm256_set1_epi32(b)));
-          const __m256 votes =
-              _mm256_add_ps(_mm256_and_ps(is_b, v.m0), _mm256_and_ps(prev, v.m1));
-          _mm256_storeu_ps(a + b * 8, _mm256_add_ps(_mm256_loadu_ps(a + b * 8), votes));
-          prev = is_b;
-        }
-      }
+      int cx = 0;
+      for (; cx + kGroups <= cells_x; cx += kGroups)
+        AddCellVotes<kGroups>(
+            ComputeVotes8<kGroups>(up, mid, down, channels, origin.x + cx * 8, k), k, bins,
+            acc.data() + size_t(cx) * bins * 8);
+      for (; cx < cells_x; ++cx)
+        AddCellVotes<1>(ComputeVotes8<1>(up, mid, down, channels, origin.x + cx * 8, k), k,
+                        bins, acc.data() + size_t(cx) * bins * 8);
     }
     float* h = cells + size_t(cy) * cells_x * bins;
     for (size_t j = 0; j < size_t(cells_x) * bins; ++j)
@@ -355,49 +406,64 @@ void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells
 #endif  // LOOKOUT_HOG_AVX2
 
 // L2-Hys with cv::HOGDescriptor's constants: v / (|v| + 0.1 n), clip, v / (|v| + 1e-3).
-// Vectorised over 8 lanes where available (the sums then add in another order: rounding
-// only).
-void NormalizeL2Hys(float* v, int n, float clip) {
-  int k0 = 0;
-  float sum = 0.f;
 #if LOOKOUT_HOG_AVX2
+// N blocks side by side (each chain sum -> sqrt -> divide -> clip -> sum is latency-bound
+// on its own); 8 lanes, so the sums add in another order than the scalar loop: rounding
+// only. Every block gets the same operations whatever N is.
+template <int N>
+void NormalizeL2HysN(float* const* v, int n, float clip) {
   const int n8 = n & ~7;
-  __m256 s8 = _mm256_setzero_ps();
-  for (int k = 0; k < n8; k += 8) {
-    const __m256 x = _mm256_loadu_ps(v + k);
-    s8 = _mm256_add_ps(s8, _mm256_mul_ps(x, x));
+  __m256 s8[N];
+  float sum[N], scale[N];
+  LOOKOUT_FOR_N s8[j] = _mm256_setzero_ps();
+  for (int k = 0; k < n8; k += 8)
+    LOOKOUT_FOR_N {
+      const __m256 x = _mm256_loadu_ps(v[j] + k);
+      s8[j] = _mm256_add_ps(s8[j], _mm256_mul_ps(x, x));
+    }
+  LOOKOUT_FOR_N {
+    sum[j] = HorizontalSum8(s8[j]);
+    for (int k = n8; k < n; ++k) sum[j] += v[j][k] * v[j][k];
+    scale[j] = 1.f / (std::sqrt(sum[j]) + 0.1f * float(n));
+    s8[j] = _mm256_setzero_ps();
   }
-  sum = HorizontalSum8(s8);
-  k0 = n8;
-#endif
-  for (int k = k0; k < n; ++k) sum += v[k] * v[k];
+  const __m256 cl = _mm256_set1_ps(clip);
+  for (int k = 0; k < n8; k += 8)
+    LOOKOUT_FOR_N {
+      const __m256 x =
+          _mm256_min_ps(_mm256_mul_ps(_mm256_loadu_ps(v[j] + k), _mm256_set1_ps(scale[j])), cl);
+      _mm256_storeu_ps(v[j] + k, x);
+      s8[j] = _mm256_add_ps(s8[j], _mm256_mul_ps(x, x));
+    }
+  LOOKOUT_FOR_N {
+    sum[j] = HorizontalSum8(s8[j]);
+    for (int k = n8; k < n; ++k) {
+      v[j][k] = std::min(v[j][k] * scale[j], clip);
+      sum[j] += v[j][k] * v[j][k];
+    }
+    scale[j] = 1.f / (std::sqrt(sum[j]) + 1e-3f);
+  }
+  for (int k = 0; k < n8; k += 8)
+    LOOKOUT_FOR_N _mm256_storeu_ps(
+        v[j] + k, _mm256_mul_ps(_mm256_loadu_ps(v[j] + k), _mm256_set1_ps(scale[j])));
+  LOOKOUT_FOR_N for (int k = n8; k < n; ++k) v[j][k] *= scale[j];
+}
+
+void NormalizeL2Hys(float* v, int n, float clip) { NormalizeL2HysN<1>(&v, n, clip); }
+#else
+void NormalizeL2Hys(float* v, int n, float clip) {
+  float sum = 0.f;
+  for (int k = 0; k < n; ++k) sum += v[k] * v[k];
   float scale = 1.f / (std::sqrt(sum) + 0.1f * float(n));
   sum = 0.f;
-#if LOOKOUT_HOG_AVX2
-  {
-    const __m256 sc = _mm256_set1_ps(scale), cl = _mm256_set1_ps(clip);
-    s8 = _mm256_setzero_ps();
-    for (int k = 0; k < n8; k += 8) {
-      const __m256 x = _mm256_min_ps(_mm256_mul_ps(_mm256_loadu_ps(v + k), sc), cl);
-      _mm256_storeu_ps(v + k, x);
-      s8 = _mm256_add_ps(s8, _mm256_mul_ps(x, x));
-    }
-    sum = HorizontalSum8(s8);
-  }
-#endif
-  for (int k = k0; k < n; ++k) {
+  for (int k = 0; k < n; ++k) {
     v[k] = std::min(v[k] * scale, clip);
     sum += v[k] * v[k];
   }
   scale = 1.f / (std::sqrt(sum) + 1e-3f);
-#if LOOKOUT_HOG_AVX2
-  {
-    const __m256 sc = _mm256_set1_ps(scale);
-    for (int k = 0; k < n8; k += 8) _mm256_storeu_ps(v + k, _mm256_mul_ps(_mm256_loadu_ps(v + k), sc));
-  }
-#endif
-  for (int k = k0; k < n; ++k) v[k] *= scale;
+  for (int k = 0; k < n; ++k) v[k] *= scale;
 }
+#endif
 
 void CheckImage(const cv::Mat& image, const char* where) {
   if (image.empty()) throw std::invalid_argument(std::string(where) + ": empty image");
@@ -497,16 +563,26 @@ void HogExtractor::Compute(const cv::Mat& image, HogGrid* grid, cv::Point origin
         }
       }
     }
-    for (int by = 0; by < grid->blocks_y_; ++by)
-      for (int bx = 0; bx < grid->blocks_x_; ++bx) {
-        float* dst = grid->data_.data() + (size_t(by) * grid->blocks_x_ + bx) * bs;
-        for (int ci = 0; ci < nc; ++ci)
-          for (int cj = 0; cj < nc; ++cj)
-            std::memcpy(dst + (ci * nc + cj) * bins,
-                        cells.data() + (size_t(by + cj) * cells_x + bx + ci) * bins,
-                        sizeof(float) * bins);
-        NormalizeL2Hys(dst, bs, o.l2hys_clip);
+    auto copy_block = [&](int bx, int by) {
+      float* dst = grid->data_.data() + (size_t(by) * grid->blocks_x_ + bx) * bs;
+      for (int ci = 0; ci < nc; ++ci)
+        for (int cj = 0; cj < nc; ++cj)
+          std::memcpy(dst + (ci * nc + cj) * bins,
+                      cells.data() + (size_t(by + cj) * cells_x + bx + ci) * bins,
+                      sizeof(float) * bins);
+      return dst;
+    };
+    for (int by = 0; by < grid->blocks_y_; ++by) {
+      int bx = 0;
+#if LOOKOUT_HOG_AVX2
+      for (; bx + 4 <= grid->blocks_x_; bx += 4) {
+        float* const dst[4] = {copy_block(bx, by), copy_block(bx + 1, by),
+                               copy_block(bx + 2, by), copy_block(bx + 3, by)};
+        NormalizeL2HysN<4>(dst, bs, o.l2hys_clip);
       }
+#endif
+      for (; bx < grid->blocks_x_; ++bx) NormalizeL2Hys(copy_block(bx, by), bs, o.l2hys_clip);
+    }
     return;
   }
 

@@ -1,8 +1,11 @@
 // HogExtractor: the fast HOG path (SPEC §4), used everywhere outside tests.
-// Gamma by a square-root LUT on 8-bit intensities, [-1,0,1] gradients with the image
-// border reflected (BORDER_REFLECT_101, as OpenCV), for colour the channel of largest
-// gradient magnitude (first of B, G, R on ties), orientation voting into the two nearest of `bins` unsigned bins
-// (bin k centred at (k + 0.5) * 180 / bins degrees), cells, blocks, L2-Hys.
+// Gamma as the square root of 8-bit intensities (vector sqrt, the same values as a
+// table of std::sqrt(float(i))), [-1,0,1] gradients with the image border reflected
+// (BORDER_REFLECT_101, as OpenCV), for colour the channel of largest gradient magnitude
+// (first of B, G, R on ties), orientation voting into the two nearest of `bins` unsigned
+// bins (bin k centred at (k + 0.5) * 180 / bins degrees), cells, blocks, L2-Hys.
+// Vectorised with AVX2 (8 lanes) where the build targets it, OpenCV's universal
+// intrinsics otherwise; both paths give identical values.
 // Equal to ReferenceWindowDescriptor (hog_reference.h) to 1e-5 (tested).
 //
 // Thread safety: const methods may be called concurrently; each call uses its own
