@@ -53,7 +53,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   namespace ds = lookout::datasets;
   namespace lg = lookout::grid;
   std::string log_path, gt_path, json_path, render_dir, objects_path, video_path, roi_text, origin_text,
-      mount_text, candidates = "hit", static_rule = "persistent";
+      mount_text, candidates = "hit", static_rule = "either";
   lg::OccupancyGridOptions g;
   lg::MovingObjectOptions m;
   ds::TrackScoreOptions score;
@@ -89,11 +89,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("candidates", po::value(&candidates)->default_value(candidates), "hit | all: candidate cells for Eq. 3")
       ("neighbour-radius", po::value(&m.static_neighbour_radius)->default_value(m.static_neighbour_radius), "static-neighbour filter radius, cells (0: off)")
       ("static-min-p", po::value(&m.static_min_probability)->default_value(m.static_min_probability), "OG a neighbour needs to count as static (0.5: SPEC literal)")
-      ("static-rule", po::value(&static_rule)->default_value(static_rule), "persistent | confident: what counts as a static neighbour (confident + --static-min-p 0.5: SPEC literal)")
+      ("static-rule", po::value(&static_rule)->default_value(static_rule), "either | persistent | confident: what counts as a static neighbour (confident + --static-min-p 0.5: SPEC literal)")
       ("static-min-occupied", po::value(&m.static_min_occupied)->default_value(m.static_min_occupied), "persistent rule: scans (of J) a static neighbour was hit in")
       ("static-max-free", po::value(&m.static_max_free)->default_value(m.static_max_free), "free observations (of J) a static neighbour may have (-1: any, SPEC literal)")
       ("cluster-distance", po::value(&m.cluster_distance_m)->default_value(m.cluster_distance_m), "clustering distance, m")
-      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object, cells");
+      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object, cells")
+      ("track-gate", po::value(&m.track_gate_m)->default_value(m.track_gate_m), "hysteresis: keep smaller objects this close to one of the previous scan, m (0: off)")
+      ("track-min-cells", po::value(&m.track_min_cells)->default_value(m.track_min_cells), "hysteresis: smallest object kept by the gate, cells");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--render DIR]", opts, vm))
     return 0;
@@ -102,8 +104,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   else throw lookout::tools::UsageError("--candidates '" + candidates + "': expected hit or all");
   if (static_rule == "persistent") m.static_rule = lg::StaticNeighbourRule::kPersistent;
   else if (static_rule == "confident") m.static_rule = lg::StaticNeighbourRule::kConfident;
-  else throw lookout::tools::UsageError("--static-rule '" + static_rule + "': expected persistent or confident");
-  if (m.static_rule == lg::StaticNeighbourRule::kPersistent && m.static_min_occupied > g.history_scans)
+  else if (static_rule == "either") m.static_rule = lg::StaticNeighbourRule::kEither;
+  else throw lookout::tools::UsageError("--static-rule '" + static_rule + "': expected either, persistent or confident");
+  if (m.static_rule != lg::StaticNeighbourRule::kConfident && m.static_min_occupied > g.history_scans)
     throw lookout::tools::UsageError("--static-min-occupied " + std::to_string(m.static_min_occupied) +
                                      " exceeds --history " + std::to_string(g.history_scans));
   g.collect_observed_occupied = m.candidates == lg::CandidateCells::kAllObserved;
@@ -259,6 +262,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"candidates", candidates}, {"neighbour_radius", m.static_neighbour_radius}, {"static_min_probability", m.static_min_probability}, {"static_max_free", m.static_max_free},
                   {"static_rule", static_rule}, {"static_min_occupied", m.static_min_occupied},
                   {"cluster_distance_m", m.cluster_distance_m}, {"min_cells", m.min_cells},
+                  {"track_gate_m", m.track_gate_m}, {"track_min_cells", m.track_min_cells},
                   {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;

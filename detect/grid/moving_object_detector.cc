@@ -30,6 +30,10 @@ void MovingObjectOptions::Validate() const {
   if (!(cluster_distance_m > 0.0) || !std::isfinite(cluster_distance_m))
     Bad("cluster_distance_m", cluster_distance_m, "must be > 0");
   if (min_cells < 1) Bad("min_cells", min_cells, "must be >= 1");
+  if (!(track_gate_m >= 0.0) || !std::isfinite(track_gate_m))
+    Bad("track_gate_m", track_gate_m, "must be >= 0");
+  if (track_min_cells < 1 || track_min_cells > min_cells)
+    Bad("track_min_cells", track_min_cells, "must lie in [1, min_cells]");
   if (!(static_min_probability >= 0.5 && static_min_probability < 1.0))
     Bad("static_min_probability", static_min_probability, "must lie in [0.5, 1)");
   if (static_min_occupied < 1 || static_min_occupied > 16)
@@ -61,7 +65,7 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
                        grid.ObservedOccupiedCells().end());
   }
   out.candidates = static_cast<int>(candidates_.size());
-  if (options_.static_rule == StaticNeighbourRule::kPersistent &&
+  if (options_.static_rule != StaticNeighbourRule::kConfident &&
       options_.static_min_occupied > grid.options().history_scans)
     throw std::invalid_argument("MovingObjectOptions.static_min_occupied = " +
                                 std::to_string(options_.static_min_occupied) +
@@ -73,20 +77,26 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
   // The quantised log-odds a static neighbour needs (> 0 in any case).
   const double l_static = OccupancyGrid::LogOddsFromProbability(options_.static_min_probability);
   const int q_static = std::max(1, static_cast<int>(std::ceil(l_static / OccupancyGrid::kLogOddsStep - 1e-9)));
-  const bool persistent = options_.static_rule == StaticNeighbourRule::kPersistent;
+  const auto rule = options_.static_rule;
   const int min_occ = options_.static_min_occupied;
   // Is neighbour q static structure? kConfident reads SPEC §3's "static occupied cell" as
   // a confidently occupied, non-moving cell; but a walker's own cells from the previous
-  // scans are confidently occupied too after a few hits, and veto the walker (docs/GRID.md).
-  // kPersistent asks for occupancy that has lasted: hit in most of the last J scans.
+  // scans are confidently occupied too after a few hits and can veto the walker.
+  // kPersistent asks for occupancy that has lasted: hit in several of the last J scans
+  // (on a moving robot a wall's hits spread over more cells, so few reach it: kEither).
   const auto is_static = [&](CellIndex q) {
     const int lq = grid.QuantizedLogOdds(q);
     if (lq <= 0) return false;
-    if (!persistent && lq < q_static) return false;
     const auto k = grid.CountersAt(q);
     if (k.free > n * k.occupied) return false;  // Eq. 3-moving
-    if (persistent) return k.occupied >= min_occ;
-    return max_free < 0 || k.free <= max_free;
+    const bool confident = lq >= q_static && (max_free < 0 || k.free <= max_free);
+    const bool persistent = k.occupied >= min_occ;
+    switch (rule) {
+      case StaticNeighbourRule::kConfident: return confident;
+      case StaticNeighbourRule::kPersistent: return persistent;
+      case StaticNeighbourRule::kEither: return confident || persistent;
+    }
+    return false;
   };
   for (const CellIndex& c : candidates_) {
     if (!IsMoving(grid, c, n)) continue;
@@ -151,15 +161,30 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
     o.max = o.max.cwiseMax(p);
     ++o.cells;
   }
+  // Hysteresis: Eq. 3 sees only part of a walker in some scans (cells uncovered in its own
+  // shadow, a leg moving along the line of sight), leaving a cluster under min_cells. Such a
+  // cluster continues an object of the previous scan when it lies within the gate.
+  const double gate2 = options_.track_gate_m * options_.track_gate_m;
+  const auto near_previous = [&](const Eigen::Vector2d& p) {
+    for (const auto& q : previous_)
+      if ((p - q).squaredNorm() <= gate2) return true;
+    return false;
+  };
   for (MovingObject& o : objects) {
-    if (o.cells < options_.min_cells) {
-      ++out.dropped_small;
-      continue;
-    }
     o.centroid /= o.cells;
+    if (o.cells < options_.min_cells) {
+      if (gate2 > 0 && o.cells >= options_.track_min_cells && near_previous(o.centroid)) {
+        ++out.kept_by_gate;
+      } else {
+        ++out.dropped_small;
+        continue;
+      }
+    }
     o.id = static_cast<int>(out.objects.size());
     out.objects.push_back(o);
   }
+  previous_.clear();
+  for (const MovingObject& o : out.objects) previous_.push_back(o.centroid);
   return out;
 }
 

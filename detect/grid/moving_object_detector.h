@@ -11,9 +11,13 @@
 //                sigma <= static_max_free (with 0.5 and -1: SPEC §3 read literally);
 //   kPersistent: OG > 0.5, not Eq. 3-moving and observed occupied in at least
 //                static_min_occupied of the last J scans (long-lived structure: a walker's
-//                cells are hit in a few scans only, so they never veto the walker).
+//                cells are hit in a few scans only, so they never veto the walker);
+//   kEither:     either of the two (measured best, docs/GRID.md).
 // Remaining moving cells closer than cluster_distance_m are one object (single linkage);
-// objects under min_cells are dropped.
+// objects under min_cells are dropped, except (hysteresis, when track_gate_m > 0) objects of
+// at least track_min_cells whose centroid lies within track_gate_m of an object reported
+// for the previous scan: a walker seen by few moving cells in one scan stays found, while
+// isolated noise still needs min_cells to start an object.
 //
 // Thread safety: Detect reuses scratch buffers, so one detector per thread.
 #pragma once
@@ -26,7 +30,7 @@
 namespace lookout::grid {
 
 enum class CandidateCells { kHitOnly, kAllObserved };
-enum class StaticNeighbourRule { kConfident, kPersistent };
+enum class StaticNeighbourRule { kConfident, kPersistent, kEither };
 
 struct MovingObjectOptions {
   int ratio_n = 2;  // N of Eq. 3
@@ -40,12 +44,15 @@ struct MovingObjectOptions {
   // walker's own recent cells (free before it came) from counting as static structure.
   // Negative: no limit (SPEC §3 read literally).
   int static_max_free = -1;
-  StaticNeighbourRule static_rule = StaticNeighbourRule::kPersistent;
-  // kPersistent: a neighbour is static when observed occupied in at least this many of
+  StaticNeighbourRule static_rule = StaticNeighbourRule::kEither;
+  // kPersistent / kEither: a neighbour is static when observed occupied in at least this many of
   // the last J scans (1..J; measured, docs/GRID.md).
-  int static_min_occupied = 6;
+  int static_min_occupied = 4;
   double cluster_distance_m = 0.25;
   int min_cells = 3;
+  // Hysteresis (see above); 0 disables it (SPEC §3 read literally). 0.3 m: measured.
+  double track_gate_m = 0.3;
+  int track_min_cells = 1;
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -57,13 +64,16 @@ struct MovingDetection {
   int candidates = 0;
   int eq3_moving = 0;           // candidates passing Eq. 3
   int relabelled_static = 0;    // removed by the static-neighbour filter
-  int dropped_small = 0;        // clusters under min_cells
+  int dropped_small = 0;        // clusters under min_cells (and not kept by the gate)
+  int kept_by_gate = 0;         // clusters under min_cells kept by the hysteresis gate
 };
 
 class MovingObjectDetector {
  public:
   explicit MovingObjectDetector(const MovingObjectOptions& options);
 
+  // Detect keeps the previous call's objects for the hysteresis gate: call it once per scan,
+  // in order (Reset() forgets them).
   // Requires grid.options().collect_observed_occupied when candidates == kAllObserved
   // (throws std::invalid_argument otherwise).
   MovingDetection Detect(const OccupancyGrid& grid);
@@ -71,12 +81,15 @@ class MovingObjectDetector {
   // Eq. 3 for one cell of the grid as of its latest scan.
   static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
 
+  void Reset() { previous_.clear(); }
+
   const MovingObjectOptions& options() const { return options_; }
 
  private:
   MovingObjectOptions options_;
   std::vector<int> order_, parent_;
   std::vector<CellIndex> candidates_;
+  std::vector<Eigen::Vector2d> previous_;  // centroids reported for the previous scan
 };
 
 }  // namespace lookout::grid

@@ -9,10 +9,10 @@
 namespace lookout::grid {
 namespace {
 
-// A laser at the origin looking along +x (361 beams, 180 deg), a wall at x = 9 and two
-// leg discs (radius 0.06 m, 0.2 m apart) walking along y at x = 5 and 1.2 m/s, 40 Hz.
-// (At 3 m the leg's own saturated cells veto it through the static-neighbour filter:
-// a limitation measured in docs/GRID.md.)
+// A laser at the origin looking along +x (721 beams of 0.25 deg over 180 deg, as a
+// UTM-30LX), a wall at x = 9 and two leg discs (radius 0.06 m, 0.2 m apart) walking along
+// y at x = 5 and 1.2 m/s, 40 Hz. (The fixture used to have 361 beams of 0.25 deg, i.e. only
+// -90..0 deg, so the walker left the field of view after y = 0: the "28 of 72 scans".)
 LaserScan WalkerScan(double t, std::mt19937& rng, Eigen::Vector2d* body) {
   *body = Eigen::Vector2d(5.0, -1.5 + 1.2 * t);
   const Eigen::Vector2d legs[2] = {*body + Eigen::Vector2d(0.1, 0), *body - Eigen::Vector2d(0.1, 0)};
@@ -21,7 +21,7 @@ LaserScan WalkerScan(double t, std::mt19937& rng, Eigen::Vector2d* body) {
   s.start_angle = -M_PI / 2;
   s.angle_increment = M_PI / 720;
   s.max_range = 30;
-  for (int i = 0; i < 361; ++i) {
+  for (int i = 0; i < 721; ++i) {
     const double a = s.Angle(i);
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
     double r = d.x() > 1e-6 ? 9.0 / d.x() : std::numeric_limits<double>::infinity();
@@ -45,8 +45,6 @@ OccupancyGridOptions Grid() {
 
 }  // namespace
 
-// DISABLED: fails with the current defaults (28 of 72 scans found; see docs/GRID.md, "Known
-// defects"): the static-neighbour filter vetoes a laterally walking leg pair.
 TEST(MovingObjectDetectorTest, WalkerIsOneMovingObjectAtTheRightPlace) {
   OccupancyGrid grid(Grid());
   MovingObjectDetector detector({});
@@ -62,6 +60,51 @@ TEST(MovingObjectDetectorTest, WalkerIsOneMovingObjectAtTheRightPlace) {
     for (const auto& o : det.objects) EXPECT_LT(o.centroid.x(), 8.0) << "object on the wall, scan " << k;
   }
   EXPECT_GE(found, scans * 9 / 10);
+}
+
+// The hysteresis gate only continues objects: when no cluster can reach min_cells, nothing
+// is ever reported, gate or not.
+TEST(MovingObjectDetectorTest, GateNeverStartsAnObject) {
+  OccupancyGrid grid(Grid());
+  MovingObjectOptions m;
+  m.min_cells = 1000;
+  m.track_gate_m = 1.0;
+  MovingObjectDetector detector(m);
+  std::mt19937 rng(3);
+  int dropped = 0;
+  for (int k = 0; k < 60; ++k) {
+    Eigen::Vector2d body;
+    grid.InsertScan(WalkerScan(k / 40.0, rng, &body));
+    const auto det = detector.Detect(grid);
+    EXPECT_TRUE(det.objects.empty()) << "scan " << k;
+    EXPECT_EQ(det.kept_by_gate, 0);
+    dropped += det.dropped_small;
+  }
+  EXPECT_GT(dropped, 0);  // the walker's clusters were there, and dropped
+}
+
+// SPEC §3 read literally stays selectable, and the persistent rule's count must fit in J.
+TEST(MovingObjectDetectorTest, StaticRulesAreSelectableAndChecked) {
+  MovingObjectOptions m;
+  m.static_rule = StaticNeighbourRule::kConfident;
+  m.static_min_probability = 0.5;
+  m.static_max_free = -1;
+  m.track_gate_m = 0;
+  EXPECT_NO_THROW(MovingObjectDetector{m});
+  m.static_rule = StaticNeighbourRule::kPersistent;
+  m.static_min_occupied = 12;
+  auto o = Grid();
+  o.history_scans = 8;
+  OccupancyGrid grid(o);
+  MovingObjectDetector d(m);
+  try {
+    d.Detect(grid);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("static_min_occupied"), std::string::npos);
+  }
+  m.track_min_cells = m.min_cells + 1;
+  EXPECT_THROW(MovingObjectDetector{m}, std::invalid_argument);
 }
 
 TEST(MovingObjectDetectorTest, Eq3NeedsMoreFreeThanNTimesOccupied) {
