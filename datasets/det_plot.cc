@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 
 namespace lookout::datasets {
 
@@ -140,10 +141,7 @@ void WriteDetPlot(const std::filesystem::path& png, const std::vector<DetCurve>&
     }
   }
 
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", img, bytes))
-    throw std::runtime_error(png.string() + ": PNG encoding failed");
-  WriteFileAtomically(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WriteImageAtomically(png, img);
 }
 
 void WriteDetCsv(const std::filesystem::path& csv, const std::vector<DetCurve>& curves) {

@@ -14,6 +14,7 @@
 
 #include "cascade/model_file.h"
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 #include "datasets/scorer_factory.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_session.h"
@@ -25,11 +26,7 @@
 
 namespace {
 
-void WritePng(const std::filesystem::path& path, const cv::Mat& img) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw std::runtime_error(path.string() + ": cannot encode");
-  lookout::WriteFileAtomically(path, std::string_view(reinterpret_cast<char*>(png.data()), png.size()));
-}
+using lookout::WriteImageAtomically;
 
 // Stage 1: HOG of one frame of the video, as a picture of its cell histograms.
 void HogStage(const std::string& video, const std::filesystem::path& out) {
@@ -43,7 +40,7 @@ void HogStage(const std::string& video, const std::filesystem::path& out) {
   const cv::Mat glyphs = lookout::hog::RenderCellHistograms(cells, hog.options().bins, {8, 0.6f});
   cv::Mat left = frame(cv::Rect(0, 0, glyphs.cols, glyphs.rows)).clone(), both;
   cv::hconcat(left, glyphs, both);
-  WritePng(out / "hog_cells.png", both);
+  WriteImageAtomically(out / "hog_cells.png", both);
   const auto grid = hog.Compute(frame);
   std::printf("hog: frame 30 of %s at 572x434: %d x %d cells, %d x %d windows of 64x128 "
               "-> %s\n",
@@ -83,7 +80,7 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
         !writer.open(avi, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, frame.size()))
       throw std::runtime_error(avi + ": cannot open video for writing");
     writer.write(frame);
-    if (n % 50 == 0) WritePng(out / ("detections_" + std::to_string(n) + ".png"), frame);
+    if (n % 50 == 0) WriteImageAtomically(out / ("detections_" + std::to_string(n) + ".png"), frame);
     ++n;
   }
   if (n == 0) throw std::runtime_error(video + ": no frame");

@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 #include "tools/hog_flags.h"
@@ -168,10 +169,8 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
         }
         writer.write(frame);
       } else {
-        const auto path = fs::path(out_dir) / (fs::path(name).stem().string() + ".det.png");
-        std::vector<uchar> png;
-        cv::imencode(".png", frame, png);
-        lookout::WriteFileAtomically(path, std::string_view(reinterpret_cast<char*>(png.data()), png.size()));
+        lookout::WriteImageAtomically(fs::path(out_dir) / (fs::path(name).stem().string() + ".det.png"),
+                                      frame);
       }
     }
   }

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 #include "common/npy.h"
 #include "common/progress.h"
 #include "datasets/list_file.h"
@@ -126,9 +127,7 @@ LOOKOUT_COMMAND(Hog, "hog", "HOG features of crops or of every window of an imag
                left, glyphs.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat both;
     cv::hconcat(left, glyphs, both);
-    std::vector<uchar> png;
-    if (!cv::imencode(".png", both, png)) throw std::runtime_error(picture + ": cannot encode PNG");
-    lookout::WriteFileAtomically(picture, std::string_view(reinterpret_cast<char*>(png.data()), png.size()));
+    lookout::WriteImageAtomically(picture, both);
     std::printf("wrote %s: %dx%d cells\n", picture.c_str(), cells.cols / o.bins, cells.rows);
   }
   if (out.empty()) return 0;

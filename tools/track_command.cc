@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 #include "datasets/laser_ground_truth.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
@@ -212,10 +213,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       if (!render_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06zu.png", k);
-        std::vector<uchar> png;
-        cv::imencode(".png", img, png);
-        lookout::WriteFileAtomically(std::filesystem::path(render_dir) / name,
-                                     std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+        lookout::WriteImageAtomically(std::filesystem::path(render_dir) / name, img);
       }
       if (!video_path.empty()) {
         if (!video.isOpened() &&

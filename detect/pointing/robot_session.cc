@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/image_file.h"
 #include "datasets/scorer_factory.h"
 #include "datasets/sliding_window_detector.h"
 #include "detect/pointing/grid_laser_source.h"
@@ -192,12 +193,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
                                         : std::nullopt);
           const cv::Mat img = RenderSideBySide(view, r.frame ? r.frame->image : cv::Mat(), r,
                                                ro.th_u_px);
-          std::vector<uchar> png;
-          cv::imencode(".png", img, png);
           char name[64];
           std::snprintf(name, sizeof name, "run_%05d.png", r.cycle);
-          WriteFileAtomically(std::filesystem::path(config.render) / name,
-                              std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+          WriteImageAtomically(std::filesystem::path(config.render) / name, img);
           ++result.renders;
         }
       },
