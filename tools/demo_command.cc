@@ -85,7 +85,7 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
   }
   if (n == 0) throw std::runtime_error(video + ": no frame");
   std::printf("detect: %d frames of %s at 572x434 with %s: %lld detections, %.1f frames/s "
-              "(1 thread) -> %s\n",
+              "(1 thread, classical rule, people from 72 px) -> %s\n",
               n, video.c_str(), model_path.filename().c_str(), (long long)dets, n / detect_s,
               avi.c_str());
   return {{"model", model_path.string()}, {"frames", n}, {"detections", dets},
