@@ -160,6 +160,15 @@ class GammaRows {
     return buf_.data() + (size_t(slot) * ch_ + c) * stride_;
   }
 
+  // Rows y-1, y and y+1 of each channel, each pointing at pixel x = 0.
+  void Neighbours(int y, int channels, const float** up, const float** mid, const float** down) {
+    for (int c = 0; c < channels; ++c) {
+      up[c] = Row(y - 1, c) + 1;
+      mid[c] = Row(y, c) + 1;
+      down[c] = Row(y + 1, c) + 1;
+    }
+  }
+
  private:
   static int Reflect(int i, int n) {
     if (n == 1) return 0;
@@ -229,11 +238,7 @@ void ComputeRowVotes(GammaRows& rows, int channels, int y, int x0, int n, int bi
   const float* up[3];
   const float* mid[3];
   const float* down[3];
-  for (int c = 0; c < channels; ++c) {
-    up[c] = rows.Row(y - 1, c) + 1;
-    mid[c] = rows.Row(y, c) + 1;
-    down[c] = rows.Row(y + 1, c) + 1;
-  }
+  rows.Neighbours(y, channels, up, mid, down);
   const float bin_scale = float(bins) / kPi;
   int i = 0;
 #if LOOKOUT_HOG_AVX2
@@ -384,11 +389,7 @@ void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells
       const float* up[3];
       const float* mid[3];
       const float* down[3];
-      for (int c = 0; c < channels; ++c) {
-        up[c] = rows.Row(y - 1, c) + 1;
-        mid[c] = rows.Row(y, c) + 1;
-        down[c] = rows.Row(y + 1, c) + 1;
-      }
+      rows.Neighbours(y, channels, up, mid, down);
       int cx = 0;
       for (; cx + kGroups <= cells_x; cx += kGroups)
         AddCellVotes<kGroups>(
