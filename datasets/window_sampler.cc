@@ -66,6 +66,31 @@ CropGrid ComputeCropGrid(const cv::Mat& crop, const hog::HogExtractor& extractor
   return out;
 }
 
+namespace {
+
+// The per-image results of a parallel pass, in list order: each image's rows, or its error
+// among the skipped (with its list line); `available` adds the windows each image holds.
+WindowSamples MergeInListOrder(const std::vector<ListEntry>& entries,
+                               const std::vector<std::vector<float>>& rows,
+                               const std::vector<std::string>& errors,
+                               const std::vector<int64_t>* available, int dims) {
+  WindowSamples out;
+  out.dims = dims;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (!errors[i].empty()) {
+      out.skipped.push_back(entries[i].path.string() + " (list line " +
+                            std::to_string(entries[i].line) + "): " + errors[i]);
+      continue;
+    }
+    ++out.images;
+    if (available) out.available += (*available)[i];
+    out.data.insert(out.data.end(), rows[i].begin(), rows[i].end());
+  }
+  return out;
+}
+
+}  // namespace
+
 WindowSamples SamplePositiveWindows(const std::vector<ListEntry>& crops,
                                     const hog::HogExtractor& extractor,
                                     const CropOptions& options,
@@ -98,17 +123,7 @@ WindowSamples SamplePositiveWindows(const std::vector<ListEntry>& crops,
     });
     if (progress) progress({"positive windows", int64_t(e), int64_t(crops.size())});
   }
-  WindowSamples out;
-  out.dims = dims;
-  for (size_t i = 0; i < crops.size(); ++i) {
-    if (!errors[i].empty()) {
-      out.skipped.push_back(crops[i].path.string() + " (list line " +
-                            std::to_string(crops[i].line) + "): " + errors[i]);
-      continue;
-    }
-    ++out.images;
-    out.data.insert(out.data.end(), rows[i].begin(), rows[i].end());
-  }
+  WindowSamples out = MergeInListOrder(crops, rows, errors, nullptr, dims);
   out.available = out.rows();
   return out;
 }
@@ -175,19 +190,7 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
     });
     if (progress) progress({"negative windows", int64_t(e), int64_t(images.size())});
   }
-  WindowSamples out;
-  out.dims = dims;
-  for (size_t i = 0; i < images.size(); ++i) {
-    if (!errors[i].empty()) {
-      out.skipped.push_back(images[i].path.string() + " (list line " +
-                            std::to_string(images[i].line) + "): " + errors[i]);
-      continue;
-    }
-    ++out.images;
-    out.available += available[i];
-    out.data.insert(out.data.end(), rows[i].begin(), rows[i].end());
-  }
-  return out;
+  return MergeInListOrder(images, rows, errors, &available, dims);
 }
 
 }  // namespace lookout::datasets
