@@ -27,17 +27,9 @@ WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
   // scorer scores the grid and we read that one window's score.
   const int per = options.crops.mirror ? 2 : 1;
   std::vector<std::vector<float>> pos(positives.size());
-  std::vector<std::string> pos_err(positives.size());
-  const size_t pchunk = 64;
-  for (size_t b = 0; b < positives.size(); b += pchunk) {
-    const size_t e = std::min(positives.size(), b + pchunk);
-    tbb::parallel_for(b, e, [&](size_t i) {
-      cv::Mat img = ReadImageForHog(positives[i].path);
-      if (img.empty()) {
-        pos_err[i] = "missing or unreadable image";
-        return;
-      }
-      try {
+  const auto pos_err = ForEachListImage(
+      positives, 64,
+      [&](size_t i, cv::Mat& img) {
         std::vector<float> scores;
         for (int m = 0; m < per; ++m) {
           if (m == 1) cv::flip(img, img, 1);
@@ -45,13 +37,10 @@ WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
           scorer.ScoreWindows(g.grid, &scores);
           pos[i].push_back(scores[size_t(g.cy) * g.grid.windows_x() + g.cx]);
         }
-      } catch (const std::exception& ex) {
-        pos[i].clear();
-        pos_err[i] = ex.what();
-      }
-    });
-    if (progress) progress({"evaluating " + r.scorer, int64_t(e), total});
-  }
+      },
+      [&](int64_t done) {
+        if (progress) progress({"evaluating " + r.scorer, done, total});
+      });
   for (size_t i = 0; i < positives.size(); ++i) {
     if (!pos_err[i].empty()) {
       r.skipped.push_back(positives[i].path.string() + " (list line " +
@@ -64,30 +53,18 @@ WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
 
   // Negatives: every window of every level.
   std::vector<std::vector<float>> neg(negatives.size());
-  std::vector<std::string> neg_err(negatives.size());
-  const size_t nchunk = 16;
-  for (size_t b = 0; b < negatives.size(); b += nchunk) {
-    const size_t e = std::min(negatives.size(), b + nchunk);
-    tbb::parallel_for(b, e, [&](size_t i) {
-      const cv::Mat img = ReadImageForHog(negatives[i].path);
-      if (img.empty()) {
-        neg_err[i] = "missing or unreadable image";
-        return;
-      }
-      try {
+  const auto neg_err = ForEachListImage(
+      negatives, 16,
+      [&](size_t i, cv::Mat& img) {
         std::vector<float> scores;
         ForEachPyramidLevel(img, extractor, options.pyramid, [&](double, const hog::HogGrid& g) {
           scorer.ScoreWindows(g, &scores);
           neg[i].insert(neg[i].end(), scores.begin(), scores.end());
         });
-      } catch (const std::exception& ex) {
-        neg[i].clear();
-        neg_err[i] = ex.what();
-      }
-    });
-    if (progress)
-      progress({"evaluating " + r.scorer, int64_t(positives.size() + e), total});
-  }
+      },
+      [&](int64_t done) {
+        if (progress) progress({"evaluating " + r.scorer, int64_t(positives.size()) + done, total});
+      });
   for (size_t i = 0; i < negatives.size(); ++i) {
     if (!neg_err[i].empty()) {
       r.skipped.push_back(negatives[i].path.string() + " (list line " +

@@ -40,6 +40,29 @@ cv::Mat ReadImageForHog(const std::filesystem::path& path) {
   return img;
 }
 
+std::vector<std::string> ForEachListImage(const std::vector<ListEntry>& entries, size_t chunk,
+                                          const std::function<void(size_t, cv::Mat&)>& fn,
+                                          const std::function<void(int64_t)>& on_chunk) {
+  std::vector<std::string> errors(entries.size());
+  for (size_t b = 0; b < entries.size(); b += chunk) {
+    const size_t e = std::min(entries.size(), b + chunk);
+    tbb::parallel_for(b, e, [&](size_t i) {
+      cv::Mat img = ReadImageForHog(entries[i].path);
+      if (img.empty()) {
+        errors[i] = "missing or unreadable image";
+        return;
+      }
+      try {
+        fn(i, img);
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+    });
+    if (on_chunk) on_chunk(int64_t(e));
+  }
+  return errors;
+}
+
 cv::Point CropWindowOffset(cv::Size crop, const hog::HogOptions& hog, const CropOptions& o) {
   if (o.offset.x >= 0) return o.offset;
   return {(crop.width - hog.window_width) / 2, (crop.height - hog.window_height) / 2};
@@ -99,30 +122,19 @@ WindowSamples SamplePositiveWindows(const std::vector<ListEntry>& crops,
   const int dims = extractor.options().DescriptorSize();
   const int per = options.mirror ? 2 : 1;
   std::vector<std::vector<float>> rows(crops.size());
-  std::vector<std::string> errors(crops.size());
-  const size_t chunk = 64;
-  for (size_t b = 0; b < crops.size(); b += chunk) {
-    const size_t e = std::min(crops.size(), b + chunk);
-    tbb::parallel_for(b, e, [&](size_t i) {
-      cv::Mat img = ReadImageForHog(crops[i].path);
-      if (img.empty()) {
-        errors[i] = "missing or unreadable image";
-        return;
-      }
-      try {
+  const auto errors = ForEachListImage(
+      crops, 64,
+      [&](size_t i, cv::Mat& img) {
         for (int m = 0; m < per; ++m) {
           if (m == 1) cv::flip(img, img, 1);
           const CropGrid g = ComputeCropGrid(img, extractor, options);
           const auto d = g.grid.WindowDescriptor(g.cx, g.cy);
           rows[i].insert(rows[i].end(), d.begin(), d.end());
         }
-      } catch (const std::exception& ex) {
-        rows[i].clear();
-        errors[i] = ex.what();
-      }
-    });
-    if (progress) progress({"positive windows", int64_t(e), int64_t(crops.size())});
-  }
+      },
+      [&](int64_t done) {
+        if (progress) progress({"positive windows", done, int64_t(crops.size())});
+      });
   WindowSamples out = MergeInListOrder(crops, rows, errors, nullptr, dims);
   out.available = out.rows();
   return out;
@@ -138,17 +150,9 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
   const int per = options.mirror ? 2 : 1;
   std::vector<std::vector<float>> rows(images.size());
   std::vector<int64_t> available(images.size(), 0);
-  std::vector<std::string> errors(images.size());
-  const size_t chunk = 32;
-  for (size_t b = 0; b < images.size(); b += chunk) {
-    const size_t e = std::min(images.size(), b + chunk);
-    tbb::parallel_for(b, e, [&](size_t i) {
-      cv::Mat img = ReadImageForHog(images[i].path);
-      if (img.empty()) {
-        errors[i] = "missing or unreadable image";
-        return;
-      }
-      try {
+  const auto errors = ForEachListImage(
+      images, 32,
+      [&](size_t i, cv::Mat& img) {
         for (int m = 0; m < per; ++m) {
           if (m == 1) cv::flip(img, img, 1);
           const int64_t n = CountPyramidWindows(img.size(), hog, options.pyramid);
@@ -183,13 +187,10 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
             base += count;
           });
         }
-      } catch (const std::exception& ex) {
-        rows[i].clear();
-        errors[i] = ex.what();
-      }
-    });
-    if (progress) progress({"negative windows", int64_t(e), int64_t(images.size())});
-  }
+      },
+      [&](int64_t done) {
+        if (progress) progress({"negative windows", done, int64_t(images.size())});
+      });
   return MergeInListOrder(images, rows, errors, &available, dims);
 }
 

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,5 +78,14 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
 // Reads an image for HOG: 8-bit, grey or BGR as stored (IMREAD_UNCHANGED, alpha and
 // 16 bits converted). Empty Mat if the file is missing or cannot be decoded.
 cv::Mat ReadImageForHog(const std::filesystem::path& path);
+
+// The loop of every pass over a list of images: reads entry i's image (ReadImageForHog)
+// and calls fn(i, image) in parallel (TBB), `chunk` entries at a time, calling
+// on_chunk(entries finished) after each chunk. Returns one error per entry: empty, "missing
+// or unreadable image", or what fn threw (the caller then ignores fn's results for it).
+// fn must only write to per-entry slots.
+std::vector<std::string> ForEachListImage(const std::vector<ListEntry>& entries, size_t chunk,
+                                          const std::function<void(size_t, cv::Mat&)>& fn,
+                                          const std::function<void(int64_t)>& on_chunk = {});
 
 }  // namespace lookout::datasets
