@@ -39,7 +39,11 @@ pointing:
   deadband_fraction: 0.3
   target_max_coast_s: 0.05
   target_min_speed_mps: 0.3
+  target_min_span_s: 0.75   # a new track must have moved for this long to become the target
   target_switch_margin_m: 0
+  anticipation_s: 0.6       # predictive: frame the track predicted nearest this far ahead; 0: off
+  walker_memory_s: 8        # remember walkers lost at the laser's view edge this long; 0: off
+  leave_for_next: true      # predictive: leave the target for a firm coming one when both do not fit
 output:
   summary: run-summary.json
   # json: run.jsonl

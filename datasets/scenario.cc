@@ -63,26 +63,82 @@ std::string ScenarioName(ScenarioKind kind) {
   return "?";
 }
 
+namespace {
+
+// A rounded corner at a waypoint: the arc from `entry` (on the incoming leg) to the exit
+// point (on the outgoing leg), tangent to both.
+struct Corner {
+  double tangent = 0;  // distance from the waypoint to the entry and exit points
+  double radius = 0;   // 0: sharp
+  double turn = 0;     // signed deflection, rad (> 0 left)
+};
+
+double Heading(const V& d) { return std::atan2(d.y(), d.x()); }
+V Direction(double a) { return V(std::cos(a), std::sin(a)); }
+
+}  // namespace
+
 void WaypointLoop::At(double t, Eigen::Vector2d* position, Eigen::Vector2d* velocity) const {
   *velocity = V::Zero();
   if (waypoints.size() < 2 || speed_mps <= 0.0) {
     *position = waypoints.empty() ? V::Zero() : waypoints[0];
     return;
   }
+  const size_t n = waypoints.size();
+  // Legs i: waypoints[i] -> waypoints[i + 1]; corner i at waypoints[i] joins leg i - 1 to leg i.
+  std::vector<double> len(n);
+  std::vector<V> dir(n);
+  for (size_t i = 0; i < n; ++i) {
+    const V e = waypoints[(i + 1) % n] - waypoints[i];
+    len[i] = e.norm();
+    dir[i] = len[i] > 0 ? V(e / len[i]) : V::Zero();
+  }
+  std::vector<Corner> corner(n);
+  if (turn_radius_m > 0) {
+    for (size_t i = 0; i < n; ++i) {
+      const size_t in = (i + n - 1) % n;
+      if (len[in] == 0 || len[i] == 0) continue;
+      const double turn = std::remainder(Heading(dir[i]) - Heading(dir[in]), 2 * M_PI);
+      // A reversal has no tangent arc of finite size: it stays sharp (not used by the
+      // scenarios' robot paths).
+      if (std::abs(turn) < 1e-9 || std::abs(turn) > M_PI * (179.9 / 180)) continue;
+      const double k = std::tan(std::abs(turn) / 2);
+      Corner& c = corner[i];
+      c.tangent = std::min({turn_radius_m * k, len[in] / 2, len[i] / 2});
+      c.radius = c.tangent / k;
+      c.turn = turn;
+    }
+  }
+  // Pieces from the exit of corner 0: leg 0's straight part, the arc of corner 1, leg 1, ...
   double perimeter = 0.0;
-  for (size_t i = 0; i < waypoints.size(); ++i)
-    perimeter += (waypoints[(i + 1) % waypoints.size()] - waypoints[i]).norm();
+  for (size_t i = 0; i < n; ++i)
+    perimeter += len[i] - corner[i].tangent - corner[(i + 1) % n].tangent +
+                 corner[(i + 1) % n].radius * std::abs(corner[(i + 1) % n].turn);
   double s = std::fmod(std::max(0.0, t) * speed_mps, perimeter);
-  for (size_t i = 0; i < waypoints.size(); ++i) {
-    const V a = waypoints[i], b = waypoints[(i + 1) % waypoints.size()];
-    const double len = (b - a).norm();
-    if (s <= len || i + 1 == waypoints.size()) {
-      const V dir = len > 0 ? V((b - a) / len) : V::Zero();
-      *position = a + dir * std::min(s, len);
-      *velocity = dir * speed_mps;
+  for (size_t i = 0; i < n; ++i) {
+    const Corner& next = corner[(i + 1) % n];
+    const double straight = len[i] - corner[i].tangent - next.tangent;
+    const double arc = next.radius * std::abs(next.turn);
+    if (s <= straight || (i + 1 == n && arc == 0)) {
+      *position = waypoints[i] + dir[i] * (corner[i].tangent + std::min(s, straight));
+      *velocity = dir[i] * speed_mps;
       return;
     }
-    s -= len;
+    s -= straight;
+    if (s <= arc || i + 1 == n) {
+      // Tangent direction a = a_in + sign * psi; the centre lies `radius` to the turning
+      // side of every point of the arc: p = centre - sign * radius * left_normal(a).
+      const double sign = next.turn > 0 ? 1.0 : -1.0;
+      const double a_in = Heading(dir[i]);
+      const V entry = waypoints[(i + 1) % n] - dir[i] * next.tangent;
+      const V centre = entry + sign * next.radius * V(-dir[i].y(), dir[i].x());
+      const double a = a_in + sign * std::min(s, arc) / next.radius;
+      const V d = Direction(a);
+      *position = centre - sign * next.radius * V(-d.y(), d.x());
+      *velocity = d * speed_mps;
+      return;
+    }
+    s -= arc;
   }
 }
 
@@ -103,7 +159,13 @@ Scenario Scenario::Make(ScenarioKind kind, uint64_t seed) {
     case ScenarioKind::kMoving:
       // Experiment 2: the robot drives a loop while three people walk around it.
       sc.duration_s_ = 40.0;
-      sc.robot_path_ = {{V(0, 0), V(10, 0), V(10, -8), V(0, -8)}, 0.6};
+      // Corners on arcs at 45 deg/s (radius 0.6 / 0.785 = 0.76 m, 2 s per 90-degree
+      // corner, centripetal acceleration 0.47 m/s^2): a small inspection robot carrying a
+      // PTU and a camera turns at a few tens of degrees a second (differential-drive bases
+      // of its size are limited to ~100-300 deg/s, and are driven well below that with a
+      // payload on a mast so as not to tip it or blur the images). Earlier the heading
+      // jumped 90 degrees between two scans, docs/notes/pointing_corners.md.
+      sc.robot_path_ = {{V(0, 0), V(10, 0), V(10, -8), V(0, -8)}, 0.6, 0.6 / kRobotYawRateRadS};
       sc.walkers_ = {{{V(4, 3), V(13, 2), V(12, -10), V(3, -11)}, 1.3},
                      {{V(14, -5), V(6, -4), V(2, 2)}, 0.9},
                      {{V(-3, -12), V(-2, -2), V(6, -3)}, 1.6}};

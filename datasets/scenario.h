@@ -11,7 +11,8 @@
 //   static  - robot parked at the origin facing +x; two pedestrians walk so that their
 //             order of distance to the robot swaps back and forth (paper, experiment 1);
 //   moving  - the robot drives a 10 m x 8 m loop at 0.6 m/s among three pedestrians
-//             (paper, experiment 2);
+//             (paper, experiment 2), rounding each corner on an arc at a yaw rate of
+//             kRobotYawRateRadS (a robot cannot turn 90 degrees between two scans);
 //   crowded - robot parked; twelve pedestrians on seeded random loops in front of it.
 // Values are immutable after Make; all member functions are const and thread-safe.
 #pragma once
@@ -47,14 +48,29 @@ struct PersonState {
   Eigen::Vector2d legs[2] = {{0, 0}, {0, 0}};  // leg centres, global frame
 };
 
-// A closed loop through waypoints, walked at constant speed from the first waypoint.
+// A closed loop through waypoints, walked at constant speed.
+//
+// turn_radius_m = 0 (walkers): straight legs, sharp corners (the direction of travel jumps
+// at a waypoint); the loop starts at the first waypoint.
+// turn_radius_m > 0 (the robot): each corner is rounded by a circular arc of that radius
+// tangent to both legs (shrunk where a leg is too short to hold both tangents: the
+// tangent length is at most half of each adjacent leg; a reversal, turn >= 179.9 deg,
+// stays sharp), so the direction of travel turns at speed / radius rad/s at most and
+// the path passes within radius * (1 / cos(turn / 2) - 1) of each waypoint (0.41 radius
+// at 90 degrees). The loop starts where the arc of the first waypoint ends, heading
+// along the first leg.
 struct WaypointLoop {
   std::vector<Eigen::Vector2d> waypoints;
   double speed_mps = 1.0;
+  double turn_radius_m = 0.0;
 
-  // Position and velocity at time t >= 0 (a single waypoint: standing still).
+  // Position and velocity at time t >= 0 (a single waypoint: standing still). The
+  // velocity is the direction of travel times the speed, continuous along the arcs.
   void At(double t, Eigen::Vector2d* position, Eigen::Vector2d* velocity) const;
 };
+
+// The simulated robot's yaw rate on its corners, rad/s (moving scenario), see scenario.cc.
+inline constexpr double kRobotYawRateRadS = 0.7853981633974483;  // 45 deg/s
 
 class Scenario {
  public:
@@ -64,11 +80,13 @@ class Scenario {
   double duration_s() const { return duration_s_; }
   const std::vector<WorldPolygon>& World() const { return world_; }
   std::vector<PersonState> PeopleAt(double t) const;
-  // The robot base's true pose; heading along its path (fixed when parked).
+  // The robot base's true pose; heading along its path (fixed when parked), i.e. the
+  // direction of its velocity, which turns at most kRobotYawRateRadS on the corners.
   grid::Pose2D RobotPoseAt(double t) const;
   // The laser's pose in the robot frame (mount offset).
   const grid::Pose2D& laser_mount() const { return laser_mount_; }
   const std::vector<WaypointLoop>& walkers() const { return walkers_; }
+  const WaypointLoop& robot_path() const { return robot_path_; }
 
  private:
   ScenarioKind kind_ = ScenarioKind::kStatic;

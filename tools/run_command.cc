@@ -14,7 +14,9 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   po::options_description opts("options");
   std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu;
   unsigned long seed = 1;
-  double duration = 0, max_coast = 0, min_speed = 0, margin = 0, resolution = 0;
+  double duration = 0, max_coast = 0, min_speed = 0, margin = 0, resolution = 0, ptu_speed = 0,
+         ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0;
+  bool leave = true;
   opts.add_options()
       ("config", po::value(&config_file), "robot configuration (YAML)")
       ("scenario", po::value(&scenario), "static|moving|crowded: simulator, its camera, emulated PTU")
@@ -31,7 +33,14 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("peer", po::value<std::string>(), "use a peer detector instead: opencv-default | dt-svm")
       ("target-max-coast", po::value(&max_coast), "s: a track unmeasured longer is no target (overrides the config)")
       ("target-min-speed", po::value(&min_speed), "m/s: slower tracks are no target (overrides the config)")
+      ("target-min-span", po::value(&min_span), "s: a new track must have moved this long to be a target (overrides the config)")
       ("target-switch-margin", po::value(&margin), "m: keep the target unless another is nearer by more (overrides the config)")
+      ("ptu-speed", po::value(&ptu_speed), "pan speed, steps/s (PS; overrides the config)")
+      ("ptu-acceleration", po::value(&ptu_accel), "pan acceleration, steps/s^2 (PA; overrides the config)")
+      ("anticipation", po::value(&anticipation), "predictive rule: s ahead to anticipate a switch of target, 0 off (overrides the config)")
+      ("walker-memory", po::value(&walker_memory), "s to remember a walker the laser lost at its view's edge, 0 off (overrides the config)")
+      ("leave-for-next", po::value(&leave), "predictive rule: true|false, leave the target for a firm coming one (overrides the config)")
+      ("deadband", po::value(&deadband), "predictive rule: re-aim beyond this part of FOV/2 (overrides the config)")
       ("resolution", po::value(&resolution), "grid cell side, m (overrides the config; runtime default 0.03)")
       ("no-roi", "search whole frames instead of the laser-guided strip")
       ("quiet", "no progress line");
@@ -69,8 +78,15 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     if (vm.count("ptu")) c.ptu_device = ptu;
     if (vm.count("no-roi")) c.roi_detection = false;
     if (vm.count("resolution")) c.grid_resolution_m = resolution;
+    if (vm.count("ptu-speed")) c.speed_steps = ptu_speed;
+    if (vm.count("ptu-acceleration")) c.acceleration_steps = ptu_accel;
+    if (vm.count("anticipation")) c.anticipation_s = anticipation;
+    if (vm.count("deadband")) c.deadband_fraction = deadband;
+    if (vm.count("walker-memory")) c.walker_memory_s = walker_memory;
+    if (vm.count("leave-for-next")) c.leave_for_next = leave;
     if (vm.count("target-max-coast")) c.target_max_coast_s = max_coast;
     if (vm.count("target-min-speed")) c.target_min_speed_mps = min_speed;
+    if (vm.count("target-min-span")) c.target_min_span_s = min_span;
     if (vm.count("target-switch-margin")) c.target_switch_margin_m = margin;
     c.Validate();
   } catch (const std::invalid_argument& e) {

@@ -105,7 +105,12 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("still-min-age", po::value(&m.still_min_age)->default_value(m.still_min_age), "scans an object must be tracked before the step rule applies (0: at once)")
       ("gate-counts", po::value(&m.gate_counts_as_continued)->default_value(m.gate_counts_as_continued), "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans (1/0)")
       ("predict", po::value(&m.predict_velocity)->default_value(m.predict_velocity), "constant-velocity prediction for the gates (1/0)")
-      ("max-step", po::value(&m.max_step_m)->default_value(m.max_step_m), "largest predicted displacement per scan, m");
+      ("max-step", po::value(&m.max_step_m)->default_value(m.max_step_m), "largest predicted displacement per scan, m")
+      ("max-depth", po::value(&m.max_depth_m)->default_value(m.max_depth_m), "line-of-sight test: a cluster deeper than this along the line of sight is a grazing surface, m (0: off)")
+      ("depth-ratio", po::value(&m.depth_ratio)->default_value(m.depth_ratio), "line-of-sight test: ... and deeper than this times its width across it")
+      ("lost-max-scans", po::value(&m.lost_max_scans)->default_value(m.lost_max_scans), "scans a moving object that nothing continues is remembered, unreported (0: off)")
+      ("lost-gate-growth", po::value(&m.lost_gate_growth_m)->default_value(m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost, m")
+      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported (0: off)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--render DIR]", opts, vm))
     return 0;
@@ -189,7 +194,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     const auto& scan = log.scans[k];
     const auto t0 = std::chrono::steady_clock::now();
     const auto stats = grid.InsertScan(scan);
-    const auto det = detector.Detect(grid);
+    const auto det = detector.Detect(grid, {scan.laser_pose.x, scan.laser_pose.y});
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
     total_objects += static_cast<int64_t>(det.objects.size());
@@ -199,7 +204,11 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       if (static_map.NearStatic(o.centroid, static_radius)) ++static_false;
     }
     if (objects) {
-      nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp}};
+      nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp},
+                             {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
+                             {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
+                             {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}};
       auto& arr = line["objects"] = nlohmann::json::array();
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
@@ -272,6 +281,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"track_gate_m", m.track_gate_m}, {"track_min_cells", m.track_min_cells},
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
+                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m},
                   {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +20,35 @@ namespace {
 int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
+}
+
+// The extent of a set of cells as seen from the laser: along the line of sight (range) and
+// across it (bearing times the mean range), bearings relative to the first cell's.
+struct SightExtent {
+  Eigen::Vector2d ref{1, 0};
+  double r_min = 0, r_max = 0, a_min = 0, a_max = 0, r_sum = 0;
+  int n = 0;
+  void Add(const Eigen::Vector2d& d) {
+    const double r = d.norm();
+    if (n == 0) {
+      if (r > 0) ref = d / r;
+      r_min = r_max = r;
+    }
+    const double a = std::atan2(ref.x() * d.y() - ref.y() * d.x(), ref.dot(d));
+    r_min = std::min(r_min, r), r_max = std::max(r_max, r);
+    a_min = std::min(a_min, a), a_max = std::max(a_max, a);
+    r_sum += r;
+    ++n;
+  }
+  double Depth() const { return r_max - r_min; }
+  double Lateral() const { return n > 0 ? r_sum / n * (a_max - a_min) : 0.0; }
+};
+
+// A surface seen at grazing incidence: the cells of one scan spread along the line of sight
+// (successive beams hit it further and further away and cross its own cells free on the
+// way, so Eq. 3 marks them), not across it as on a person's legs.
+bool Grazing(const SightExtent& e, const MovingObjectOptions& o) {
+  return o.max_depth_m > 0 && e.n > 1 && e.Depth() > o.max_depth_m && e.Depth() > o.depth_ratio * e.Lateral();
 }
 
 }  // namespace
@@ -47,6 +77,12 @@ void MovingObjectOptions::Validate() const {
   if (!(max_step_m > 0.0) || !std::isfinite(max_step_m)) Bad("max_step_m", max_step_m, "must be > 0");
   if (static_min_occupied < 1 || static_min_occupied > 16)
     Bad("static_min_occupied", static_min_occupied, "must lie in [1, 16] scans");
+  if (!(max_depth_m >= 0.0) || !std::isfinite(max_depth_m)) Bad("max_depth_m", max_depth_m, "must be >= 0");
+  if (!(depth_ratio >= 0.0) || !std::isfinite(depth_ratio)) Bad("depth_ratio", depth_ratio, "must be >= 0");
+  if (lost_max_scans < 0) Bad("lost_max_scans", lost_max_scans, "must be >= 0");
+  if (!(lost_gate_growth_m >= 0.0) || !std::isfinite(lost_gate_growth_m))
+    Bad("lost_gate_growth_m", lost_gate_growth_m, "must be >= 0");
+  if (min_support_cells < 0) Bad("min_support_cells", min_support_cells, "must be >= 0");
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -67,7 +103,7 @@ bool MovingObjectDetector::StillObject(const Previous& q) const {
   return q.age >= options_.still_min_age && q.velocity.norm() < options_.continue_min_step_m;
 }
 
-MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
+MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser) {
   MovingDetection out;
   const int n = options_.ratio_n;
   candidates_.assign(grid.HitCells().begin(), grid.HitCells().end());
@@ -158,6 +194,8 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
   // Group in order of each cluster's first cell so that ids are deterministic.
   std::vector<int> slot(m, -1);
   std::vector<MovingObject> objects;
+  std::vector<SightExtent> sight;  // per object, with a laser position
+  const bool shape_test = laser != nullptr && options_.max_depth_m > 0;
   for (int i = 0; i < m; ++i) {
     const int root = Find(parent_, i);
     if (slot[root] < 0) {
@@ -165,9 +203,11 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
       MovingObject o;
       o.min = o.max = grid.CellCenter(cells[i]);
       objects.push_back(o);
+      sight.emplace_back();
     }
     MovingObject& o = objects[slot[root]];
     const Eigen::Vector2d p = grid.CellCenter(cells[i]);
+    if (shape_test) sight[slot[root]].Add(p - *laser);
     o.centroid += p;
     o.min = o.min.cwiseMin(p);
     o.max = o.max.cwiseMax(p);
@@ -182,12 +222,16 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
   // shadow, a leg moving along the line of sight), leaving a cluster under min_cells. Such a
   // cluster continues an object of the previous scan when it lies within the gate.
   const double gate2 = options_.track_gate_m * options_.track_gate_m;
+  // A lost object's prediction is less certain: its gates grow by lost_gate_growth_m per
+  // scan lost.
+  const auto grown = [&](int i, double r) { return r + previous_[i].lost * options_.lost_gate_growth_m; };
   const auto nearest_previous = [&](const Eigen::Vector2d& p, double max2) {
     int best = -1;
-    double best2 = max2;
+    double best2 = std::numeric_limits<double>::infinity();
+    const double r = std::sqrt(max2);
     for (int i = 0; i < static_cast<int>(predicted.size()); ++i) {
-      const double d2 = (p - predicted[i]).squaredNorm();
-      if (d2 <= best2) best = i, best2 = d2;
+      const double d2 = (p - predicted[i]).squaredNorm(), g = grown(i, r);
+      if (d2 <= g * g && d2 < best2) best = i, best2 = d2;
     }
     return best;
   };
@@ -195,14 +239,43 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
   // it counts towards continue_max_scans, so that a chain of weak evidence (noise next to a
   // continued object) ends; only a cluster of min_cells starts the count again.
   const bool weak_counts = options_.continue_gate_m > 0 && options_.gate_counts_as_continued;
-  for (MovingObject& o : objects) {
+  std::vector<char> grazing(objects.size(), 0);
+  // Support: an object of fewer moving cells than min_support_cells is reported only when at
+  // least that many of the latest scan's hit cells, not static, lie within cluster_distance_m
+  // of its extent (the person is seen by that many returns, not only its moving ones); else
+  // it is remembered unreported (see lost_max_scans).
+  std::vector<MovingObject> hidden;
+  const auto supported = [&](const MovingObject& o) {
+    if (o.cells >= options_.min_support_cells) return true;
+    const Eigen::Vector2d lo = (o.min.array() - options_.cluster_distance_m).matrix();
+    const Eigen::Vector2d hi = (o.max.array() + options_.cluster_distance_m).matrix();
+    const CellIndex a = grid.WorldToCell(lo), b = grid.WorldToCell(hi);
+    int support = 0;
+    for (const CellIndex& c : grid.HitCells()) {
+      if (c.x < a.x || c.x > b.x || c.y < a.y || c.y > b.y || is_static(c)) continue;
+      if (++support >= options_.min_support_cells) return true;
+    }
+    return false;
+  };
+  for (size_t j = 0; j < objects.size(); ++j) {
+    MovingObject& o = objects[j];
     o.centroid /= o.cells;
+    if (shape_test && Grazing(sight[j], options_)) {
+      grazing[j] = 1;
+      ++out.rejected_grazing;
+      continue;
+    }
     if (o.cells < options_.min_cells) {
       const int i = gate2 > 0 && o.cells >= options_.track_min_cells ? nearest_previous(o.centroid, gate2) : -1;
       // gate_needs_step: like continuation, the gate only keeps a moving object going.
       const bool moving = i < 0 || !options_.gate_needs_step || !StillObject(previous_[i]);
       if (i >= 0 && moving && (!weak_counts || previous_[i].coasted < options_.continue_max_scans)) {
         if (weak_counts) o.coasted = previous_[i].coasted + 1;
+        if (!supported(o)) {
+          ++out.unsupported;
+          hidden.push_back(o);
+          continue;
+        }
         ++out.kept_by_gate;
       } else {
         ++out.dropped_small;
@@ -212,33 +285,44 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
     o.id = static_cast<int>(out.objects.size());
     out.objects.push_back(o);
   }
+  if (out.rejected_grazing > 0) {
+    // The cells of a grazing surface are not moving cells either.
+    std::vector<CellIndex> kept;
+    for (int i = 0; i < m; ++i)
+      if (!grazing[slot[Find(parent_, i)]]) kept.push_back(cells[i]);
+    out.moving_cells = std::move(kept);
+  }
 
   // Track-before-detect continuation: a previous object that no cluster continues takes
   // the hit cells near its predicted position that pass the static-neighbour filter but not
   // Eq. 3 (a walker turning or pausing is hit again where it was; one receding along the
   // line of sight uncovers cells that were in its own shadow, never seen free).
   const double cgate = options_.continue_gate_m;
+  const double own2 = std::max(gate2, cgate * cgate);
+  // Every previous object near a reported one is continued by it (a walker reported as two
+  // leg objects in the last scan and as one now must not get a second, continued object).
+  const auto near_reported = [&](const Eigen::Vector2d& p) {
+    for (const MovingObject& o : out.objects)
+      if ((o.centroid - p).squaredNorm() <= own2) return true;
+    for (const MovingObject& o : hidden)
+      if ((o.centroid - p).squaredNorm() <= own2) return true;
+    return false;
+  };
   if (cgate > 0 && !previous_.empty()) {
-    const double own2 = std::max(gate2, cgate * cgate);
     const auto& hits = grid.HitCells();
     used_.assign(hits.size(), 0);
     // Eq. 3 cells never qualify below (they were clustered above); continued objects take
-    // their cells so that two gates never share one. Every previous object near a reported one is continued by it (a walker reported as two
-    // leg objects in the last scan and as one now must not get a second, continued object).
-    const auto near_reported = [&](const Eigen::Vector2d& p) {
-      for (const MovingObject& o : out.objects)
-        if ((o.centroid - p).squaredNorm() <= own2) return true;
-      return false;
-    };
-    const double cg_cells = cgate / grid.options().resolution_m;
-    const double cg2_cells = cg_cells * cg_cells;
+    // their cells so that two gates never share one.
     for (int i = 0; i < static_cast<int>(previous_.size()); ++i) {
       if (previous_[i].coasted >= options_.continue_max_scans || near_reported(predicted[i])) continue;
       // Only a moving object is continued: weak evidence on a stationary spot is what a
       // ghost on structure looks like (a walker that stops is static by Eq. 3 anyway).
       if (StillObject(previous_[i])) continue;
       const CellIndex pc = grid.WorldToCell(predicted[i]);
+      const double cg_cells = grown(i, cgate) / grid.options().resolution_m;
+      const double cg2_cells = cg_cells * cg_cells;
       MovingObject o;
+      SightExtent extent;
       std::vector<int> taken;
       for (int h = 0; h < static_cast<int>(hits.size()); ++h) {
         if (used_[h]) continue;
@@ -249,6 +333,7 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
         if (grid.CountersAt(c).free < options_.continue_min_free) continue;
         if (is_static(c) || near_static(c)) continue;
         const Eigen::Vector2d p = grid.CellCenter(c);
+        if (shape_test) extent.Add(p - *laser);
         if (o.cells == 0) o.min = o.max = p;
         o.centroid += p;
         o.min = o.min.cwiseMin(p);
@@ -259,9 +344,18 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
       if (o.cells < options_.track_min_cells || o.cells == 0) continue;
       o.centroid /= o.cells;
       if (near_reported(o.centroid)) continue;  // the cells belong to an object reported already
+      if (shape_test && Grazing(extent, options_)) {
+        ++out.rejected_grazing;
+        continue;
+      }
       for (int h : taken) used_[h] = 1;
-      o.id = static_cast<int>(out.objects.size());
       o.coasted = previous_[i].coasted + 1;
+      if (!supported(o)) {
+        ++out.unsupported;
+        hidden.push_back(o);
+        continue;
+      }
+      o.id = static_cast<int>(out.objects.size());
       out.objects.push_back(o);
       ++out.continued;
     }
@@ -271,14 +365,20 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
   // object (the mean of its old velocity and the new step, at most max_step_m).
   std::vector<Previous> next;
   const double assoc2 = std::max(gate2, cgate * cgate);
-  for (size_t j = 0; j < out.objects.size(); ++j) {
+  const size_t reported = out.objects.size();
+  for (size_t j = 0; j < reported + hidden.size(); ++j) {
+    const MovingObject& o = j < reported ? out.objects[j] : hidden[j - reported];
     Previous q;
-    q.centroid = out.objects[j].centroid;
-    q.coasted = out.objects[j].coasted;
+    q.centroid = q.observed = o.centroid;
+    q.coasted = o.coasted;
     const int i = assoc2 > 0 && options_.predict_velocity ? nearest_previous(q.centroid, assoc2) : -1;
+    // Seen but not reported: remembered (observed, so not lost) only with lost_max_scans.
+    if (j >= reported && options_.lost_max_scans == 0) continue;
     if (i >= 0) {
       // The first step is the velocity; later steps are averaged with it.
-      const Eigen::Vector2d step = q.centroid - previous_[i].centroid;
+      // (A lost object's step: the mean per scan since it was last seen, not the jump from
+      // its prediction.)
+      const Eigen::Vector2d step = (q.centroid - previous_[i].observed) / (previous_[i].lost + 1);
       Eigen::Vector2d v = previous_[i].age == 0 ? step : Eigen::Vector2d(0.5 * (previous_[i].velocity + step));
       q.age = previous_[i].age + 1;
       const double norm = v.norm();
@@ -286,6 +386,19 @@ MovingDetection MovingObjectDetector::Detect(const OccupancyGrid& grid) {
       q.velocity = v;
     }
     next.push_back(q);
+  }
+  // Lost objects: a moving object that nothing took up (no cluster near it, no continuation)
+  // is remembered on its prediction, unreported, so that it can be taken up again.
+  if (options_.lost_max_scans > 0) {
+    for (size_t i = 0; i < previous_.size(); ++i) {
+      const Previous& p = previous_[i];
+      if (p.lost >= options_.lost_max_scans || StillObject(p) || near_reported(predicted[i])) continue;
+      Previous q = p;
+      q.centroid = predicted[i];
+      ++q.lost;
+      next.push_back(q);
+      ++out.lost;
+    }
   }
   previous_ = std::move(next);
   return out;

@@ -33,7 +33,16 @@
 // continues an object whose displacement is at least continue_min_step_m per scan: a ghost
 // on structure stands still (a walker that stops is static by Eq. 3 anyway). Objects after
 // the Eq. 3 ones (ids continue) are the continued ones, MovingObject::coasted > 0.
-// The SPEC §3 rules without any of this: track_gate_m = 0, continue_gate_m = 0.
+// Line-of-sight shape test (Detect(grid, laser) only, max_depth_m > 0): a cluster spread
+// along the line of sight (deeper than max_depth_m and depth_ratio times its width) is a
+// surface seen at grazing incidence and is dropped with its cells.
+// Support (min_support_cells): an object of fewer moving cells is reported only when that
+// many non-static hit cells of the scan lie near it; otherwise it is remembered unreported.
+// Lost objects (lost_max_scans): a moving object nothing takes up is remembered, unreported,
+// on its prediction (gates growing by lost_gate_growth_m per scan) so that the gate or the
+// continuation can take it up when it is seen again (docs/notes/grid_turns.md).
+// The SPEC §3 rules without any of this: track_gate_m = 0, continue_gate_m = 0,
+// max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0.
 //
 // Thread safety: Detect reuses scratch buffers, so one detector per thread.
 #pragma once
@@ -88,6 +97,22 @@ struct MovingObjectOptions {
   bool gate_counts_as_continued = false;
   bool predict_velocity = true;  // constant-velocity prediction for the gates
   double max_step_m = 0.1;       // largest predicted displacement per scan, m (> 0)
+  // Line-of-sight shape test (needs the laser position, Detect(grid, laser)): a cluster whose
+  // cells span more than max_depth_m along the line of sight from the laser, and more than
+  // depth_ratio times their extent across it, is a surface seen at grazing incidence, not a
+  // person (one scan hits a person within ~0.35 m in depth: two legs 0.2 m apart). 0: off.
+  double max_depth_m = 0.3;
+  double depth_ratio = 3.0;
+  // Lost objects: a moving object of the previous scan that nothing continues is kept,
+  // unreported, on its constant-velocity prediction for up to this many scans, so that the
+  // gate and the continuation can take it up again when it reappears (it left the field of
+  // view or was occluded). 0: forgotten at once.
+  int lost_max_scans = 40;
+  double lost_gate_growth_m = 0.02;  // the gates of a lost object grow by this per scan lost, m
+  // Support (see the .cc): an object of fewer moving cells than this is reported only when
+  // this many non-static hit cells of the latest scan lie within cluster_distance_m of it.
+  // 0 or 1: off.
+  int min_support_cells = 3;
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -102,6 +127,9 @@ struct MovingDetection {
   int dropped_small = 0;        // clusters under min_cells (and not kept by the gate)
   int kept_by_gate = 0;         // clusters under min_cells kept by the hysteresis gate
   int continued = 0;            // objects continued from hit, non-static cells (no Eq. 3 cluster)
+  int rejected_grazing = 0;     // clusters rejected by the line-of-sight shape test
+  int lost = 0;                 // objects kept unreported (lost_max_scans)
+  int unsupported = 0;          // objects not reported for want of support (min_support_cells)
 };
 
 class MovingObjectDetector {
@@ -112,7 +140,12 @@ class MovingObjectDetector {
   // in order (Reset() forgets them).
   // Requires grid.options().collect_observed_occupied when candidates == kAllObserved
   // (throws std::invalid_argument otherwise).
-  MovingDetection Detect(const OccupancyGrid& grid);
+  // Detect(grid) skips the line-of-sight shape test (max_depth_m), which needs the laser
+  // position of the latest scan (global frame): Detect(grid, laser).
+  MovingDetection Detect(const OccupancyGrid& grid) { return DetectImpl(grid, nullptr); }
+  MovingDetection Detect(const OccupancyGrid& grid, const Eigen::Vector2d& laser) {
+    return DetectImpl(grid, &laser);
+  }
 
   // Eq. 3 for one cell of the grid as of its latest scan.
   static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
@@ -122,6 +155,7 @@ class MovingObjectDetector {
   const MovingObjectOptions& options() const { return options_; }
 
  private:
+  MovingDetection DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser);
   MovingObjectOptions options_;
   std::vector<int> order_, parent_;
   std::vector<CellIndex> candidates_;
@@ -132,6 +166,8 @@ class MovingObjectDetector {
     Eigen::Vector2d velocity{0, 0};
     int coasted = 0;
     int age = 0;  // scans it has been associated with an object of the scan before
+    int lost = 0;  // scans it has not been seen (lost_max_scans); centroid is then predicted
+    Eigen::Vector2d observed{0, 0};  // where it was last seen
   };
   bool StillObject(const Previous& q) const;
   std::vector<Previous> previous_;

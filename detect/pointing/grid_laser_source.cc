@@ -43,7 +43,8 @@ bool GridLaserSource::Next(LaserFrame* frame) {
   bool has_truth = false;
   if (!provider_(&scan_, &truth, &has_truth)) return false;
   grid_.InsertScan(scan_);
-  detection_ = detector_.Detect(grid_);
+  // With the laser position: the line-of-sight shape test needs it (moving_object_detector.h).
+  detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
   frame->t = scan_.timestamp;
   frame->robot = {scan_.robot_pose.x, scan_.robot_pose.y, scan_.robot_pose.theta};
   frame->objects.clear();

@@ -94,4 +94,21 @@ double PtuMotionModel::TravelTime(double distance, double speed, double accelera
   return 2 * (peak - b) / acceleration;
 }
 
+double PtuMotionModel::TimeToPass(double distance, double covered, double speed,
+                                  double acceleration, double base_speed) {
+  const double d = std::abs(distance);
+  const double x = std::clamp(std::abs(covered), 0.0, d);
+  if (d == 0) return 0;
+  const double b = std::min(base_speed, speed);
+  // The same profile as TravelTime: ramp from b to `peak` over `ramp` steps, cruise, and
+  // the mirror image down to rest.
+  const double peak = d >= (speed * speed - b * b) / acceleration ? speed
+                                                                   : std::sqrt(acceleration * d + b * b);
+  const double ramp = (peak * peak - b * b) / (2 * acceleration);
+  const auto ramp_time = [&](double s) { return (std::sqrt(b * b + 2 * acceleration * s) - b) / acceleration; };
+  if (x <= ramp) return ramp_time(x);
+  if (x <= d - ramp) return (peak - b) / acceleration + (x - ramp) / peak;
+  return TravelTime(d, speed, acceleration, base_speed) - ramp_time(d - x);
+}
+
 }  // namespace lookout::pointing

@@ -44,6 +44,10 @@ class PtuMotionModel {
   // Time to travel `distance` steps starting and ending at rest.
   static double TravelTime(double distance, double speed, double acceleration,
                            double base_speed = 0);
+  // Time at which such a move of `distance` steps has covered `covered` steps (clamped to
+  // [0, |distance|]): the predictive rule's time to pass a point on the way.
+  static double TimeToPass(double distance, double covered, double speed, double acceleration,
+                           double base_speed = 0);
 
  private:
   PtuAxisOptions options_;

@@ -88,6 +88,9 @@ void RobotConfig::Validate() const {
   if (!(target_max_coast_s >= 0)) bad("pointing.target_max_coast_s", std::to_string(target_max_coast_s));
   if (!(target_min_speed_mps >= 0))
     bad("pointing.target_min_speed_mps", std::to_string(target_min_speed_mps));
+  if (!(anticipation_s >= 0)) bad("pointing.anticipation_s", std::to_string(anticipation_s));
+  if (!(target_min_span_s >= 0)) bad("pointing.target_min_span_s", std::to_string(target_min_span_s));
+  if (!(walker_memory_s >= 0)) bad("pointing.walker_memory_s", std::to_string(walker_memory_s));
   if (!(target_switch_margin_m >= 0))
     bad("pointing.target_switch_margin_m", std::to_string(target_switch_margin_m));
   if (render_every < 1) bad("output.render_every", std::to_string(render_every));
@@ -165,7 +168,12 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"deadband_fraction", num(&c.deadband_fraction, "pointing.deadband_fraction")},
            {"target_max_coast_s", num(&c.target_max_coast_s, "pointing.target_max_coast_s")},
            {"target_min_speed_mps", num(&c.target_min_speed_mps, "pointing.target_min_speed_mps")},
-           {"target_switch_margin_m", num(&c.target_switch_margin_m, "pointing.target_switch_margin_m")}});
+           {"target_min_span_s", num(&c.target_min_span_s, "pointing.target_min_span_s")},
+           {"target_switch_margin_m", num(&c.target_switch_margin_m, "pointing.target_switch_margin_m")},
+           {"anticipation_s", num(&c.anticipation_s, "pointing.anticipation_s")},
+           {"walker_memory_s", num(&c.walker_memory_s, "pointing.walker_memory_s")},
+           {"leave_for_next", [&](const YAML::Node& n) {
+              c.leave_for_next = As<bool>(name, "pointing.leave_for_next", n); }}});
   Section(name, root, "output",
           {{"json", str(&c.json, "output.json")},
            {"summary", str(&c.summary, "output.summary")},

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "detect/pointing/pedestrian_fusion.h"
@@ -40,6 +41,14 @@ void RuntimeOptions::Validate() const {
     Bad("target_min_speed_mps", target_min_speed_mps, "must be >= 0");
   if (!(target_speed_window_s > 0))
     Bad("target_speed_window_s", target_speed_window_s, "must be > 0");
+  if (!(target_speed_min_span_s >= 0))
+    Bad("target_speed_min_span_s", target_speed_min_span_s, "must be >= 0");
+  if (!(anticipation_s >= 0)) Bad("anticipation_s", anticipation_s, "must be >= 0");
+  if (!(anticipation_step_s > 0))
+    Bad("anticipation_step_s", anticipation_step_s, "must be > 0");
+  memory.Validate();
+  if (!(laser_fov_rad > 0 && laser_fov_rad <= 2 * M_PI)) Bad("laser_fov_rad", laser_fov_rad, "must be in (0, 2 pi]");
+  if (!(robot_motion_window_s > 0)) Bad("robot_motion_window_s", robot_motion_window_s, "must be > 0");
   if (!(target_switch_margin_m >= 0))
     Bad("target_switch_margin_m", target_switch_margin_m, "must be >= 0");
 }
@@ -64,25 +73,72 @@ RobotRuntime::RobotRuntime(const RuntimeOptions& options, LaserSource& laser,
     : options_(options),
       geometry_(options.camera),
       planner_(options.planner),
+      memory_options_(options.memory),
       laser_(laser),
       camera_(camera),
       detector_(std::move(detector)),
       ptu_(ptu),
       set_time_(std::move(set_time)) {
   options_.Validate();
+  memory_options_.laser_fov_rad = options_.laser_fov_rad;
 }
 
-bool RobotRuntime::Eligible(const grid::Track& track, double t, bool is_target,
+bool RobotRuntime::Eligible(const grid::Track& track, double t, bool known_walker,
                             const std::deque<TrackSample>& samples) const {
   if (t - track.last_measurement > options_.target_max_coast_s) return false;
   // The speed test is for becoming the target: a walker turning round at the end of its
   // path gets nowhere for a moment but stays the target.
-  if (options_.target_min_speed_mps <= 0 || is_target) return true;
+  if (options_.target_min_speed_mps <= 0 || known_walker) return true;
   if (samples.size() < 2) return false;
   const double span = samples.back().t - samples.front().t;
-  if (span < options_.target_speed_window_s / 4) return false;
+  if (span < std::min(options_.target_speed_min_span_s, options_.target_speed_window_s)) return false;
   const double travelled = (samples.back().position - samples.front().position).norm();
   return travelled >= options_.target_min_speed_mps * span;
+}
+
+RobotRuntime::Switch RobotRuntime::PredictSwitch(const grid::Track& target,
+                                                 const std::vector<Prospect>& prospects,
+                                                 const Pose2D& robot, const RobotMotion& motion,
+                                                 double t) const {
+  // Constant-velocity predictions of the prospects and a constant twist of the robot: the
+  // first time within the horizon at which the nearest of those inside the laser's view is
+  // not the target (a track walking into the blind sector stops being a candidate; a
+  // nearer one closing in, or a remembered walker the robot's turn brings back, becomes
+  // the target).
+  const double accel = options_.tracker.accel_noise;
+  // A person is in the laser's view while its centre is body_half_width_m inside the edge
+  // (WalkerMemory::InLaserView): a walker heading out is lost before its centre crosses.
+  const auto in_view = [&](const Pose2D& pose, const Eigen::Vector2d& p, double* d) {
+    const Eigen::Vector2d local = GlobalToRobot(pose, p);
+    *d = local.norm();
+    const double margin = std::atan2(memory_options_.body_half_width_m, std::max(*d, 1e-6));
+    return std::abs(std::atan2(local.y(), local.x())) < options_.laser_fov_rad / 2 - margin;
+  };
+  const int steps = static_cast<int>(std::floor(options_.anticipation_s / options_.anticipation_step_s + 1e-9));
+  std::set<int> seen_in_view;  // prospects inside the laser's view at an earlier step
+  for (int k = 0; k <= steps; ++k) {
+    const double tau = k * options_.anticipation_step_s;
+    const Pose2D ahead = PredictPose(robot, motion, tau);
+    double best_d = std::numeric_limits<double>::infinity();
+    const Prospect* best = nullptr;
+    double d = 0;
+    const bool target_in_view =
+        in_view(ahead, grid::ObjectTracker::Predict(target, t + tau, accel).position, &d);
+    if (target_in_view) best_d = d;
+    std::set<int> in_view_now;
+    for (const Prospect& p : prospects) {
+      if (p.track->id == target.id) continue;
+      if (!in_view(ahead, grid::ObjectTracker::Predict(*p.track, t + tau, accel).position, &d)) continue;
+      in_view_now.insert(p.track->id);
+      if (d < best_d) {
+        best_d = d;
+        best = &p;
+      }
+    }
+    if (best) return {best, tau, !target_in_view || (k > 0 && !seen_in_view.count(best->track->id))};
+    seen_in_view = std::move(in_view_now);
+  }
+  return {};
 }
 
 std::vector<cv::Rect> RobotRuntime::Detect(const cv::Mat& image, const TargetView& view,
@@ -137,7 +193,11 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
   LaserFrame lf;
   CameraFrame cf;
   std::map<int, std::deque<TrackSample>> history;  // measured positions per track id
+  std::deque<std::pair<double, Pose2D>> poses;     // the robot's, over the motion window
   int target_id = -1;
+  WalkerMemory memory(memory_options_);
+  std::map<int, Eigen::Vector2d> walkers;  // the previous cycle's candidate targets, velocity
+  int leaving_for = -1;   // the camera left the target for this coming one last cycle
 
   for (;;) {
     if (options_.max_cycles > 0 && s.cycles >= options_.max_cycles) break;
@@ -152,6 +212,15 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
     rec.t = lf.t;
     rec.robot = lf.robot;
     tracker.Update(lf.t, lf.objects);
+    // The robot's twist from its poses over the last robot_motion_window_s.
+    poses.push_back({lf.t, lf.robot});
+    while (poses.size() > 2 && lf.t - poses[1].first >= options_.robot_motion_window_s) poses.pop_front();
+    RobotMotion motion;
+    if (const double span = lf.t - poses.front().first; span > 0) {
+      const Pose2D& p0 = poses.front().second;
+      motion.velocity = Eigen::Vector2d(lf.robot.x - p0.x, lf.robot.y - p0.y) / span;
+      motion.yaw_rate = WrapAngle(lf.robot.theta - p0.theta) / span;
+    }
 
     if (set_time_) set_time_(lf.t);
     if (const auto pan = ptu_.ReadPan()) {
@@ -177,13 +246,31 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       return std::none_of(tracker.tracks().begin(), tracker.tracks().end(),
                           [&](const grid::Track& tr) { return tr.id == kv.first; });
     });
+    if (options_.walker_memory) memory.Update(lf.t, lf.robot, tracker.tracks(), walkers);
+    walkers.clear();
     const grid::Track* target = nullptr;
     const grid::Track* previous = nullptr;
+    std::vector<Prospect> prospects;  // measured confirmed tracks, remembered walkers
+    std::vector<grid::Track> remembered;
+    for (const RememberedWalker& e : memory.entries()) remembered.push_back(e.AsTrack(lf.t));
     double best = std::numeric_limits<double>::infinity();
     for (const grid::Track& tr : tracker.tracks()) {
       if (!tr.confirmed) continue;
       rec.tracks.push_back(tr);
-      if (!Eligible(tr, lf.t, tr.id == target_id, history[tr.id])) continue;
+      const bool measured = lf.t - tr.last_measurement <= options_.target_max_coast_s;
+      const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id),
+                                     history[tr.id]);
+      // A measured track too young for the speed test may be the coming target: framing
+      // it early keeps the current target in view and costs nothing if it is structure.
+      if (measured) prospects.push_back({&tr, eligible || memory.Adopted(tr.id)});
+      if (!eligible) continue;
+      const std::deque<TrackSample>& h = history[tr.id];
+      const double span = h.size() > 1 ? h.back().t - h.front().t : 0.0;
+      // The walker's velocity for the memory: its mean over the speed window.
+      walkers[tr.id] = span >= std::min(options_.target_speed_min_span_s,
+                                        options_.target_speed_window_s)
+                           ? Eigen::Vector2d((h.back().position - h.front().position) / span)
+                           : tr.velocity;
       const double d = (tr.position - robot_xy).norm();
       if (tr.id == target_id) previous = &tr;
       if (d < best) {
@@ -196,14 +283,34 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       target = previous;
     target_id = target ? target->id : -1;
 
+    rec.remembered = memory.entries();
     TargetView view;
+    if (!target) leaving_for = -1;
     if (target) {
       rec.target_id = target->id;
       rec.target_position = target->position;
       rec.target_velocity = target->velocity;
+      PlanContext context;
+      context.robot_motion = motion;
+      if (options_.planner.rule == PointingRule::kPredictive && options_.anticipation_s > 0) {
+        for (const grid::Track& r : remembered) prospects.push_back({&r, true, true});
+        if (const Switch sw = PredictSwitch(*target, prospects, lf.robot, motion, lf.t); sw.next) {
+          context.next = sw.next->track;
+          context.next_in_s = sw.in_s;
+          context.may_leave = options_.leave_for_next && sw.next->walker &&
+                              (sw.at_view_edge || sw.next->remembered);
+          context.leaving = leaving_for == context.next->id;
+          rec.next_target_id = context.next->id;
+          rec.next_in_s = sw.in_s;
+          rec.next_remembered = sw.next->remembered;
+        }
+      }
       const PanDecision dec = planner_.Plan(geometry_, lf.robot, *target, lf.t, known_pan,
-                                            last_command, dyn, options_.tracker.accel_noise);
+                                            last_command, dyn, options_.tracker.accel_noise,
+                                            context);
       rec.aim_bearing = dec.aim_bearing;
+      rec.left_for_next = dec.left_for_next;
+      leaving_for = dec.left_for_next ? context.next->id : -1;
       if (dec.command) {
         rec.pan_command = dec.command;
         ++s.pan_commands;

@@ -31,6 +31,7 @@
 #include "detect/pointing/camera_geometry.h"
 #include "detect/pointing/pan_planner.h"
 #include "detect/pointing/pan_unit.h"
+#include "detect/pointing/walker_memory.h"
 
 namespace lookout::pointing {
 
@@ -93,10 +94,15 @@ struct RuntimeOptions {
   //    gaps of a walker are bridged by the grid's continuation, MovingObjectOptions, so
   //    the default allows two scans);
   //  - it moved at target_min_speed_mps or more, measured as its displacement over the last
-  //    target_speed_window_s (over its life when younger, once at least a quarter of the
-  //    window old): structure that flickers as "moving" while the robot drives jitters in
-  //    place, a walker does not (this test is for becoming the target: the current target
-  //    stays a candidate while measured, e.g. while turning round);
+  //    target_speed_window_s (over its life when younger, once at least
+  //    target_speed_min_span_s old): structure that flickers as "moving" while the robot
+  //    drives jitters in place, a walker does not; the edge of a box face that the robot
+  //    uncovers as it drives past slides along the face for a few tenths of a second
+  //    (0.6 m/s on the moving scenario, t = 37.6 s), hence 0.75 s rather than 0.25 s
+  //    (measured, docs/notes/pointing_corners.md). This test is for becoming the target:
+  //    the current target stays a candidate while measured (e.g. while turning round), and
+  //    so does a track that took over a remembered walker (WalkerMemory::Adopted: it is
+  //    known to walk);
   // and the current target stays the target unless another candidate is nearer by more
   // than target_switch_margin_m (hysteresis; 0 by measurement: the nearest is the target).
   // 1e9 / 0 / any / 0: every confirmed track, nearest first (the paper's rule).
@@ -104,7 +110,30 @@ struct RuntimeOptions {
   double target_max_coast_s = 0.05;
   double target_min_speed_mps = 0.3;
   double target_speed_window_s = 1.0;
+  double target_speed_min_span_s = 0.75;
   double target_switch_margin_m = 0.0;
+  // Predictive rule, anticipating a switch of target: the candidates (and the robot) are
+  // predicted up to anticipation_s ahead, every anticipation_step_s; the first one then
+  // nearest and inside the laser's view (laser_fov_rad about the robot's x axis: a track
+  // heading into the blind sector behind the robot is about to stop being a candidate)
+  // that is not the current target is passed to the planner as the coming target, with
+  // the time to the switch (PlanContext::next, next_in_s). Candidates: the measured
+  // confirmed tracks (young ones too, for framing only) and, with walker_memory, the
+  // walkers the laser lost at its view's edge (WalkerMemory), predicted back into view,
+  // e.g. by the robot's turn. 0: off.
+  double anticipation_s = 0.6;
+  double anticipation_step_s = 0.05;
+  double laser_fov_rad = 4.71238898038469;  // 270 deg, the UTM-30LX
+  // walker_memory: both rules use it for the target choice (a track that takes over a
+  // remembered walker skips the speed test), the predictive rule also as prospects.
+  bool walker_memory = true;
+  // When the coming target and the current one do not fit in the view together and the
+  // switch is a firm one (PlanContext::may_leave), the camera may leave the target before
+  // the switch (PanPlanner). false: the target is always kept in view while it is one.
+  bool leave_for_next = true;
+  WalkerMemoryOptions memory;  // its laser_fov_rad is taken from laser_fov_rad above
+  // The robot's twist for the predictions is its displacement over this window of poses.
+  double robot_motion_window_s = 0.1;
   double camera_rate_hz = 25;      // frames grabbed at most this often (laser time)
   // Laser-guided detection: search only a strip around Tu, rescaled so that a person at
   // the target's range is 96 px tall (the H96 window convention). Off: whole frames.
@@ -131,6 +160,11 @@ struct CycleRecord {
   double target_range = 0;
   std::optional<double> pan_command;  // sent this cycle
   double aim_bearing = 0;
+  int next_target_id = -1;         // predictive: the coming target anticipated, -1 when none
+  bool next_remembered = false;    // ...a walker the laser lost (WalkerMemory), predicted
+  double next_in_s = 0;            // ...predicted the nearest this far ahead
+  bool left_for_next = false;      // the camera left the target for the coming one
+  std::vector<RememberedWalker> remembered;  // the walker memory's entries
   bool target_in_view = false;     // by the track and the reported pan
   double predicted_column = 0;     // Tu, valid when target_in_view
   bool camera_frame = false;       // a frame was grabbed and searched this cycle
@@ -189,14 +223,33 @@ class RobotRuntime {
     double t;
     Eigen::Vector2d position;
   };
-  // The candidate test of RuntimeOptions (coasting, speed over the window of `samples`).
-  bool Eligible(const grid::Track& track, double t, bool is_target,
+  // The candidate test of RuntimeOptions (coasting, speed over the window of `samples`;
+  // `known_walker`: the current target or a track that took over a remembered walker).
+  bool Eligible(const grid::Track& track, double t, bool known_walker,
                 const std::deque<TrackSample>& samples) const;
+  struct Prospect {
+    const grid::Track* track;
+    bool walker;  // a candidate target, a walker taken over from the memory, or remembered
+    bool remembered = false;  // a WalkerMemory entry (out of the laser's view until now)
+  };
+  struct Switch {
+    const Prospect* next = nullptr;
+    double in_s = 0;
+    // At the laser view's edge: the target is then out of the view, or the next one was
+    // out of it a step earlier (not a crossing of two distances, where near-ties make
+    // the prediction fragile).
+    bool at_view_edge = false;
+  };
+  // The first prospect predicted to be the nearest inside the laser's view within
+  // anticipation_s while not being `target` (RuntimeOptions), or none.
+  Switch PredictSwitch(const grid::Track& target, const std::vector<Prospect>& prospects,
+                       const Pose2D& robot, const RobotMotion& motion, double t) const;
   std::vector<cv::Rect> Detect(const cv::Mat& image, const TargetView& view, cv::Rect* roi);
 
   RuntimeOptions options_;
   CameraGeometry geometry_;
   PanPlanner planner_;
+  WalkerMemoryOptions memory_options_;
   LaserSource& laser_;
   CameraSource* camera_;
   PedestrianDetector detector_;

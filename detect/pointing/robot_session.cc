@@ -36,6 +36,12 @@ nlohmann::json CycleJson(const CycleRecord& r) {
                       {"vx", tr.velocity.x()}, {"vy", tr.velocity.y()},
                       {"measured", tr.measured}});
   j["tracks"] = tracks;
+  nlohmann::json remembered = nlohmann::json::array();
+  for (const auto& e : r.remembered) {
+    const Eigen::Vector2d p = e.At(r.t);
+    remembered.push_back({{"id", e.id}, {"x", p.x()}, {"y", p.y()}, {"lost_t", e.lost_t}});
+  }
+  j["remembered"] = remembered;
   if (r.target_id >= 0) {
     j["target"] = {{"id", r.target_id},
                    {"x", r.target_position.x()}, {"y", r.target_position.y()},
@@ -43,6 +49,11 @@ nlohmann::json CycleJson(const CycleRecord& r) {
                    {"range", r.target_range},
                    {"pan_command", r.pan_command ? nlohmann::json(*r.pan_command) : nlohmann::json()},
                    {"in_view", r.target_in_view},
+                   {"next_id", r.next_target_id >= 0 ? nlohmann::json(r.next_target_id) : nlohmann::json()},
+                   {"next_remembered", r.next_remembered},
+                   {"next_in_s", r.next_in_s},
+                   {"left_for_next", r.left_for_next},
+                   {"aim_bearing", r.aim_bearing},
                    {"predicted_column", r.target_in_view ? nlohmann::json(r.predicted_column) : nlohmann::json()},
                    {"is_pedestrian", r.camera_frame ? nlohmann::json(r.is_pedestrian) : nlohmann::json()}};
   } else {
@@ -186,7 +197,12 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   ro.roi_detection = config.roi_detection;
   ro.target_max_coast_s = config.target_max_coast_s;
   ro.target_min_speed_mps = config.target_min_speed_mps;
+  ro.target_speed_min_span_s = config.target_min_span_s;
   ro.target_switch_margin_m = config.target_switch_margin_m;
+  ro.anticipation_s = config.anticipation_s;
+  ro.walker_memory = config.walker_memory_s > 0;
+  if (ro.walker_memory) ro.memory.hold_s = config.walker_memory_s;
+  ro.leave_for_next = config.leave_for_next;
 
   RobotRuntime runtime(ro, laser, camera.get(), detector, ptu,
                        [sim_time](double t) { sim_time->store(t); });

@@ -82,7 +82,127 @@ std::vector<bool> IntoBlindSector(const MovingObjectOptions& m) {
   return found;
 }
 
+// Like IntoBlindSector, but for the scans with body y in [0.47, 0.6) the laser sees nothing
+// in the sector (both legs inside it: the walker too is hidden, as when it leaves the field
+// of view). Returns, per scan with body y in [0.65, 0.82] (seen again, legs still inside the
+// sector: no Eq. 3 cell), whether one object lay within 0.25 m of the walker.
+std::vector<bool> ThroughAGap(const MovingObjectOptions& m) {
+  OccupancyGrid grid(Grid());
+  MovingObjectDetector detector(m);
+  std::mt19937 rng(5);
+  std::vector<bool> found;
+  Eigen::Vector2d body(3.0, -1.5);
+  const double from = std::atan2(0.3, 3.0), to = std::atan2(1.0, 3.0);
+  for (int k = 0; k < 90; ++k) {
+    body.y() += 0.03;
+    LaserScan s = LegsScan(body, rng, from, to);
+    const bool hidden = body.y() >= 0.47 && body.y() < 0.6;
+    if (hidden)
+      for (int i = 0; i < static_cast<int>(s.ranges.size()); ++i)
+        if (s.Angle(i) >= from && s.Angle(i) < to) s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
+    grid.InsertScan(s);
+    const auto det = detector.Detect(grid, Eigen::Vector2d::Zero());
+    if (hidden) EXPECT_TRUE(det.objects.empty()) << "unseen, yet reported";
+    if (body.y() < 0.65 || body.y() > 0.82) continue;
+    found.push_back(det.objects.size() == 1 && (det.objects[0].centroid - body).norm() < 0.25);
+  }
+  return found;
+}
+
+// A fan of 9 beams 0.25 deg apart around bearing 4 deg from a laser at the origin: 12 scans
+// that see through (range 8 m), then one whose beams end at `ranges(i)`.
+template <typename Ranges>
+MovingDetection FanThenHits(MovingObjectDetector& detector, Ranges ranges, bool with_laser) {
+  OccupancyGrid grid(Grid());
+  LaserScan s;
+  s.start_angle = 4.0 * M_PI / 180;
+  s.angle_increment = 0.25 * M_PI / 180;
+  s.max_range = 30;
+  s.ranges.assign(9, 8.0f);
+  for (int k = 0; k < 12; ++k) grid.InsertScan(s);
+  for (int i = 0; i < 9; ++i) s.ranges[i] = static_cast<float>(ranges(i));
+  grid.InsertScan(s);
+  return with_laser ? detector.Detect(grid, Eigen::Vector2d::Zero()) : detector.Detect(grid);
+}
+
 }  // namespace
+
+// Hits spread along the line of sight (a surface at grazing incidence: each beam ends
+// further along it, in cells the other beams crossed free) are Eq. 3-moving but not a person;
+// the same number of hits across the line of sight (a leg's front) is one.
+TEST(MovingObjectDetectorTest, GrazingSurfaceIsNotAMovingObject) {
+  MovingObjectDetector detector({});
+  const auto along = [](int i) { return 4.0 + 0.1 * i; };  // 0.8 m deep, 0.17 m wide
+  const auto across = [](int) { return 4.0; };
+  const auto grazing = FanThenHits(detector, along, true);
+  EXPECT_TRUE(grazing.objects.empty());
+  EXPECT_EQ(grazing.rejected_grazing, 1);
+  EXPECT_GE(grazing.eq3_moving, 3);          // the hits passed Eq. 3 ...
+  EXPECT_TRUE(grazing.moving_cells.empty());  // ... and none is left moving
+  detector.Reset();
+  const auto leg = FanThenHits(detector, across, true);
+  ASSERT_EQ(leg.objects.size(), 1u);
+  EXPECT_EQ(leg.rejected_grazing, 0);
+  // Without the laser position there is no line of sight: the test is skipped.
+  detector.Reset();
+  EXPECT_EQ(FanThenHits(detector, along, false).objects.size(), 1u);
+  MovingObjectOptions off;
+  off.max_depth_m = 0;
+  MovingObjectDetector plain(off);
+  EXPECT_EQ(FanThenHits(plain, along, true).objects.size(), 1u);
+}
+
+// A cluster under min_cells kept by the hysteresis gate is reported only when the scan has
+// min_support_cells non-static hits there: a person seen by 2 returns is not reported.
+TEST(MovingObjectDetectorTest, ObjectNeedsSupportOfMinSupportHits) {
+  for (const int support : {0, 3}) {
+    MovingObjectOptions m;
+    m.min_support_cells = support;
+    OccupancyGrid grid(Grid());
+    MovingObjectDetector detector(m);
+    LaserScan s;
+    s.start_angle = 4.0 * M_PI / 180;
+    s.angle_increment = 0.25 * M_PI / 180;
+    s.max_range = 30;
+    s.ranges.assign(9, 8.0f);
+    for (int k = 0; k < 12; ++k) grid.InsertScan(s);
+    // An object approaching along the line of sight (3 cm a scan) seen by 5 beams, ...
+    for (int k = 0; k < 5; ++k) {
+      for (int i = 0; i < 9; ++i) s.ranges[i] = i >= 2 && i < 7 ? static_cast<float>(4.0 - 0.03 * k) : 8.0f;
+      grid.InsertScan(s);
+      ASSERT_EQ(detector.Detect(grid, Eigen::Vector2d::Zero()).objects.size(), 1u) << "scan " << k;
+    }
+    // ... then by 2: a cluster of 2 cells within the gate.
+    for (int i = 0; i < 9; ++i) s.ranges[i] = i == 4 || i == 5 ? static_cast<float>(4.0 - 0.03 * 5) : 8.0f;
+    grid.InsertScan(s);
+    const auto det = detector.Detect(grid, Eigen::Vector2d::Zero());
+    if (support == 0) {
+      EXPECT_EQ(det.objects.size(), 1u);
+      EXPECT_EQ(det.kept_by_gate, 1);
+    } else {
+      EXPECT_TRUE(det.objects.empty());
+      EXPECT_EQ(det.unsupported, 1);
+    }
+  }
+}
+
+// A walker that leaves the field of view for a few scans and comes back where Eq. 3 cannot
+// see it (free space never observed) is taken up again by the continuation from the lost
+// object's prediction; forgotten at once (lost_max_scans = 0), it is not found again.
+TEST(MovingObjectDetectorTest, LostObjectIsTakenUpAgain) {
+  MovingObjectOptions with;
+  with.continue_max_scans = 20;  // continued before and after the gap
+  MovingObjectOptions without = with;
+  without.lost_max_scans = 0;
+  const auto a = ThroughAGap(with);
+  const auto b = ThroughAGap(without);
+  ASSERT_GE(a.size(), 5u);
+  int found_with = 0, found_without = 0;
+  for (bool f : a) found_with += f;
+  for (bool f : b) found_without += f;
+  EXPECT_GE(found_with, static_cast<int>(a.size()) - 1);
+  EXPECT_EQ(found_without, 0);
+}
 
 TEST(MovingObjectDetectorTest, WalkerIsOneMovingObjectAtTheRightPlace) {
   OccupancyGrid grid(Grid());
@@ -129,6 +249,7 @@ TEST(MovingObjectDetectorTest, ContinuationKeepsAWalkerWithoutEq3Cells) {
   with.continue_max_scans = 10;
   MovingObjectOptions without = with;
   without.continue_gate_m = 0;
+  without.lost_max_scans = 0;  // nor the memory of lost objects
   const auto a = IntoBlindSector(with);
   const auto b = IntoBlindSector(without);
   ASSERT_GE(a.size(), 8u);
@@ -196,6 +317,18 @@ TEST(MovingObjectDetectorTest, StaticRulesAreSelectableAndChecked) {
   EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
   c = {};
   c.max_step_m = 0;
+  EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
+  c = {};
+  c.max_depth_m = -0.1;
+  EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
+  c = {};
+  c.lost_max_scans = -1;
+  EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
+  c = {};
+  c.lost_gate_growth_m = -0.01;
+  EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
+  c = {};
+  c.min_support_cells = -1;
   EXPECT_THROW(MovingObjectDetector{c}, std::invalid_argument);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace lookout::pointing {
 namespace {
@@ -24,6 +25,35 @@ TEST(PtuMotionModelTest, ReachesTargetWithinSpeedLimitAndStops) {
   // The 1 ms integration ends the braking ramp a few sub-steps early (within 2 %).
   EXPECT_NEAR(t, PtuMotionModel::TravelTime(2000, 1000, 2000), 0.05);
   EXPECT_NEAR(PtuMotionModel::TravelTime(2000, 1000, 2000), 2.5, 1e-12);
+}
+
+TEST(PtuMotionModelTest, TimeToPassMatchesTheMotionOnTheWay) {
+  // Long (cruising) and short (triangular) moves, with and without a base speed: the time
+  // at which the model passes a point agrees with TimeToPass; the ends are 0 and TravelTime.
+  for (double base : {0.0, 500.0}) {
+    for (double distance : {2000.0, 150.0}) {
+      EXPECT_EQ(PtuMotionModel::TimeToPass(distance, 0, 1000, 2000, base), 0);
+      EXPECT_NEAR(PtuMotionModel::TimeToPass(distance, distance, 1000, 2000, base),
+                  PtuMotionModel::TravelTime(distance, 1000, 2000, base), 1e-12);
+      EXPECT_NEAR(PtuMotionModel::TimeToPass(-distance, -distance / 2, 1000, 2000, base),
+                  PtuMotionModel::TravelTime(distance, 1000, 2000, base) / 2, 1e-9);  // symmetry
+      PtuMotionModel m({-3000, 3000, 1000, 2000, base});
+      m.SetTarget(distance);
+      double t = 0;
+      std::vector<double> marks = {0.1 * distance, 0.3 * distance, 0.6 * distance, 0.9 * distance};
+      size_t next = 0;
+      while (m.moving() && t < 10 && next < marks.size()) {
+        m.Advance(0.001);
+        t += 0.001;
+        while (next < marks.size() && m.position() >= marks[next]) {
+          EXPECT_NEAR(t, PtuMotionModel::TimeToPass(distance, marks[next], 1000, 2000, base), 0.01)
+              << "distance " << distance << " base " << base << " at " << marks[next];
+          ++next;
+        }
+      }
+      EXPECT_EQ(next, marks.size());
+    }
+  }
 }
 
 TEST(PtuMotionModelTest, BaseSpeedShortensMovesAndTravelTimeMatches) {

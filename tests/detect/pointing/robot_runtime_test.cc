@@ -117,9 +117,12 @@ TEST(RobotRuntimeTest, KeepsACirclingWalkerInViewAndIdentifiesItWithBothRules) {
     });
     EXPECT_EQ(s.cycles, 400);
     EXPECT_EQ(camera.frames, 250);  // 25 Hz over 10 s of 40 Hz scans
-    // A track becomes the target once confirmed (3 hits) and seen moving for a quarter of
-    // the 1 s speed window (RuntimeOptions::target_min_speed_mps): 10 scans of 400.
-    EXPECT_GE(with_target, 388);
+    // A track becomes the target once seen moving for target_speed_min_span_s (0.75 s:
+    // 30 scans of 400, counted from its first, tentative, measurement; it is confirmed
+    // after 3 hits within them), one scan of slack each way.
+    const int span_scans = static_cast<int>(std::lround(o.target_speed_min_span_s * 40));
+    EXPECT_GE(with_target, 400 - span_scans - 1);
+    EXPECT_LE(with_target, 400 - span_scans + 1);
     EXPECT_GT(s.scored_cycles, 300);
     EXPECT_EQ(s.target_correct, s.scored_cycles) << ToString(rule);
     // The paper's rule lets the target leave the view before turning, so it loses it for
