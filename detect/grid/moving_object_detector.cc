@@ -93,8 +93,7 @@ MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
 bool MovingObjectDetector::IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n) {
   // Eq. 3: sigma_k(i) > N mu_k(i) and OG_k(i) > 0.5 (log-odds > 0).
   if (!grid.Occupied(c)) return false;
-  const auto k = grid.CountersAt(c);
-  return k.free > ratio_n * k.occupied;
+  return grid.FreeCountExceeds(c, ratio_n * grid.OccupiedCount(c));
 }
 
 bool MovingObjectDetector::StillObject(const Previous& q) const {
@@ -138,10 +137,10 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
   const auto is_static = [&](CellIndex q) {
     const int lq = grid.QuantizedLogOdds(q);
     if (lq <= 0) return false;
-    const auto k = grid.CountersAt(q);
-    if (k.free > n * k.occupied) return false;  // Eq. 3-moving
-    const bool confident = lq >= q_static && (max_free < 0 || k.free <= max_free);
-    const bool persistent = k.occupied >= min_occ;
+    const int occupied = grid.OccupiedCount(q);
+    if (grid.FreeCountExceeds(q, n * occupied)) return false;  // Eq. 3-moving
+    const bool confident = lq >= q_static && (max_free < 0 || !grid.FreeCountExceeds(q, max_free));
+    const bool persistent = occupied >= min_occ;
     switch (rule) {
       case StaticNeighbourRule::kConfident: return confident;
       case StaticNeighbourRule::kPersistent: return persistent;
@@ -330,7 +329,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
         const double dx = c.x - pc.x, dy = c.y - pc.y;
         if (dx * dx + dy * dy > cg2_cells) continue;
         if (!grid.Occupied(c) || IsMoving(grid, c, n)) continue;  // Eq. 3 cells were clustered above
-        if (grid.CountersAt(c).free < options_.continue_min_free) continue;
+        if (!grid.FreeCountExceeds(c, options_.continue_min_free - 1)) continue;
         if (is_static(c) || near_static(c)) continue;
         const Eigen::Vector2d p = grid.CellCenter(c);
         if (shape_test) extent.Add(p - *laser);

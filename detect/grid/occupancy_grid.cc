@@ -16,16 +16,9 @@ namespace {
   throw std::invalid_argument(s.str());
 }
 
-// 256 tiles of 24 KiB fill exactly three 2 MiB huge pages.
-constexpr size_t kTilesPerChunk = 256;
+// 2048 tiles of 9 KiB fill exactly nine 2 MiB huge pages.
+constexpr size_t kTilesPerChunk = 2048;
 static_assert(kTilesPerChunk * OccupancyGrid::kTileBytes % TileArena::kHugePage == 0);
-
-// Both 16-bit histories of a packed word (free low, occupied high) aged by `age` scans:
-// shifted up, with the free bits that cross into the occupied half and everything
-// older than 16 scans dropped (mask from age_mask_).
-inline uint32_t AgedPair(uint32_t histories, unsigned age, uint32_t mask) {
-  return (histories << (age & 31u)) & mask;
-}
 
 int Quantize(double l) { return static_cast<int>(std::lround(l / OccupancyGrid::kLogOddsStep)); }
 
@@ -79,8 +72,7 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options)
     miss_table_[i] = static_cast<int8_t>(std::clamp(l + miss_delta_, min_q_, max_q_));
   }
   history_mask_ = static_cast<uint16_t>((1u << options_.history_scans) - 1u);
-  for (unsigned a = 0; a < 256; ++a)
-    age_mask_[a] = a >= 16 ? 0u : ~(((1u << a) - 1u) << 16);
+  for (int64_t& t : footprint_scan_) t = -1;
 }
 
 CellIndex OccupancyGrid::WorldToCell(const Eigen::Vector2d& p) const {
@@ -94,26 +86,28 @@ Eigen::Vector2d OccupancyGrid::CellCenter(CellIndex c) const {
 }
 
 size_t OccupancyGrid::BytesAllocated() const {
+  size_t footprints = 0;
+  for (const ScanFootprint& f : footprints_) footprints += f.Bytes();
   return arena_.blocks() * kTileBytes + tile_ref_.size() * sizeof(tile_ref_[0]) +
          last_scan_.capacity() * sizeof(last_scan_[0]) +
-         allocated_tiles_.capacity() * sizeof(allocated_tiles_[0]);
+         allocated_tiles_.capacity() * sizeof(allocated_tiles_[0]) +
+         hits_.Bytes() + footprints;
 }
 
-void OccupancyGrid::ResetHistories(uint8_t* tile, uint8_t stale) {
+void OccupancyGrid::Restamp(uint8_t* tile, uint8_t stale) {
   uint16_t* hot = Hot(tile);
   for (int i = 0; i < kTileCells; ++i)
     hot[i] = static_cast<uint16_t>((hot[i] & 0xffu) | (stale << 8));
-  uint32_t* h = Histories(tile);
-  std::fill(h, h + kTileCells, 0u);
 }
 
 uint8_t* OccupancyGrid::TouchTile(int tile_index) {
   uint32_t& ref = tile_ref_[tile_index];
-  const uint8_t stale = static_cast<uint8_t>(scan_ - options_.history_scans);
+  // Any stamp but the current scan's means "not yet updated by this scan".
+  const uint8_t stale = static_cast<uint8_t>(scan_ - 1);
   if (ref == 0) {
     uint32_t block = 0;
-    uint8_t* t = arena_.Allocate(&block);  // zero-filled: log-odds 0, histories empty
-    ResetHistories(t, stale);
+    uint8_t* t = arena_.Allocate(&block);  // zero-filled: log-odds 0
+    Restamp(t, stale);
     ref = block + 1;
     last_scan_.push_back(static_cast<uint32_t>(scan_));
     allocated_tiles_.push_back(tile_index);
@@ -123,116 +117,186 @@ uint8_t* OccupancyGrid::TouchTile(int tile_index) {
   uint32_t& last = last_scan_[ref - 1];
   if (last != static_cast<uint32_t>(scan_)) {
     // Untouched for more than a sweep period: the sweeps no longer kept its stamps
-    // unambiguous, but every history in it is older than J scans, so clear them.
-    if (static_cast<uint32_t>(scan_) - last > kSweepPeriod) ResetHistories(t, stale);
+    // unambiguous, and none of them is the current scan's.
+    if (static_cast<uint32_t>(scan_) - last > kSweepPeriod) Restamp(t, stale);
     last = static_cast<uint32_t>(scan_);
   }
   return t;
 }
 
 void OccupancyGrid::Sweep() {
-  const uint8_t now = static_cast<uint8_t>(scan_);
-  const int j = options_.history_scans;
-  const uint8_t stale = static_cast<uint8_t>(scan_ - j);
+  // Runs before the scan's updates: no stamp is the current scan's yet, so all of them
+  // can become "the previous scan", which keeps them unambiguous for 255 more scans.
+  const uint8_t stale = static_cast<uint8_t>(scan_ - 1);
   for (size_t b = 0; b < allocated_tiles_.size(); ++b) {
     if (static_cast<uint32_t>(scan_) - last_scan_[b] > 2 * kSweepPeriod) continue;
-    uint8_t* t = arena_.Block(static_cast<uint32_t>(b));
-    uint16_t* hot = Hot(t);
-    uint32_t* h = Histories(t);
-    for (int i = 0; i < kTileCells; ++i) {
-      const bool old = static_cast<uint8_t>(now - (hot[i] >> 8)) >= j;
-      hot[i] = old ? static_cast<uint16_t>((hot[i] & 0xffu) | (stale << 8)) : hot[i];
-      h[i] = old ? 0u : h[i];
-    }
+    Restamp(arena_.Block(static_cast<uint32_t>(b)), stale);
   }
 }
 
-OccupancyGrid::Counters OccupancyGrid::CountersOf(const uint8_t* tile, int slot,
-                                                  uint32_t block) const {
-  if (static_cast<uint32_t>(scan_) - last_scan_[block] > kSweepPeriod) return {};
-  const unsigned age = static_cast<uint8_t>(static_cast<uint8_t>(scan_) - (Hot(tile)[slot] >> 8));
-  const uint32_t h = AgedPair(Histories(tile)[slot], age, age_mask_[age]);
-  return {std::popcount(h & history_mask_), std::popcount((h >> 16) & history_mask_)};
+int OccupancyGrid::OccupiedCount(CellIndex c) const {
+  if (!Contains(c)) return 0;
+  return std::popcount(static_cast<unsigned>(hits_.Bits(Key(c), scan_) & history_mask_));
 }
 
+int OccupancyGrid::CountFree(CellIndex c, int stop_above, bool early) const {
+  if (!Contains(c)) return 0;
+  const unsigned hit = hits_.Bits(Key(c), scan_) & history_mask_;
+  // Scans that can still count: the last J (none before the first), less those that hit c.
+  const int j = static_cast<int>(std::min<int64_t>(options_.history_scans, scan_));
+  int left = j - std::popcount(hit & ((1u << j) - 1u));
+  int free = 0;
+  for (int a = 0; a < j; ++a) {
+    if (early && (free > stop_above || free + left <= stop_above)) break;
+    if (hit >> a & 1u) continue;
+    --left;
+    const int64_t t = scan_ - a;
+    const size_t k = static_cast<size_t>(t % 16);
+    if (footprint_scan_[k] == t && footprints_[k].ObservedFree(c)) ++free;
+  }
+  return free;
+}
+
+// The free-cell updates of one scan: cells not at the clamp are queued, their tile line
+// prefetched, and updated kLookahead cells later, by when the line has usually arrived
+// (the cells far from the sensor are in memory, not in cache). Every free cell of a scan
+// gets the same update once, so the order does not change the result.
 template <bool kCollect>
-int64_t OccupancyGrid::WalkFreeCells(CellIndex s, int nb) {
-  const uint8_t now = static_cast<uint8_t>(scan_);
-  const int8_t* miss_table = miss_table_.data();
-  const uint32_t* age_mask = age_mask_.data();
-  // A queued cell: its tile and slot (and, to report it, its index).
-  struct Pending {
+class OccupancyGrid::FreeUpdates {
+ public:
+  explicit FreeUpdates(OccupancyGrid& g)
+      : g_(g), now_(static_cast<uint8_t>(g.scan_)), min_q_(static_cast<int8_t>(g.min_q_)) {}
+  ~FreeUpdates() {
+    while (tail_ != head_) Update(queue_[tail_++ % kQueue]);
+  }
+  // The cells of a tile's row (kAlongX) or column whose bits are set in `todo`:
+  // positions tm * 64 + bit along the run's axis, `fixed` across it. Out of line: rare,
+  // and it keeps the run loop's registers free.
+  template <bool kAlongX>
+  [[gnu::noinline]] void Queue(uint8_t* tile, uint64_t todo, int tm, int fixed) {
+    const int lf = fixed & (kTileSize - 1);
+    while (todo) {
+      const int l = std::countr_zero(todo);
+      todo &= todo - 1;
+      const int v = tm * kTileSize + l;
+      const int lx = kAlongX ? l : lf, ly = kAlongX ? lf : l;
+      const int slot = Slot(lx, ly);
+      __builtin_prefetch(Hot(tile) + slot, 1);  // for writing: the line is updated
+      queue_[head_++ % kQueue] = {tile, slot, kAlongX ? v : fixed, kAlongX ? fixed : v};
+      if (head_ - tail_ > kLookahead) Update(queue_[tail_++ % kQueue]);
+    }
+  }
+
+ private:
+  struct Entry {
     uint8_t* tile;
     int slot;
     int x, y;
   };
-  struct PendingNoIndex {
-    uint8_t* tile;
-    int slot;
-  };
-  using Entry = std::conditional_t<kCollect, Pending, PendingNoIndex>;
-  // Lookahead measured: 64 beat 24 and 112 (docs/notes/grid_speed.md).
-  constexpr unsigned kQueue = 128, kLookahead = 64;
-  static_assert((kQueue & (kQueue - 1)) == 0 && kLookahead < kQueue);
-  Entry queue[kQueue];
-  unsigned head = 0, tail = 0;
-  const auto update = [&](const Entry& p) {
+  void Update(const Entry& p) {
     uint16_t* hot = Hot(p.tile) + p.slot;
-    uint32_t* hist = Histories(p.tile) + p.slot;
     const uint16_t old = *hot;
-    const uint32_t old_h = *hist;
-    const unsigned age = static_cast<uint8_t>(now - (old >> 8));
-    const uint8_t lo = static_cast<uint8_t>(miss_table[old & 0xffu]);
-    const bool fresh = age != 0;  // not yet updated by this scan
-    // Selects rather than a branch: near the sensor the outcome is irregular.
-    *hot = fresh ? static_cast<uint16_t>(lo | (now << 8)) : old;
-    *hist = fresh ? (AgedPair(old_h, age, age_mask[age]) | 1u) : old_h;
+    if ((old >> 8) == now_) return;  // already updated by this scan (hit, or another ray)
+    const int8_t lo = g_.miss_table_[old & 0xffu];
+    *hot = static_cast<uint16_t>(static_cast<uint8_t>(lo) | (now_ << 8));
+    if (lo == min_q_) SetSaturated(p.tile, p.x & (kTileSize - 1), p.y & (kTileSize - 1));
     if constexpr (kCollect)
-      if (fresh && static_cast<int8_t>(lo) > 0) observed_occupied_.push_back({p.x, p.y});
-  };
+      if (lo > 0) g_.observed_occupied_.push_back({p.x, p.y});
+  }
+  // Lookahead measured: 64 beat 24 and 112 (docs/notes/grid_speed.md).
+  static constexpr unsigned kQueue = 128, kLookahead = 64;
+  static_assert((kQueue & (kQueue - 1)) == 0 && kLookahead < kQueue);
+  OccupancyGrid& g_;
+  const uint8_t now_;
+  const int8_t min_q_;
+  Entry queue_[kQueue];
+  unsigned head_ = 0, tail_ = 0;
+};
+
+template <bool kAlongX, class Updates>
+void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int sm, int sn,
+                            int gm, int gn, int& current_tile, uint8_t*& tile) {
+  // The ray as runs along its major axis (kAlongX: x). After k steps the minor axis has
+  // moved m(k) = floor((2 B k + A) / (2 A)) cells (A >= B the major and minor extents;
+  // the closed form of TraceLine, scan_footprint.cc), so run m covers the steps
+  // K(m) <= k < K(m + 1), K(m) = ceil((2 A m - A) / (2 B)): the first run has K(1) cells,
+  // each later one A / B or one more, kept exact without a division per run. A run within
+  // one tile is one bitmap word: most runs lie wholly at the clamp and cost that test,
+  // whatever their length.
+  constexpr size_t kBits = kTileCells * 2 + (kAlongX ? 0 : kTileSize * sizeof(uint64_t));
+  int len = n, q = 0, r = 0, d = 1, rem = 0;
+  if (minor != 0) {
+    d = 2 * minor;
+    q = 2 * major / d;
+    r = 2 * major % d;
+    len = (major + d - 1) / d;
+    rem = (major + d - 1) % d;
+  }
+  const int tiles_x = tiles_x_;
+  int left = n, f = sn, p = sm;
+  for (;;) {
+    len = std::min(len, left);
+    int lo = gm > 0 ? p : p - len + 1;
+    const int hi = lo + len - 1;
+    const int tf = f >> kTileBits, lf = f & (kTileSize - 1);
+    for (;;) {
+      const int tm = lo >> kTileBits;
+      const int t = kAlongX ? tf * tiles_x + tm : tm * tiles_x + tf;
+      if (t != current_tile) [[unlikely]] {
+        current_tile = t;
+        tile = TouchTile(t);
+      }
+      const int seg_hi = std::min(hi, tm * kTileSize + kTileSize - 1);
+      const uint64_t word = reinterpret_cast<const uint64_t*>(tile + kBits)[lf];
+      const uint64_t todo =
+          (~uint64_t{0} >> (63 - (seg_hi - lo))) << (lo & (kTileSize - 1)) & ~word;
+      if (todo) [[unlikely]]
+        updates.template Queue<kAlongX>(tile, todo, tm, f);
+      if (seg_hi == hi) break;
+      lo = seg_hi + 1;
+    }
+    left -= len;
+    if (left == 0) break;
+    p += gm * len;
+    f += gn;
+    rem += r;
+    len = q;
+    if (rem >= d) {
+      rem -= d;
+      ++len;
+    }
+  }
+}
+
+template <bool kCollect>
+int64_t OccupancyGrid::WalkFreeCells(CellIndex s, int nb) {
+  FreeUpdates<kCollect> updates(*this);
+  int current_tile = -1;
+  uint8_t* tile = nullptr;
   int64_t visited = 0;
   for (int i = 0; i < nb; ++i) {
-    const int ex = ends_[i][0], ey = ends_[i][1];
-    const bool hit = end_is_hit_[i];
-    const int dx = std::abs(ex - s.x), dy = -std::abs(ey - s.y);
-    int n = std::max(dx, -dy) + (hit ? 0 : 1);  // cells to visit
-    if (!hit && ex == s.x && ey == s.y && clear_length_[i] == 0.0f) n = 0;
+    const int n = visit_[i];  // cells to visit: steps k = 0 .. n-1 of TraceLine(s, end)
     if (n == 0) continue;
-    const int stepx = s.x < ex ? 1 : -1, stepy = s.y < ey ? 1 : -1;
-    int err = dx + dy;
-    int x = s.x, y = s.y;
-    uint8_t* tile = TouchTile((y >> kTileBits) * tiles_x_ + (x >> kTileBits));
-    for (int k = 0;;) {
-      const int slot = Slot(x & (kTileSize - 1), y & (kTileSize - 1));
-      __builtin_prefetch(Hot(tile) + slot, 1);  // for writing: the line is updated
-      __builtin_prefetch(Histories(tile) + slot, 1);
-      if constexpr (kCollect)
-        queue[head++ % kQueue] = {tile, slot, x, y};
-      else
-        queue[head++ % kQueue] = {tile, slot};
-      if (head - tail > kLookahead) update(queue[tail++ % kQueue]);
-      if (++k == n) break;
-      // Bresenham's step (bresenham.h): both tests on the same e2, as masks.
-      const int e2 = 2 * err;
-      const int mx = -static_cast<int>(e2 >= dy), my = -static_cast<int>(e2 <= dx);
-      err += (dy & mx) + (dx & my);
-      const int nx = x + (stepx & mx), ny = y + (stepy & my);
-      const bool moved_tile = ((nx ^ x) | (ny ^ y)) >> kTileBits;
-      x = nx;
-      y = ny;
-      if (moved_tile) tile = TouchTile((y >> kTileBits) * tiles_x_ + (x >> kTileBits));
-    }
     visited += n;
+    const int ex = ends_[i][0], ey = ends_[i][1];
+    const int a = std::abs(ex - s.x), b = std::abs(ey - s.y);
+    const int gx = s.x < ex ? 1 : -1, gy = s.y < ey ? 1 : -1;
+    if (a >= b)
+      WalkRay<true>(updates, n, a, b, s.x, s.y, gx, gy, current_tile, tile);
+    else
+      WalkRay<false>(updates, n, b, a, s.y, s.x, gy, gx, current_tile, tile);
   }
-  while (tail != head) update(queue[tail++ % kQueue]);
-  return visited;
+  return visited;  // the updates still queued are done when `updates` goes
 }
 
 ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
   ScanInsertStats stats;
   stats.beams = static_cast<int>(scan.ranges.size());
   ++scan_;
-  if (scan_ % kSweepPeriod == 0) Sweep();
+  if (scan_ % kSweepPeriod == 0) {
+    Sweep();
+    hits_.Prune(scan_);
+  }
   hit_cells_.clear();
   observed_occupied_.clear();
 
@@ -242,7 +306,7 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
   const CellIndex s{static_cast<int>(std::floor(sx)), static_cast<int>(std::floor(sy))};
   if (!Contains(s) || !std::isfinite(sx) || !std::isfinite(sy) ||
       !std::isfinite(scan.laser_pose.theta)) {
-    stats.pose_outside_map = true;
+    stats.pose_outside_map = true;  // observes nothing: its footprint slot stays stale
     return stats;
   }
   const uint8_t now = static_cast<uint8_t>(scan_);
@@ -295,19 +359,32 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
     const int slot = Slot(e.x & (kTileSize - 1), e.y & (kTileSize - 1));
     uint16_t& hot = Hot(t)[slot];
     if ((hot >> 8) == now) continue;
-    const unsigned age = static_cast<uint8_t>(now - (hot >> 8));
-    uint32_t& h = Histories(t)[slot];
-    h = AgedPair(h, age, age_mask_[age]) | (1u << 16);
     hot = static_cast<uint16_t>(static_cast<uint8_t>(hit_table_[hot & 0xffu]) | (now << 8));
+    ClearSaturated(t, e.x & (kTileSize - 1), e.y & (kTileSize - 1));  // above the clamp now
+    hits_.Record(Key(e), scan_);
     hit_cells_.push_back(e);
   }
+
+  // The cells each ray observes free, recorded as this scan's footprint for sigma.
+  visit_.resize(nb);
+  ScanFootprint& footprint = footprints_[static_cast<size_t>(scan_ % 16)];
+  footprint_scan_[static_cast<size_t>(scan_ % 16)] = scan_;
+  footprint.Reset(s);
+  for (int i = 0; i < nb; ++i) {
+    const int ex = ends_[i][0], ey = ends_[i][1];
+    int n = std::max(std::abs(ex - s.x), std::abs(ey - s.y)) + (end_is_hit_[i] ? 0 : 1);
+    if (!end_is_hit_[i] && ex == s.x && ey == s.y && clear_length_[i] == 0.0f) n = 0;
+    visit_[i] = n;
+    footprint.AddRay({ex, ey}, n);
+  }
+  footprint.Finish();
 
   // Pass 2, misses: every cell before the end (and the whole ray of a no-return or
   // invalid beam) observed free, unless already updated by this scan. The walk is
   // Bresenham's (bresenham.h, the same cells) with the minor-axis step computed without
   // a branch. The cells far from the sensor are nearly all in memory, not in cache, and
   // each step's address does not depend on the previous update, so the walk runs ahead
-  // of the updates: it prefetches each cell's two lines and queues the cell, and the
+  // of the updates: it prefetches the line of each cell not at the clamp and queues the cell, and the
   // update happens kLookahead cells later, by when the lines have usually arrived. The
   // rays follow each other through the queue, so it never drains between beams.
   if (options_.collect_observed_occupied)

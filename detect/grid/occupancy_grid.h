@@ -3,27 +3,32 @@
 // Represents a bounded rectangle of square cells (default: the paper's 60 m x 80 m at
 // 1 cm, centred on the global origin). Storage is allocated in 64 x 64-cell tiles on the
 // first update that touches them, from 2 MiB-aligned huge-page chunks (tile_arena.h).
-// Each allocated cell takes 6 bytes, in two arrays per tile:
-//   uint16 "hot" word: int8 log-odds (low byte), quantised in steps of kLogOddsStep and
-//          updated through two 256-entry tables built from the inverse sensor model
-//          (p_occ, p_free) and the clamps; uint8 stamp (high byte): the scan number
-//          (mod 256) of the cell's last update;
-//   uint32 histories: free (low 16 bits) / occupied (high 16 bits); bit a set = observed
-//          free / occupied a scans before the last update. sigma and mu (SPEC §3) are the
-//          popcounts of the histories shifted by the scans since the last update, masked
-//          to J bits, so they count exactly the last J scans (J = history_scans <= 16).
-// Both arrays are ordered in 4 x 4-cell blocks (a 64-byte line holds 8 x 4 hot words or
-// 4 x 4 histories), so a ray in any direction uses most of each line it loads.
-// Stamps stay unambiguous because a sweep every kSweepPeriod scans ages out the histories
-// of recently used tiles, and a tile untouched for longer is reset on its next touch
-// (its histories are then older than J anyway).
+// Each allocated cell takes 2.25 bytes; a uint16 word: int8 log-odds (low byte), quantised
+// in steps of kLogOddsStep and updated through two 256-entry tables built from the
+// inverse sensor model (p_occ, p_free) and the clamps; uint8 stamp (high byte): the scan
+// number (mod 256) of the cell's last update, so that a cell changes once per scan. The
+// words are ordered in 4 x 4-cell blocks, so a ray in any direction uses much of each
+// 64-byte line it loads. Stamps stay unambiguous because a sweep every kSweepPeriod
+// scans re-stamps recently used tiles, and a tile untouched for longer is re-stamped on
+// its next touch.
+//
+// A bitmap in each tile (by rows and by columns, 0.25 byte a cell) marks the cells whose
+// log-odds sit at the lower clamp: a free observation leaves them unchanged, so the rays
+// skip them without loading their tile line. In a map seen for a while that is most of
+// the cells a ray crosses (two free observations reach the clamp with the defaults).
+//
+// sigma and mu (SPEC §3) count exactly the last J scans (J = history_scans <= 16) and
+// are kept without touching the cells the rays cross: mu from a table of the cells hit in
+// the last 16 scans (hit_history.h), sigma from the last 16 scans' ray footprints
+// (scan_footprint.h), asked only for the cells the detector looks at. FreeCountExceeds
+// answers the detector's questions (sigma > N mu, ...) with an early exit.
 //
 // InsertScan follows SPEC §2: rays from the laser pose by Bresenham on integer cells;
 // the end cell of a hit is observed occupied, the cells before it free; no-return beams
 // clear up to no_return_clearing_m, invalid beams up to invalid_clearing_m (0: nothing).
 // Each cell changes at most once per scan, hits before misses (a cell hit by one beam and
 // crossed by another counts as hit). Rays never allocate. The free cells of a scan are
-// updated in ray order but through a short queue that prefetches each cell's lines some
+// updated in ray order but through a short queue that prefetches each cell's line some
 // dozens of cells ahead; as every free cell gets the same update once, the order does not
 // change the result.
 //
@@ -38,16 +43,13 @@
 #include <memory>
 #include <vector>
 
+#include "detect/grid/cell_index.h"
+#include "detect/grid/hit_history.h"
 #include "detect/grid/laser_scan.h"
+#include "detect/grid/scan_footprint.h"
 #include "detect/grid/tile_arena.h"
 
 namespace lookout::grid {
-
-struct CellIndex {
-  int x = 0;
-  int y = 0;
-  friend bool operator==(const CellIndex&, const CellIndex&) = default;
-};
 
 struct OccupancyGridOptions {
   double origin_x_m = -30.0;  // global coordinates of the grid's lower-left corner
@@ -90,7 +92,8 @@ class OccupancyGrid {
   static constexpr int kSweepPeriod = 64;
 
   static constexpr int kTileCells = kTileSize * kTileSize;
-  static constexpr size_t kTileBytes = kTileCells * 6;  // hot words, then histories
+  // log-odds | stamp words, then the tile's clamp bitmap by rows and by columns
+  static constexpr size_t kTileBytes = kTileCells * 2 + kTileCells / 4;
 
   struct Counters {
     int free = 0;      // sigma
@@ -126,10 +129,16 @@ class OccupancyGrid {
   bool Occupied(CellIndex c) const { return QuantizedLogOdds(c) > 0; }
   // sigma and mu over the last J scans (J = history_scans), as of the latest scan.
   Counters CountersAt(CellIndex c) const {
-    int slot = 0;
-    const uint8_t* t = FindTile(c, &slot);
-    if (!t) return {};
-    return CountersOf(t, slot, tile_ref_[(c.y >> kTileBits) * tiles_x_ + (c.x >> kTileBits)] - 1);
+    return {FreeCount(c), OccupiedCount(c)};
+  }
+  // mu: the last J scans that hit c.
+  int OccupiedCount(CellIndex c) const;
+  // sigma: the last J scans that observed c free (crossed it and did not hit it).
+  int FreeCount(CellIndex c) const { return CountFree(c, 0, false); }
+  // sigma > threshold, deciding as soon as the remaining scans cannot change the answer
+  // (the detector's Eq. 3 test sigma > N mu needs only a few footprints for most cells).
+  bool FreeCountExceeds(CellIndex c, int threshold) const {
+    return threshold < 0 || CountFree(c, threshold, true) > threshold;
   }
 
   // Distinct cells observed occupied by the latest scan.
@@ -140,9 +149,10 @@ class OccupancyGrid {
 
   size_t AllocatedTiles() const { return allocated_tiles_.size(); }
   size_t AllocatedCells() const { return allocated_tiles_.size() * kTileSize * kTileSize; }
-  // Bytes of the grid: tiles plus the tile tables (6 bytes a cell plus about 0.01).
+  // Bytes of the grid: tiles (2.25 bytes a cell), the tile tables and the counters' hit
+  // table and footprints.
   size_t BytesAllocated() const;
-  // Address space reserved for tiles (whole 6 MiB chunks; committed only where used).
+  // Address space reserved for tiles (whole 18 MiB chunks; committed only where used).
   size_t BytesReserved() const { return arena_.ReservedBytes(); }
 
   int HitDelta() const { return hit_delta_; }    // quantised log-odds of p_occ
@@ -163,12 +173,6 @@ class OccupancyGrid {
   static const uint16_t* Hot(const uint8_t* tile) {
     return reinterpret_cast<const uint16_t*>(tile);
   }
-  static uint32_t* Histories(uint8_t* tile) {
-    return reinterpret_cast<uint32_t*>(tile + kTileCells * 2);
-  }
-  static const uint32_t* Histories(const uint8_t* tile) {
-    return reinterpret_cast<const uint32_t*>(tile + kTileCells * 2);
-  }
   const uint8_t* FindTile(CellIndex c, int* slot) const {
     if (!Contains(c)) return nullptr;
     const uint32_t ref = tile_ref_[(c.y >> kTileBits) * tiles_x_ + (c.x >> kTileBits)];
@@ -176,12 +180,34 @@ class OccupancyGrid {
     *slot = Slot(c.x & (kTileSize - 1), c.y & (kTileSize - 1));
     return arena_.Block(ref - 1);
   }
-  Counters CountersOf(const uint8_t* tile, int slot, uint32_t block) const;
+  // sigma; with `early`, counting stops once it exceeds `stop_above` or can no longer.
+  int CountFree(CellIndex c, int stop_above, bool early) const;
+  uint32_t Key(CellIndex c) const { return static_cast<uint32_t>(c.y) * width_ + c.x; }
+  // The tile's clamp bitmap, twice: word ly of RowBits has bit lx set when cell (lx, ly)
+  // is at the lower clamp, word lx of ColumnBits bit ly, so that a run of a ray along
+  // either axis is tested with one word.
+  static uint64_t* RowBits(uint8_t* tile) {
+    return reinterpret_cast<uint64_t*>(tile + kTileCells * 2);
+  }
+  static uint64_t* ColumnBits(uint8_t* tile) { return RowBits(tile) + kTileSize; }
+  static void SetSaturated(uint8_t* tile, int lx, int ly) {
+    RowBits(tile)[ly] |= uint64_t{1} << lx;
+    ColumnBits(tile)[lx] |= uint64_t{1} << ly;
+  }
+  static void ClearSaturated(uint8_t* tile, int lx, int ly) {
+    RowBits(tile)[ly] &= ~(uint64_t{1} << lx);
+    ColumnBits(tile)[lx] &= ~(uint64_t{1} << ly);
+  }
   uint8_t* TouchTile(int tile_index);
   // Pass 2 of InsertScan (the free cells of every ray from s); returns the cells visited.
   template <bool kCollect>
+  class FreeUpdates;
+  template <bool kCollect>
   int64_t WalkFreeCells(CellIndex s, int nb);
-  void ResetHistories(uint8_t* tile, uint8_t stale);
+  template <bool kAlongX, class Updates>
+  void WalkRay(Updates& updates, int n, int major, int minor, int sm, int sn, int gm, int gn,
+               int& current_tile, uint8_t*& tile);
+  void Restamp(uint8_t* tile, uint8_t stale);
   void Sweep();
 
   OccupancyGridOptions options_;
@@ -193,8 +219,6 @@ class OccupancyGrid {
   std::vector<int> allocated_tiles_;  // per arena block: its tile index
   std::array<int8_t, 256> hit_table_{};
   std::array<int8_t, 256> miss_table_{};
-  // Histories aged by a scans keep the bits that remain inside both 16-bit halves.
-  std::array<uint32_t, 256> age_mask_{};
   int hit_delta_ = 0, miss_delta_ = 0, min_q_ = 0, max_q_ = 0;
   uint16_t history_mask_ = 0;
   int64_t scan_ = 0;
@@ -203,6 +227,10 @@ class OccupancyGrid {
   std::vector<std::array<int, 2>> ends_;  // per-beam ray ends, reused across scans
   std::vector<uint8_t> end_is_hit_;
   std::vector<float> clear_length_;
+  std::vector<int> visit_;  // per beam: cells its ray observes free
+  HitHistory hits_;                          // mu
+  std::array<ScanFootprint, 16> footprints_;  // sigma: scan t's footprint at t % 16
+  std::array<int64_t, 16> footprint_scan_{};
 };
 
 }  // namespace lookout::grid

@@ -1,0 +1,107 @@
+#include "detect/grid/scan_footprint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+
+namespace lookout::grid {
+namespace {
+
+// atan2 to within 1.2e-5 rad (a minimax polynomial after octant reduction; checked
+// against std::atan2 in the test), four times cheaper than std::atan2f. Rays and queried
+// cells use the same function, so comparing two angles errs by at most 2.4e-5.
+inline float FastAtan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0.0f) return 0.0f;
+  const float z = mn / mx, z2 = z * z;
+  float r = ((((0.0208351f * z2 - 0.0851330f) * z2 + 0.1801410f) * z2 - 0.3302995f) * z2 + 0.9998660f) * z;
+  if (ay > ax) r = 1.57079637f - r;
+  if (x < 0.0f) r = 3.14159274f - r;
+  return y < 0.0f ? -r : r;
+}
+
+constexpr float kPi = std::numbers::pi_v<float>, kTwoPi = 2 * kPi;
+
+}  // namespace
+
+float ScanFootprint::Angle(int dx, int dy) {
+  return FastAtan2(static_cast<float>(dy), static_cast<float>(dx));
+}
+
+void ScanFootprint::Reset(CellIndex origin) {
+  origin_ = origin;
+  origin_seen_ = false;
+  rays_.clear();
+}
+
+void ScanFootprint::AddRay(CellIndex end, int visited) {
+  if (visited <= 0) return;
+  origin_seen_ = true;  // every ray's first cell is the origin
+  if (visited == 1 || end == origin_) return;
+  rays_.push_back({Angle(end.x - origin_.x, end.y - origin_.y), end.x, end.y, visited});
+}
+
+void ScanFootprint::Finish() {
+  // A scan's rays come nearly sorted (beam order is angle order), so this is cheap.
+  std::sort(rays_.begin(), rays_.end(), [](const Ray& a, const Ray& b) { return a.angle < b.angle; });
+  // bucket_[b]: the first ray whose angle is at least the start of bucket b.
+  size_t i = 0;
+  for (int b = 0; b <= kBuckets; ++b) {
+    const float start = -kPi - 1e-3f + b * kBucketWidth;
+    while (i < rays_.size() && rays_[i].angle < start) ++i;
+    bucket_[b] = static_cast<uint32_t>(i);
+  }
+}
+
+size_t ScanFootprint::FirstAtLeast(float angle) const {
+  const float u = (angle + kPi + 1e-3f) / kBucketWidth;
+  if (!(u > 0.0f)) return 0;
+  if (u >= kBuckets) return rays_.size();
+  // One bucket early: the bucket starts here and in Finish may round apart.
+  size_t i = bucket_[std::max(0, static_cast<int>(u) - 1)];
+  while (i < rays_.size() && rays_[i].angle < angle) ++i;
+  return i;
+}
+
+bool ScanFootprint::OnRay(CellIndex s, CellIndex e, int visited, CellIndex c) {
+  // TraceLine (bresenham.h) steps the major axis every step; after k steps the minor axis
+  // has moved floor((2 B k + A) / (2 A)) cells (A, B: the major and minor extents), which
+  // follows from its error term err = A - B - k B + m A and the test 2 err <= A (x-major;
+  // the y-major test 2 err >= -B gives the same form). Checked exhaustively against
+  // TraceLine in tests/detect/grid/scan_footprint_test.cc.
+  const int64_t a = std::abs(e.x - s.x), b = std::abs(e.y - s.y);
+  const int gx = s.x < e.x ? 1 : -1, gy = s.y < e.y ? 1 : -1;
+  const int64_t ox = static_cast<int64_t>(c.x - s.x) * gx, oy = static_cast<int64_t>(c.y - s.y) * gy;
+  if (a >= b) {
+    if (ox < 0 || ox >= visited) return false;
+    if (a == 0) return oy == 0;
+    return oy == (2 * b * ox + a) / (2 * a);
+  }
+  if (oy < 0 || oy >= visited) return false;
+  return ox == (2 * a * oy + b) / (2 * b);
+}
+
+bool ScanFootprint::ObservedFree(CellIndex c) const {
+  if (c == origin_) return origin_seen_;
+  const float dx = static_cast<float>(c.x - origin_.x), dy = static_cast<float>(c.y - origin_.y);
+  // A cell of a ray lies within half a cell of the ray's line across its minor axis, so
+  // within 0.5 / d radians of its direction at distance d (asin(x) <= 1.0472 x for
+  // x <= 0.5); the margin covers the float angles and FastAtan2's error.
+  const float theta = Angle(c.x - origin_.x, c.y - origin_.y);
+  const float delta = 0.5236f / std::sqrt(dx * dx + dy * dy) + 2e-4f;
+  const auto any_in = [&](float lo, float hi) {
+    for (size_t i = FirstAtLeast(lo); i < rays_.size() && rays_[i].angle <= hi; ++i) {
+      const Ray& r = rays_[i];
+      if (OnRay(origin_, {r.ex, r.ey}, r.visited, c)) return true;
+    }
+    return false;
+  };
+  if (any_in(theta - delta, theta + delta)) return true;
+  if (theta - delta < -kPi && any_in(theta - delta + kTwoPi, kTwoPi)) return true;
+  if (theta + delta > kPi && any_in(-kTwoPi, theta + delta - kTwoPi)) return true;
+  return false;
+}
+
+}  // namespace lookout::grid
