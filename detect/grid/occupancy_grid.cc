@@ -59,7 +59,8 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options)
   height_ = static_cast<int>(std::ceil(options_.height_m / options_.resolution_m - 1e-9));
   tiles_x_ = (width_ + kTileSize - 1) >> kTileBits;
   tiles_y_ = (height_ + kTileSize - 1) >> kTileBits;
-  tile_ref_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
+  tile_ptr_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, nullptr);
+  tile_last_.assign(tile_ptr_.size(), 0);
   // Eq. 2 with l_0 = 0 (prior 0.5): each observation adds the log-odds of the inverse
   // sensor model, then the clamps keep the cell able to change state (SPEC §2).
   hit_delta_ = Quantize(LogOddsFromProbability(options_.p_occ));
@@ -88,8 +89,8 @@ Eigen::Vector2d OccupancyGrid::CellCenter(CellIndex c) const {
 size_t OccupancyGrid::BytesAllocated() const {
   size_t footprints = 0;
   for (const ScanFootprint& f : footprints_) footprints += f.Bytes();
-  return arena_.blocks() * kTileBytes + tile_ref_.size() * sizeof(tile_ref_[0]) +
-         last_scan_.capacity() * sizeof(last_scan_[0]) +
+  return arena_.blocks() * kTileBytes + tile_ptr_.size() * sizeof(tile_ptr_[0]) +
+         tile_last_.size() * sizeof(tile_last_[0]) +
          allocated_tiles_.capacity() * sizeof(allocated_tiles_[0]) +
          hits_.Bytes() + footprints;
 }
@@ -100,27 +101,22 @@ void OccupancyGrid::Restamp(uint8_t* tile, uint8_t stale) {
     hot[i] = static_cast<uint16_t>((hot[i] & 0xffu) | (stale << 8));
 }
 
-uint8_t* OccupancyGrid::TouchTile(int tile_index) {
-  uint32_t& ref = tile_ref_[tile_index];
+uint8_t* OccupancyGrid::TouchTileSlow(int tile_index) {
   // Any stamp but the current scan's means "not yet updated by this scan".
   const uint8_t stale = static_cast<uint8_t>(scan_ - 1);
-  if (ref == 0) {
+  uint8_t*& t = tile_ptr_[tile_index];
+  uint32_t& last = tile_last_[tile_index];
+  if (t == nullptr) {
     uint32_t block = 0;
-    uint8_t* t = arena_.Allocate(&block);  // zero-filled: log-odds 0
+    t = arena_.Allocate(&block);  // zero-filled: log-odds 0
     Restamp(t, stale);
-    ref = block + 1;
-    last_scan_.push_back(static_cast<uint32_t>(scan_));
     allocated_tiles_.push_back(tile_index);
-    return t;
-  }
-  uint8_t* t = arena_.Block(ref - 1);
-  uint32_t& last = last_scan_[ref - 1];
-  if (last != static_cast<uint32_t>(scan_)) {
+  } else if (static_cast<uint32_t>(scan_) - last > kSweepPeriod) {
     // Untouched for more than a sweep period: the sweeps no longer kept its stamps
     // unambiguous, and none of them is the current scan's.
-    if (static_cast<uint32_t>(scan_) - last > kSweepPeriod) Restamp(t, stale);
-    last = static_cast<uint32_t>(scan_);
+    Restamp(t, stale);
   }
+  last = static_cast<uint32_t>(scan_);
   return t;
 }
 
@@ -128,9 +124,9 @@ void OccupancyGrid::Sweep() {
   // Runs before the scan's updates: no stamp is the current scan's yet, so all of them
   // can become "the previous scan", which keeps them unambiguous for 255 more scans.
   const uint8_t stale = static_cast<uint8_t>(scan_ - 1);
-  for (size_t b = 0; b < allocated_tiles_.size(); ++b) {
-    if (static_cast<uint32_t>(scan_) - last_scan_[b] > 2 * kSweepPeriod) continue;
-    Restamp(arena_.Block(static_cast<uint32_t>(b)), stale);
+  for (const int t : allocated_tiles_) {
+    if (static_cast<uint32_t>(scan_) - tile_last_[t] > 2 * kSweepPeriod) continue;
+    Restamp(tile_ptr_[t], stale);
   }
 }
 
@@ -233,31 +229,41 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
     rem = (major + d - 1) % d;
   }
   const int tiles_x = tiles_x_;
+  // When the ray enters a tile, the bitmap line it will need a tile further on is
+  // prefetched (the bitmaps of a scan's tiles outgrow the L2 cache): the cell one tile
+  // ahead along the major axis, its minor coordinate from the slope.
+  const int ahead_minor = major == 0 ? 0 : static_cast<int>(int64_t{kTileSize} * minor / major) * gn;
+  const int ahead_major = kTileSize * gm;
+  const int extent_major = kAlongX ? width_ : height_, extent_minor = kAlongX ? height_ : width_;
+  // Locals (not the references) in the loop: fewer values spilled to the stack.
+  int cur = current_tile;
+  uint8_t* tp = tile;
   int left = n, f = sn, p = sm;
+  const int back = gm > 0 ? 0 : 1;  // a run's lowest cell: p, or p - len + 1 going down
   for (;;) {
     len = std::min(len, left);
-    int lo = gm > 0 ? p : p - len + 1;
+    int lo = p - ((len - 1) & -back);
     const int hi = lo + len - 1;
     const int tf = f >> kTileBits, lf = f & (kTileSize - 1);
     for (;;) {
       const int tm = lo >> kTileBits;
       const int t = kAlongX ? tf * tiles_x + tm : tm * tiles_x + tf;
-      if (t != current_tile) [[unlikely]] {
-        current_tile = t;
-        tile = TouchTile(t);
+      if (t != cur) [[unlikely]] {
+        cur = t;
+        tp = TouchTile(t);
       }
       const int seg_hi = std::min(hi, tm * kTileSize + kTileSize - 1);
-      const uint64_t word = reinterpret_cast<const uint64_t*>(tile + kBits)[lf];
+      const uint64_t word = reinterpret_cast<const uint64_t*>(tp + kBits)[lf];
       const uint64_t todo =
           (~uint64_t{0} >> (63 - (seg_hi - lo))) << (lo & (kTileSize - 1)) & ~word;
       if (todo) [[unlikely]]
-        updates.template Queue<kAlongX>(tile, todo, tm, f);
+        updates.template Queue<kAlongX>(tp, todo, tm, f);
       if (seg_hi == hi) break;
       lo = seg_hi + 1;
     }
     left -= len;
     if (left == 0) break;
-    p += gm * len;
+    p += back ? -len : len;
     f += gn;
     rem += r;
     len = q;
@@ -266,6 +272,8 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
       ++len;
     }
   }
+  current_tile = cur;
+  tile = tp;
 }
 
 template <bool kCollect>
@@ -293,10 +301,8 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
   ScanInsertStats stats;
   stats.beams = static_cast<int>(scan.ranges.size());
   ++scan_;
-  if (scan_ % kSweepPeriod == 0) {
-    Sweep();
-    hits_.Prune(scan_);
-  }
+  if (scan_ % kSweepPeriod == 0) Sweep();
+  if (scan_ % 16 == 0) hits_.Prune(scan_);  // keeps the hit table to 16-32 scans of hits
   hit_cells_.clear();
   observed_occupied_.clear();
 

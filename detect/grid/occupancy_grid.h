@@ -175,10 +175,9 @@ class OccupancyGrid {
   }
   const uint8_t* FindTile(CellIndex c, int* slot) const {
     if (!Contains(c)) return nullptr;
-    const uint32_t ref = tile_ref_[(c.y >> kTileBits) * tiles_x_ + (c.x >> kTileBits)];
-    if (ref == 0) return nullptr;
+    const uint8_t* t = tile_ptr_[(c.y >> kTileBits) * tiles_x_ + (c.x >> kTileBits)];
     *slot = Slot(c.x & (kTileSize - 1), c.y & (kTileSize - 1));
-    return arena_.Block(ref - 1);
+    return t;
   }
   // sigma; with `early`, counting stops once it exceeds `stop_above` or can no longer.
   int CountFree(CellIndex c, int stop_above, bool early) const;
@@ -198,7 +197,14 @@ class OccupancyGrid {
     RowBits(tile)[ly] &= ~(uint64_t{1} << lx);
     ColumnBits(tile)[lx] &= ~(uint64_t{1} << ly);
   }
-  uint8_t* TouchTile(int tile_index);
+  // The tile's storage, allocated on first touch, its stamps unambiguous.
+  uint8_t* TouchTile(int tile_index) {
+    uint8_t* t = tile_ptr_[tile_index];
+    if (t != nullptr && tile_last_[tile_index] == static_cast<uint32_t>(scan_)) [[likely]]
+      return t;
+    return TouchTileSlow(tile_index);
+  }
+  uint8_t* TouchTileSlow(int tile_index);
   // Pass 2 of InsertScan (the free cells of every ray from s); returns the cells visited.
   template <bool kCollect>
   class FreeUpdates;
@@ -214,9 +220,9 @@ class OccupancyGrid {
   int width_ = 0, height_ = 0;
   int tiles_x_ = 0, tiles_y_ = 0;
   TileArena arena_;
-  std::vector<uint32_t> tile_ref_;    // per tile: 0 = unallocated, else arena block + 1
-  std::vector<uint32_t> last_scan_;   // per arena block: the last scan that touched it
-  std::vector<int> allocated_tiles_;  // per arena block: its tile index
+  std::vector<uint8_t*> tile_ptr_;    // per tile: its storage, nullptr = unallocated
+  std::vector<uint32_t> tile_last_;   // per tile: the last scan that touched it
+  std::vector<int> allocated_tiles_;  // the allocated tiles' indices
   std::array<int8_t, 256> hit_table_{};
   std::array<int8_t, 256> miss_table_{};
   int hit_delta_ = 0, miss_delta_ = 0, min_q_ = 0, max_q_ = 0;

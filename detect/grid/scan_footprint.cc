@@ -71,6 +71,7 @@ bool ScanFootprint::OnRay(CellIndex s, CellIndex e, int visited, CellIndex c) {
   // follows from its error term err = A - B - k B + m A and the test 2 err <= A (x-major;
   // the y-major test 2 err >= -B gives the same form). Checked exhaustively against
   // TraceLine in tests/detect/grid/scan_footprint_test.cc.
+  // 64-bit: 2 B k + A stays exact for any grid of up to 1e6 cells a side (Validate).
   const int64_t a = std::abs(e.x - s.x), b = std::abs(e.y - s.y);
   const int gx = s.x < e.x ? 1 : -1, gy = s.y < e.y ? 1 : -1;
   const int64_t ox = static_cast<int64_t>(c.x - s.x) * gx, oy = static_cast<int64_t>(c.y - s.y) * gy;
