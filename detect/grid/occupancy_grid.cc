@@ -33,6 +33,9 @@ void OccupancyGridOptions::Validate() const {
   if (!std::isfinite(origin_y_m)) Bad("origin_y_m", origin_y_m, "must be finite");
   if (width_m / resolution_m > 1e6 || height_m / resolution_m > 1e6)
     Bad("resolution_m", resolution_m, "gives more than 1e6 cells along a side");
+  // Cells are keyed by a 32-bit index in the hit table (hit_history.h).
+  if (std::ceil(width_m / resolution_m) * std::ceil(height_m / resolution_m) >= 4294967295.0)
+    Bad("resolution_m", resolution_m, "gives 2^32 cells or more (at most about 650 km x 650 km at 1 cm)");
   if (!(p_occ > 0.5 && p_occ < 1.0)) Bad("p_occ", p_occ, "must lie in (0.5, 1)");
   if (!(p_free > 0.0 && p_free < 0.5)) Bad("p_free", p_free, "must lie in (0, 0.5)");
   // The log-odds are stored in int8 steps of kLogOddsStep: |logit| <= 127 steps.
@@ -251,6 +254,13 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
       if (t != cur) [[unlikely]] {
         cur = t;
         tp = TouchTile(t);
+        const int pm = lo + ahead_major, pf = f + ahead_minor;
+        if (pm >= 0 && pm < extent_major && pf >= 0 && pf < extent_minor) {
+          const int t2 = kAlongX ? (pf >> kTileBits) * tiles_x + (pm >> kTileBits)
+                                 : (pm >> kTileBits) * tiles_x + (pf >> kTileBits);
+          if (const uint8_t* n2 = tile_ptr_[t2])
+            __builtin_prefetch(n2 + kBits + (pf & (kTileSize - 1)) * sizeof(uint64_t));
+        }
       }
       const int seg_hi = std::min(hi, tm * kTileSize + kTileSize - 1);
       const uint64_t word = reinterpret_cast<const uint64_t*>(tp + kBits)[lf];

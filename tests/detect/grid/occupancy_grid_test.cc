@@ -144,13 +144,16 @@ TEST(OccupancyGridTest, PosesAndEndpointsOutsideTheMapAreCountedNotFatal) {
   EXPECT_LT(grid.QuantizedLogOdds(grid.WorldToCell({4.99, 0.0})), 0);  // cleared to the border
 }
 
-TEST(OccupancyGridTest, AllocatesTilesOnFirstTouchAtSixBytesPerCell) {
+TEST(OccupancyGridTest, AllocatesTilesOnFirstTouchWithinSixBytesPerCell) {
   OccupancyGrid grid(SmallGrid());
   EXPECT_EQ(grid.AllocatedCells(), 0u);
   grid.InsertScan(WallScan());
   EXPECT_GT(grid.AllocatedTiles(), 0u);
   EXPECT_LT(grid.AllocatedTiles(), 40u);  // a 3 m fan, not the 10 m x 10 m grid (256 tiles)
-  EXPECT_LE(static_cast<double>(grid.BytesAllocated()) / grid.AllocatedCells(), 6.5);
+  // 2.25 bytes a cell in the tiles; the counters' tables are fixed (about 0.4 MB), a few
+  // tenths of a byte a cell even for this small fan.
+  EXPECT_LE(static_cast<double>(grid.BytesAllocated()) / grid.AllocatedCells(), 6.0);
+  EXPECT_GE(static_cast<double>(grid.BytesAllocated()) / grid.AllocatedCells(), 2.25);
 }
 
 TEST(OccupancyGridTest, OptionsNameTheBadField) {
@@ -168,6 +171,15 @@ TEST(OccupancyGridTest, OptionsNameTheBadField) {
   o = SmallGrid();
   o.p_occ = 0.4;
   EXPECT_THROW(OccupancyGrid g(o), std::invalid_argument);
+  // 1 km x 1 km at 1 cm is 1e10 cells: more than the 32-bit cell keys can name.
+  o = SmallGrid();
+  o.width_m = o.height_m = 1000.0;
+  try {
+    OccupancyGrid g(o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2^32 cells"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace lookout::grid
