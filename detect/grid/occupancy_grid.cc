@@ -64,6 +64,7 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridOptions& options)
   tiles_y_ = (height_ + kTileSize - 1) >> kTileBits;
   tile_ptr_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, nullptr);
   tile_last_.assign(tile_ptr_.size(), 0);
+  saturated_cells_.assign(tile_ptr_.size(), 0);
   // Eq. 2 with l_0 = 0 (prior 0.5): each observation adds the log-odds of the inverse
   // sensor model, then the clamps keep the cell able to change state (SPEC §2).
   hit_delta_ = Quantize(LogOddsFromProbability(options_.p_occ));
@@ -94,6 +95,7 @@ size_t OccupancyGrid::BytesAllocated() const {
   for (const ScanFootprint& f : footprints_) footprints += f.Bytes();
   return arena_.blocks() * kTileBytes + tile_ptr_.size() * sizeof(tile_ptr_[0]) +
          tile_last_.size() * sizeof(tile_last_[0]) +
+         saturated_cells_.size() * sizeof(saturated_cells_[0]) +
          allocated_tiles_.capacity() * sizeof(allocated_tiles_[0]) +
          hits_.Bytes() + footprints;
 }
@@ -171,6 +173,8 @@ class OccupancyGrid::FreeUpdates {
   // The cells of a tile's row (kAlongX) or column whose bits are set in `todo`:
   // positions tm * 64 + bit along the run's axis, `fixed` across it. Out of line: rare,
   // and it keeps the run loop's registers free.
+  int64_t queued = 0, jumps = 0;
+
   template <bool kAlongX>
   [[gnu::noinline]] void Queue(uint8_t* tile, uint64_t todo, int tm, int fixed) {
     const int lf = fixed & (kTileSize - 1);
@@ -182,6 +186,7 @@ class OccupancyGrid::FreeUpdates {
       const int slot = Slot(lx, ly);
       __builtin_prefetch(Hot(tile) + slot, 1);  // for writing: the line is updated
       queue_[head_++ % kQueue] = {tile, slot, kAlongX ? v : fixed, kAlongX ? fixed : v};
+      ++queued;
       if (head_ - tail_ > kLookahead) Update(queue_[tail_++ % kQueue]);
     }
   }
@@ -198,7 +203,7 @@ class OccupancyGrid::FreeUpdates {
     if ((old >> 8) == now_) return;  // already updated by this scan (hit, or another ray)
     const int8_t lo = g_.miss_table_[old & 0xffu];
     *hot = static_cast<uint16_t>(static_cast<uint8_t>(lo) | (now_ << 8));
-    if (lo == min_q_) SetSaturated(p.tile, p.x & (kTileSize - 1), p.y & (kTileSize - 1));
+    if (lo == min_q_) g_.SetSaturated(p.tile, p.x, p.y);
     if constexpr (kCollect)
       if (lo > 0) g_.observed_occupied_.push_back({p.x, p.y});
   }
@@ -214,7 +219,7 @@ class OccupancyGrid::FreeUpdates {
 
 template <bool kAlongX, class Updates>
 void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int sm, int sn,
-                            int gm, int gn, int& current_tile, uint8_t*& tile) {
+                            int gm, int gn, int& current_tile, uint8_t*& tile, bool& tile_full) {
   // The ray as runs along its major axis (kAlongX: x). After k steps the minor axis has
   // moved m(k) = floor((2 B k + A) / (2 A)) cells (A >= B the major and minor extents;
   // the closed form of TraceLine, scan_footprint.cc), so run m covers the steps
@@ -241,20 +246,28 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
   // Locals (not the references) in the loop: fewer values spilled to the stack.
   int cur = current_tile;
   uint8_t* tp = tile;
+  bool full = tile_full;  // every cell of tile `cur` at the clamp (stays so during the walk)
   int left = n, f = sn, p = sm;
   const int back = gm > 0 ? 0 : 1;  // a run's lowest cell: p, or p - len + 1 going down
+  bool jumped = false;
   for (;;) {
     len = std::min(len, left);
-    int lo = p - ((len - 1) & -back);
+    const int lo = p - ((len - 1) & -back);
     const int hi = lo + len - 1;
     const int tf = f >> kTileBits, lf = f & (kTileSize - 1);
+    // The run's pieces in the tiles it crosses, in travel order (a jump over a tile at the
+    // clamp skips what follows it along the ray, never what precedes it).
+    int at = back ? hi : lo;
     for (;;) {
-      const int tm = lo >> kTileBits;
+      const int tm = at >> kTileBits;
+      const int seg_lo = back ? std::max(lo, tm * kTileSize) : at;
+      const int seg_hi = back ? at : std::min(hi, tm * kTileSize + kTileSize - 1);
       const int t = kAlongX ? tf * tiles_x + tm : tm * tiles_x + tf;
       if (t != cur) [[unlikely]] {
         cur = t;
         tp = TouchTile(t);
-        const int pm = lo + ahead_major, pf = f + ahead_minor;
+        full = saturated_cells_[t] == kTileCells;
+        const int pm = at + ahead_major, pf = f + ahead_minor;
         if (pm >= 0 && pm < extent_major && pf >= 0 && pf < extent_minor) {
           const int t2 = kAlongX ? (pf >> kTileBits) * tiles_x + (pm >> kTileBits)
                                  : (pm >> kTileBits) * tiles_x + (pf >> kTileBits);
@@ -262,14 +275,48 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
             __builtin_prefetch(n2 + kBits + (pf & (kTileSize - 1)) * sizeof(uint64_t));
         }
       }
-      const int seg_hi = std::min(hi, tm * kTileSize + kTileSize - 1);
+      if (full) {
+        // The whole tile is at the clamp: jump to the ray's first step outside it, where
+        // the major axis or (at step K(m_out)) the minor axis leaves the tile.
+        const int64_t a2 = 2 * int64_t{major}, b2 = 2 * int64_t{minor};
+        const int m0 = tm * kTileSize, f0 = tf * kTileSize;
+        int64_t k_out = gm > 0 ? m0 + kTileSize - sm : sm - m0 + 1;
+        if (minor != 0) {
+          const int64_t m_out = gn > 0 ? f0 + kTileSize - sn : sn - f0 + 1;
+          k_out = std::min(k_out, (a2 * m_out - major + b2 - 1) / b2);
+        }
+        jumped = true;
+        ++updates.jumps;
+        if (k_out >= n) {
+          left = 0;  // the ray ends inside the tile
+          break;
+        }
+        const int k = static_cast<int>(k_out);
+        const int m = minor == 0 ? 0 : static_cast<int>((b2 * k + major) / a2);
+        if (minor != 0) {
+          const int64_t next = a2 * (m + 1) - major + b2 - 1;  // N(m + 1): K(m + 1) = N / 2B
+          len = static_cast<int>(next / b2) - k;
+          rem = static_cast<int>(next % b2);
+        } else {
+          len = n - k;
+        }
+        left = n - k;
+        p = sm + gm * k;
+        f = sn + gn * m;
+        break;
+      }
       const uint64_t word = reinterpret_cast<const uint64_t*>(tp + kBits)[lf];
       const uint64_t todo =
-          (~uint64_t{0} >> (63 - (seg_hi - lo))) << (lo & (kTileSize - 1)) & ~word;
+          (~uint64_t{0} >> (63 - (seg_hi - seg_lo))) << (seg_lo & (kTileSize - 1)) & ~word;
       if (todo) [[unlikely]]
         updates.template Queue<kAlongX>(tp, todo, tm, f);
-      if (seg_hi == hi) break;
-      lo = seg_hi + 1;
+      if (back ? seg_lo == lo : seg_hi == hi) break;
+      at = back ? seg_lo - 1 : seg_hi + 1;
+    }
+    if (jumped) {
+      jumped = false;
+      if (left == 0) break;
+      continue;
     }
     left -= len;
     if (left == 0) break;
@@ -284,13 +331,15 @@ void OccupancyGrid::WalkRay(Updates& updates, int n, int major, int minor, int s
   }
   current_tile = cur;
   tile = tp;
+  tile_full = full;
 }
 
 template <bool kCollect>
-int64_t OccupancyGrid::WalkFreeCells(CellIndex s, int nb) {
+int64_t OccupancyGrid::WalkFreeCells(CellIndex s, int nb, ScanInsertStats& stats) {
   FreeUpdates<kCollect> updates(*this);
   int current_tile = -1;
   uint8_t* tile = nullptr;
+  bool tile_full = false;
   int64_t visited = 0;
   for (int i = 0; i < nb; ++i) {
     const int n = visit_[i];  // cells to visit: steps k = 0 .. n-1 of TraceLine(s, end)
@@ -300,10 +349,12 @@ int64_t OccupancyGrid::WalkFreeCells(CellIndex s, int nb) {
     const int a = std::abs(ex - s.x), b = std::abs(ey - s.y);
     const int gx = s.x < ex ? 1 : -1, gy = s.y < ey ? 1 : -1;
     if (a >= b)
-      WalkRay<true>(updates, n, a, b, s.x, s.y, gx, gy, current_tile, tile);
+      WalkRay<true>(updates, n, a, b, s.x, s.y, gx, gy, current_tile, tile, tile_full);
     else
-      WalkRay<false>(updates, n, b, a, s.y, s.x, gy, gx, current_tile, tile);
+      WalkRay<false>(updates, n, b, a, s.y, s.x, gy, gx, current_tile, tile, tile_full);
   }
+  stats.cells_queued = updates.queued;
+  stats.tiles_jumped = updates.jumps;
   return visited;  // the updates still queued are done when `updates` goes
 }
 
@@ -376,7 +427,7 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
     uint16_t& hot = Hot(t)[slot];
     if ((hot >> 8) == now) continue;
     hot = static_cast<uint16_t>(static_cast<uint8_t>(hit_table_[hot & 0xffu]) | (now << 8));
-    ClearSaturated(t, e.x & (kTileSize - 1), e.y & (kTileSize - 1));  // above the clamp now
+    ClearSaturated(t, e.x, e.y);  // above the clamp now
     hits_.Record(Key(e), scan_);
     hit_cells_.push_back(e);
   }
@@ -404,9 +455,9 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
   // update happens kLookahead cells later, by when the lines have usually arrived. The
   // rays follow each other through the queue, so it never drains between beams.
   if (options_.collect_observed_occupied)
-    stats.cells_visited += WalkFreeCells<true>(s, nb);
+    stats.cells_visited += WalkFreeCells<true>(s, nb, stats);
   else
-    stats.cells_visited += WalkFreeCells<false>(s, nb);
+    stats.cells_visited += WalkFreeCells<false>(s, nb, stats);
   stats.cells_visited += static_cast<int64_t>(stats.hits);
   return stats;
 }

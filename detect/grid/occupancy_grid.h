@@ -82,6 +82,10 @@ struct ScanInsertStats {
   int endpoints_outside_map = 0;  // hit beams whose end cell lies outside the grid
   bool pose_outside_map = false;  // the scan was skipped: laser outside the grid
   int64_t cells_visited = 0;      // ray steps, including cells already updated
+  // How the walk went (not part of the grid's state): cells queued for a free update (not
+  // at the lower clamp) and tiles at the clamp that rays crossed without testing a cell.
+  int64_t cells_queued = 0;
+  int64_t tiles_jumped = 0;
 };
 
 class OccupancyGrid {
@@ -189,14 +193,22 @@ class OccupancyGrid {
     return reinterpret_cast<uint64_t*>(tile + kTileCells * 2);
   }
   static uint64_t* ColumnBits(uint8_t* tile) { return RowBits(tile) + kTileSize; }
-  static void SetSaturated(uint8_t* tile, int lx, int ly) {
+  // Keep the bit of cell (x, y) and its tile's count of cells at the clamp (a cell is at
+  // the clamp iff its bit is set: only a free update brings it there, only a hit away).
+  void SetSaturated(uint8_t* tile, int x, int y) {
+    const int lx = x & (kTileSize - 1), ly = y & (kTileSize - 1);
     RowBits(tile)[ly] |= uint64_t{1} << lx;
     ColumnBits(tile)[lx] |= uint64_t{1} << ly;
+    ++saturated_cells_[(y >> kTileBits) * tiles_x_ + (x >> kTileBits)];
   }
-  static void ClearSaturated(uint8_t* tile, int lx, int ly) {
+  void ClearSaturated(uint8_t* tile, int x, int y) {
+    const int lx = x & (kTileSize - 1), ly = y & (kTileSize - 1);
+    if (!(RowBits(tile)[ly] >> lx & 1u)) return;
     RowBits(tile)[ly] &= ~(uint64_t{1} << lx);
     ColumnBits(tile)[lx] &= ~(uint64_t{1} << ly);
+    --saturated_cells_[(y >> kTileBits) * tiles_x_ + (x >> kTileBits)];
   }
+
   // The tile's storage, allocated on first touch, its stamps unambiguous.
   uint8_t* TouchTile(int tile_index) {
     uint8_t* t = tile_ptr_[tile_index];
@@ -209,10 +221,10 @@ class OccupancyGrid {
   template <bool kCollect>
   class FreeUpdates;
   template <bool kCollect>
-  int64_t WalkFreeCells(CellIndex s, int nb);
+  int64_t WalkFreeCells(CellIndex s, int nb, ScanInsertStats& stats);
   template <bool kAlongX, class Updates>
   void WalkRay(Updates& updates, int n, int major, int minor, int sm, int sn, int gm, int gn,
-               int& current_tile, uint8_t*& tile);
+               int& current_tile, uint8_t*& tile, bool& tile_full);
   void Restamp(uint8_t* tile, uint8_t stale);
   void Sweep();
 
@@ -222,6 +234,7 @@ class OccupancyGrid {
   TileArena arena_;
   std::vector<uint8_t*> tile_ptr_;    // per tile: its storage, nullptr = unallocated
   std::vector<uint32_t> tile_last_;   // per tile: the last scan that touched it
+  std::vector<uint16_t> saturated_cells_;  // per tile: cells at the lower clamp (4096: all)
   std::vector<int> allocated_tiles_;  // the allocated tiles' indices
   std::array<int8_t, 256> hit_table_{};
   std::array<int8_t, 256> miss_table_{};

@@ -46,17 +46,31 @@ void ScanFootprint::AddRay(CellIndex end, int visited) {
 void ScanFootprint::Finish() {
   // A scan's rays come nearly sorted (beam order is angle order), so this is cheap.
   std::sort(rays_.begin(), rays_.end(), [](const Ray& a, const Ray& b) { return a.angle < b.angle; });
-  // bucket_[b]: the first ray whose angle is at least the start of bucket b.
+  // bucket_[b]: the first ray whose angle is at least the start of bucket b;
+  // longest_[b]: the most cells a ray in bucket b visited.
   size_t i = 0;
   for (int b = 0; b <= kBuckets; ++b) {
     const float start = -kPi - 1e-3f + b * kBucketWidth;
-    while (i < rays_.size() && rays_[i].angle < start) ++i;
+    int32_t longest = 0;
+    while (i < rays_.size() && rays_[i].angle < start) longest = std::max(longest, rays_[i++].visited);
     bucket_[b] = static_cast<uint32_t>(i);
+    if (b > 0) longest_[b - 1] = longest;
   }
+  longest_[kBuckets] = 0;
+  for (; i < rays_.size(); ++i) longest_[kBuckets] = std::max(longest_[kBuckets], rays_[i].visited);
+}
+
+int32_t ScanFootprint::Longest(float lo, float hi) const {
+  // Buckets one wider on each side, as in FirstAtLeast.
+  const int b0 = std::clamp(static_cast<int>((lo + kPi + 1e-3f) * (1.0f / kBucketWidth)) - 1, 0, kBuckets);
+  const int b1 = std::clamp(static_cast<int>((hi + kPi + 1e-3f) * (1.0f / kBucketWidth)) + 1, 0, kBuckets);
+  int32_t longest = 0;
+  for (int b = b0; b <= b1; ++b) longest = std::max(longest, longest_[b]);
+  return longest;
 }
 
 size_t ScanFootprint::FirstAtLeast(float angle) const {
-  const float u = (angle + kPi + 1e-3f) / kBucketWidth;
+  const float u = (angle + kPi + 1e-3f) * (1.0f / kBucketWidth);
   if (!(u > 0.0f)) return 0;
   if (u >= kBuckets) return rays_.size();
   // One bucket early: the bucket starts here and in Finish may round apart.
@@ -71,28 +85,38 @@ bool ScanFootprint::OnRay(CellIndex s, CellIndex e, int visited, CellIndex c) {
   // follows from its error term err = A - B - k B + m A and the test 2 err <= A (x-major;
   // the y-major test 2 err >= -B gives the same form). Checked exhaustively against
   // TraceLine in tests/detect/grid/scan_footprint_test.cc.
-  // 64-bit: 2 B k + A stays exact for any grid of up to 1e6 cells a side (Validate).
+  // m == floor(v / (2 A)) is tested as 2 A m <= v < 2 A (m + 1), without a division;
+  // 64-bit: exact for any grid of up to 1e6 cells a side (Validate).
   const int64_t a = std::abs(e.x - s.x), b = std::abs(e.y - s.y);
   const int gx = s.x < e.x ? 1 : -1, gy = s.y < e.y ? 1 : -1;
   const int64_t ox = static_cast<int64_t>(c.x - s.x) * gx, oy = static_cast<int64_t>(c.y - s.y) * gy;
+  const auto minor_is = [](int64_t k, int64_t major, int64_t minor, int64_t m) {
+    const int64_t v = 2 * minor * k + major;
+    return 2 * major * m <= v && v < 2 * major * (m + 1);
+  };
   if (a >= b) {
     if (ox < 0 || ox >= visited) return false;
     if (a == 0) return oy == 0;
-    return oy == (2 * b * ox + a) / (2 * a);
+    return minor_is(ox, a, b, oy);
   }
   if (oy < 0 || oy >= visited) return false;
-  return ox == (2 * a * oy + b) / (2 * b);
+  return minor_is(oy, b, a, ox);
 }
 
 bool ScanFootprint::ObservedFree(CellIndex c) const {
   if (c == origin_) return origin_seen_;
-  const float dx = static_cast<float>(c.x - origin_.x), dy = static_cast<float>(c.y - origin_.y);
   // A cell of a ray lies within half a cell of the ray's line across its minor axis, so
   // within 0.5 / d radians of its direction at distance d (asin(x) <= 1.0472 x for
   // x <= 0.5); the margin covers the float angles and FastAtan2's error.
+  // (0.5236 / the Chebyshev distance: no smaller than that bound, no square root.)
+  const int cheb = std::max(std::abs(c.x - origin_.x), std::abs(c.y - origin_.y));
   const float theta = Angle(c.x - origin_.x, c.y - origin_.y);
-  const float delta = 0.5236f / std::sqrt(dx * dx + dy * dy) + 2e-4f;
+  const float delta = 0.5236f / static_cast<float>(cheb) + 2e-4f;
+  // A cell on a ray is its Chebyshev distance from the origin steps along it, so a ray
+  // that visited no more cells than that cannot hold it: most cells at the ends of the
+  // rays are rejected by the longest ray of their direction's buckets.
   const auto any_in = [&](float lo, float hi) {
+    if (Longest(lo, hi) <= cheb) return false;
     for (size_t i = FirstAtLeast(lo); i < rays_.size() && rays_[i].angle <= hi; ++i) {
       const Ray& r = rays_[i];
       if (OnRay(origin_, {r.ex, r.ey}, r.visited, c)) return true;

@@ -36,7 +36,7 @@ class ScanFootprint {
   void Finish();
 
   bool ObservedFree(CellIndex c) const;
-  size_t Bytes() const { return rays_.capacity() * sizeof(Ray) + sizeof(bucket_); }
+  size_t Bytes() const { return rays_.capacity() * sizeof(Ray) + sizeof(bucket_) + sizeof(longest_); }
 
   // Whether cell c is among the first `visited` cells of TraceLine(s, e) (exposed for tests).
   static bool OnRay(CellIndex s, CellIndex e, int visited, CellIndex c);
@@ -52,11 +52,13 @@ class ScanFootprint {
   static constexpr int kBuckets = 1024;
   static constexpr float kBucketWidth = (2 * 3.14159274f + 2e-3f) / kBuckets;
   size_t FirstAtLeast(float angle) const;  // the first ray (by angle) at or after `angle`
+  int32_t Longest(float lo, float hi) const;  // at least the longest ray in [lo, hi]
 
   CellIndex origin_{};
   bool origin_seen_ = false;  // some ray visited the origin (every ray with visited >= 1)
   std::vector<Ray> rays_;     // rays longer than the origin cell, by angle after Finish
   std::array<uint32_t, kBuckets + 1> bucket_{};  // angle buckets -> first ray
+  std::array<int32_t, kBuckets + 1> longest_{};  // angle buckets -> most cells visited
 };
 
 }  // namespace lookout::grid

@@ -39,6 +39,7 @@ void ExpectSameCell(const OccupancyGrid& grid, const ReferenceOccupancyGrid& ref
 // What a sequence exercised, so that the tests know they covered every rule.
 struct Coverage {
   int pose_outside = 0, endpoints_outside = 0, no_return = 0, invalid = 0, observed_occupied = 0;
+  int64_t tiles_jumped = 0;  // the walk's jumps over tiles wholly at the clamp
 };
 
 // Inserts one scan into both and compares; every cell of the grid when `all_cells`, the
@@ -51,6 +52,7 @@ void InsertAndCompare(OccupancyGrid& grid, ReferenceOccupancyGrid& ref, const La
   cov.no_return += b.no_return;
   cov.invalid += b.invalid;
   cov.observed_occupied += static_cast<int>(ref.ObservedOccupiedCells().size());
+  cov.tiles_jumped += a.tiles_jumped;
   ASSERT_EQ(std::tie(a.beams, a.hits, a.no_return, a.invalid, a.endpoints_outside_map,
                      a.pose_outside_map, a.cells_visited),
             std::tie(b.beams, b.hits, b.no_return, b.invalid, b.endpoints_outside_map,
@@ -146,7 +148,15 @@ TEST(OccupancyGridReferenceTest, SimulatedMovingRobotMatchesThePlainRules) {
   window.origin_x_m = scans.front().scan.laser_pose.x - 6.0;
   window.origin_y_m = scans.front().scan.laser_pose.y - 7.0;
   window.collect_observed_occupied = true;
-  for (const auto& o : {full, window}) {
+  // The runtime's 1 cm cells near the robot: tiles there are soon wholly at the lower
+  // clamp, and the rays jump over them.
+  OccupancyGridOptions fine = full;
+  fine.resolution_m = 0.01;
+  fine.width_m = 6.0;
+  fine.height_m = 6.0;
+  fine.origin_x_m = scans.front().scan.laser_pose.x - 3.0;
+  fine.origin_y_m = scans.front().scan.laser_pose.y - 3.0;
+  for (const auto& o : {full, window, fine}) {
     OccupancyGrid grid(o);
     ReferenceOccupancyGrid ref(o);
     Coverage cov;
@@ -155,6 +165,7 @@ TEST(OccupancyGridReferenceTest, SimulatedMovingRobotMatchesThePlainRules) {
                                                false, k % 8 == 0 || k + 1 == scans.size(), cov));
     EXPECT_GT(cov.no_return + cov.invalid, 0);
     if (o.collect_observed_occupied) EXPECT_GT(cov.endpoints_outside, 0);
+    if (o.resolution_m == 0.01) EXPECT_GT(cov.tiles_jumped, 100);
   }
 }
 
