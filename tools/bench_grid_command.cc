@@ -82,18 +82,22 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
   std::unique_ptr<lg::OccupancyGrid> grid;
-  int64_t cells = 0, objects = 0, bare_cells = 0;
+  int64_t cells = 0, objects = 0, bare_cells = 0, queued = 0, jumped = 0;
   double huge_alone_mib = 0;
   double ours_s = 1e300, grid_s = 1e300, bare_s = 1e300, rss_ours = 0, huge_mib = 0, bare_mib = 0;
   for (int rep = 0; rep < repeat; ++rep) {
     {
       auto pipeline = std::make_unique<lg::OccupancyGrid>(g);
       lg::MovingObjectDetector detector(m);
-      cells = objects = 0;
+      cells = objects = queued = jumped = 0;
       const auto t0 = Clock::now();
       for (const auto& s : scans) {
-        cells += pipeline->InsertScan(s).cells_visited;
-        objects += static_cast<int64_t>(detector.Detect(*pipeline).objects.size());
+        const lg::ScanInsertStats st = pipeline->InsertScan(s);
+        cells += st.cells_visited;
+        queued += st.cells_queued;
+        jumped += st.tiles_jumped;
+        const Eigen::Vector2d laser(s.laser_pose.x, s.laser_pose.y);
+        objects += static_cast<int64_t>(detector.Detect(*pipeline, laser).objects.size());
       }
       ours_s = std::min(ours_s, seconds(t0));
       if (rep == 0) {
@@ -129,6 +133,9 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
             << "pipeline (grid, counters, Eq. 3, filter, clusters): " << ours << " scans/s  ("
             << std::setprecision(2) << cells / n / 1e6 << " M cells/scan, " << ours_s * 1e9 / cells
             << " ns/cell, " << objects / n << " objects/scan)\n"
+            << "walk: " << 100.0 * queued / std::max<int64_t>(cells, 1)
+            << "% of the cells crossed updated (the rest at the lower clamp), "
+            << std::setprecision(0) << jumped / n << " tiles wholly at the clamp jumped per scan\n"
             << std::setprecision(1) << "grid alone (InsertScan only): " << n / grid_s
             << " scans/s  (" << std::setprecision(2) << grid_s * 1e9 / cells << " ns/cell; detection "
             << (ours_s > grid_s ? std::to_string(static_cast<int>(100.0 * (ours_s - grid_s) / ours_s)) + "%"
