@@ -62,31 +62,13 @@ OccupancyGridOptions Grid() {
 }
 
 // A walker crossing the field of view at x = 3 along +y (1.2 m/s, 40 Hz) from y = -1.5 into
-// a sector (y 0.3..1.0 at x = 3) whose free space the laser never observed. Returns, per
-// scan with the walker wholly inside it (body y in [0.5, 0.75]: Eq. 3 marks none of its
-// cells), whether exactly one object lay within 0.25 m of the walker.
-std::vector<bool> IntoBlindSector(const MovingObjectOptions& m) {
-  OccupancyGrid grid(Grid());
-  MovingObjectDetector detector(m);
-  std::mt19937 rng(5);
-  std::vector<bool> found;
-  Eigen::Vector2d body(3.0, -1.5);
-  const double from = std::atan2(0.3, 3.0), to = std::atan2(1.0, 3.0);
-  for (int k = 0; k < 90; ++k) {
-    body.y() += 0.03;
-    grid.InsertScan(LegsScan(body, rng, from, to));
-    const auto det = detector.Detect(grid);
-    if (body.y() < 0.5 || body.y() > 0.75) continue;
-    found.push_back(det.objects.size() == 1 && (det.objects[0].centroid - body).norm() < 0.25);
-  }
-  return found;
-}
-
-// Like IntoBlindSector, but for the scans with body y in [0.47, 0.6) the laser sees nothing
-// in the sector (both legs inside it: the walker too is hidden, as when it leaves the field
-// of view). Returns, per scan with body y in [0.65, 0.82] (seen again, legs still inside the
-// sector: no Eq. 3 cell), whether one object lay within 0.25 m of the walker.
-std::vector<bool> ThroughAGap(const MovingObjectOptions& m) {
+// a sector (y 0.3..1.0 at x = 3) whose free space the laser never observed. For the scans
+// with body y in [hide_from, hide_to) the laser sees nothing in the sector (the walker too is
+// hidden, as when it leaves the field of view): nothing may be reported then. Returns, per
+// scan with body y in [score_from, score_to] (legs inside the sector: no Eq. 3 cell), whether
+// exactly one object lay within 0.25 m of the walker. `laser`: Detect with the laser position.
+std::vector<bool> WalkerIntoSector(const MovingObjectOptions& m, double hide_from, double hide_to,
+                                   double score_from, double score_to, bool laser) {
   OccupancyGrid grid(Grid());
   MovingObjectDetector detector(m);
   std::mt19937 rng(5);
@@ -96,30 +78,48 @@ std::vector<bool> ThroughAGap(const MovingObjectOptions& m) {
   for (int k = 0; k < 90; ++k) {
     body.y() += 0.03;
     LaserScan s = LegsScan(body, rng, from, to);
-    const bool hidden = body.y() >= 0.47 && body.y() < 0.6;
+    const bool hidden = body.y() >= hide_from && body.y() < hide_to;
     if (hidden)
       for (int i = 0; i < static_cast<int>(s.ranges.size()); ++i)
         if (s.Angle(i) >= from && s.Angle(i) < to) s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
     grid.InsertScan(s);
-    const auto det = detector.Detect(grid, Eigen::Vector2d::Zero());
-    if (hidden) EXPECT_TRUE(det.objects.empty()) << "unseen, yet reported";
-    if (body.y() < 0.65 || body.y() > 0.82) continue;
+    const auto det = laser ? detector.Detect(grid, Eigen::Vector2d::Zero()) : detector.Detect(grid);
+    if (hidden) {
+      EXPECT_TRUE(det.objects.empty()) << "unseen, yet reported";
+    }
+    if (body.y() < score_from || body.y() > score_to) continue;
     found.push_back(det.objects.size() == 1 && (det.objects[0].centroid - body).norm() < 0.25);
   }
   return found;
 }
 
-// A fan of 9 beams 0.25 deg apart around bearing 4 deg from a laser at the origin: 12 scans
-// that see through (range 8 m), then one whose beams end at `ranges(i)`.
-template <typename Ranges>
-MovingDetection FanThenHits(MovingObjectDetector& detector, Ranges ranges, bool with_laser) {
-  OccupancyGrid grid(Grid());
+// Into the sector, seen throughout: scored with the walker wholly inside it.
+std::vector<bool> IntoBlindSector(const MovingObjectOptions& m) {
+  return WalkerIntoSector(m, 0.0, 0.0, 0.5, 0.75, false);
+}
+
+// Hidden while its legs enter the sector, then seen again inside it.
+std::vector<bool> ThroughAGap(const MovingObjectOptions& m) {
+  return WalkerIntoSector(m, 0.47, 0.6, 0.65, 0.82, true);
+}
+
+// A fan of 9 beams 0.25 deg apart around bearing 4 deg from a laser at the origin, after
+// 12 scans of it that see through (range 8 m) into `grid`.
+LaserScan SeenThroughFan(OccupancyGrid& grid) {
   LaserScan s;
   s.start_angle = 4.0 * M_PI / 180;
   s.angle_increment = 0.25 * M_PI / 180;
   s.max_range = 30;
   s.ranges.assign(9, 8.0f);
   for (int k = 0; k < 12; ++k) grid.InsertScan(s);
+  return s;
+}
+
+// SeenThroughFan, then one scan whose beams end at `ranges(i)`.
+template <typename Ranges>
+MovingDetection FanThenHits(MovingObjectDetector& detector, Ranges ranges, bool with_laser) {
+  OccupancyGrid grid(Grid());
+  LaserScan s = SeenThroughFan(grid);
   for (int i = 0; i < 9; ++i) s.ranges[i] = static_cast<float>(ranges(i));
   grid.InsertScan(s);
   return with_laser ? detector.Detect(grid, Eigen::Vector2d::Zero()) : detector.Detect(grid);
@@ -160,12 +160,7 @@ TEST(MovingObjectDetectorTest, ObjectNeedsSupportOfMinSupportHits) {
     m.min_support_cells = support;
     OccupancyGrid grid(Grid());
     MovingObjectDetector detector(m);
-    LaserScan s;
-    s.start_angle = 4.0 * M_PI / 180;
-    s.angle_increment = 0.25 * M_PI / 180;
-    s.max_range = 30;
-    s.ranges.assign(9, 8.0f);
-    for (int k = 0; k < 12; ++k) grid.InsertScan(s);
+    LaserScan s = SeenThroughFan(grid);
     // An object approaching along the line of sight (3 cm a scan) seen by 5 beams, ...
     for (int k = 0; k < 5; ++k) {
       for (int i = 0; i < 9; ++i) s.ranges[i] = i >= 2 && i < 7 ? static_cast<float>(4.0 - 0.03 * k) : 8.0f;

@@ -141,21 +141,21 @@ TEST(OccupancyGridReferenceTest, SimulatedMovingRobotMatchesThePlainRules) {
   // that many endpoints fall outside of.
   OccupancyGridOptions full;
   full.resolution_m = 0.05;
-  OccupancyGridOptions window = full;
-  window.resolution_m = 0.02;
-  window.width_m = 12.0;
-  window.height_m = 8.0;
-  window.origin_x_m = scans.front().scan.laser_pose.x - 6.0;
-  window.origin_y_m = scans.front().scan.laser_pose.y - 7.0;
+  // A window of the map placed relative to the robot's start.
+  const auto window_of = [&](double resolution, double w, double h, double left, double below) {
+    OccupancyGridOptions o = full;
+    o.resolution_m = resolution;
+    o.width_m = w;
+    o.height_m = h;
+    o.origin_x_m = scans.front().scan.laser_pose.x - left;
+    o.origin_y_m = scans.front().scan.laser_pose.y - below;
+    return o;
+  };
+  OccupancyGridOptions window = window_of(0.02, 12.0, 8.0, 6.0, 7.0);
   window.collect_observed_occupied = true;
-  // The runtime's 1 cm cells near the robot: tiles there are soon wholly at the lower
-  // clamp, and the rays jump over them.
-  OccupancyGridOptions fine = full;
-  fine.resolution_m = 0.01;
-  fine.width_m = 6.0;
-  fine.height_m = 6.0;
-  fine.origin_x_m = scans.front().scan.laser_pose.x - 3.0;
-  fine.origin_y_m = scans.front().scan.laser_pose.y - 3.0;
+  // The 1 cm cells near the robot: tiles there are soon wholly at the lower clamp, and the
+  // rays jump over them.
+  const OccupancyGridOptions fine = window_of(0.01, 6.0, 6.0, 3.0, 3.0);
   for (const auto& o : {full, window, fine}) {
     OccupancyGrid grid(o);
     ReferenceOccupancyGrid ref(o);
@@ -164,8 +164,12 @@ TEST(OccupancyGridReferenceTest, SimulatedMovingRobotMatchesThePlainRules) {
       ASSERT_NO_FATAL_FAILURE(InsertAndCompare(grid, ref, scans[k].scan, static_cast<int>(k),
                                                false, k % 8 == 0 || k + 1 == scans.size(), cov));
     EXPECT_GT(cov.no_return + cov.invalid, 0);
-    if (o.collect_observed_occupied) EXPECT_GT(cov.endpoints_outside, 0);
-    if (o.resolution_m == 0.01) EXPECT_GT(cov.tiles_jumped, 100);
+    if (o.collect_observed_occupied) {
+      EXPECT_GT(cov.endpoints_outside, 0);
+    }
+    if (o.resolution_m == 0.01) {
+      EXPECT_GT(cov.tiles_jumped, 100);
+    }
   }
 }
 
