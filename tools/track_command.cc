@@ -110,7 +110,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("depth-ratio", po::value(&m.depth_ratio)->default_value(m.depth_ratio), "line-of-sight test: ... and deeper than this times its width across it")
       ("lost-max-scans", po::value(&m.lost_max_scans)->default_value(m.lost_max_scans), "scans a moving object that nothing continues is remembered, unreported (0: off)")
       ("lost-gate-growth", po::value(&m.lost_gate_growth_m)->default_value(m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost, m")
-      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported (0: off)");
+      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported (0: off)")
+      ("split-separation", po::value(&m.split_min_separation_m)->default_value(m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart, m (0: off)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--render DIR]", opts, vm))
     return 0;
@@ -208,7 +209,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}};
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}};
       auto& arr = line["objects"] = nlohmann::json::array();
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
@@ -281,7 +282,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"track_gate_m", m.track_gate_m}, {"track_min_cells", m.track_min_cells},
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
-                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m},
+                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
                   {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;

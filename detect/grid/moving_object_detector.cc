@@ -83,6 +83,8 @@ void MovingObjectOptions::Validate() const {
   if (!(lost_gate_growth_m >= 0.0) || !std::isfinite(lost_gate_growth_m))
     Bad("lost_gate_growth_m", lost_gate_growth_m, "must be >= 0");
   if (min_support_cells < 0) Bad("min_support_cells", min_support_cells, "must be >= 0");
+  if (!(split_min_separation_m >= 0.0) || !std::isfinite(split_min_separation_m))
+    Bad("split_min_separation_m", split_min_separation_m, "must be >= 0");
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -217,6 +219,66 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
   std::vector<Eigen::Vector2d> predicted;
   for (const Previous& q : previous_)
     predicted.push_back(options_.predict_velocity ? Eigen::Vector2d(q.centroid + q.velocity) : q.centroid);
+  // Which object each moving cell belongs to (clusters, then their parts after a split).
+  std::vector<int> cell_object(m);
+  for (int i = 0; i < m; ++i) cell_object[i] = slot[Find(parent_, i)];
+  // Split: two walkers passing each other within cluster_distance_m make one cluster; when
+  // the predictions of two moving objects of the previous scan that were apart lie in it,
+  // each cell goes to the nearest prediction (the objects' sums, not yet their means).
+  if (options_.split_min_separation_m > 0 && predicted.size() >= 2) {
+    const double margin = 0.5 * options_.cluster_distance_m;
+    const double sep2 = options_.split_min_separation_m * options_.split_min_separation_m;
+    const size_t clusters = objects.size();
+    for (size_t j = 0; j < clusters; ++j) {
+      if (objects[j].cells < 2) continue;
+      std::vector<int> inside;
+      for (int i = 0; i < static_cast<int>(predicted.size()); ++i) {
+        if (StillObject(previous_[i])) continue;
+        const Eigen::Vector2d& p = predicted[i];
+        if ((p.array() < objects[j].min.array() - margin).any() ||
+            (p.array() > objects[j].max.array() + margin).any())
+          continue;
+        bool apart = true;
+        for (int k : inside) apart = apart && (predicted[k] - p).squaredNorm() >= sep2;
+        if (apart) inside.push_back(i);
+      }
+      if (inside.size() < 2) continue;
+      std::vector<MovingObject> parts(inside.size());
+      std::vector<SightExtent> part_sight(inside.size());
+      std::vector<int> part_of(m, -1);
+      for (int c = 0; c < m; ++c) {
+        if (cell_object[c] != static_cast<int>(j)) continue;
+        const Eigen::Vector2d p = grid.CellCenter(cells[c]);
+        size_t best = 0;
+        for (size_t k = 1; k < inside.size(); ++k)
+          if ((p - predicted[inside[k]]).squaredNorm() < (p - predicted[inside[best]]).squaredNorm()) best = k;
+        MovingObject& o = parts[best];
+        if (o.cells == 0) o.min = o.max = p;
+        o.centroid += p;
+        o.min = o.min.cwiseMin(p);
+        o.max = o.max.cwiseMax(p);
+        ++o.cells;
+        if (shape_test) part_sight[best].Add(p - *laser);
+        part_of[c] = static_cast<int>(best);
+      }
+      std::vector<int> index(parts.size(), -1);
+      for (size_t k = 0; k < parts.size(); ++k) {
+        if (parts[k].cells == 0) continue;
+        const bool first = std::all_of(index.begin(), index.end(), [](int v) { return v < 0; });
+        index[k] = first ? static_cast<int>(j) : static_cast<int>(objects.size());
+        if (first) {
+          objects[j] = parts[k];
+          sight[j] = part_sight[k];
+        } else {
+          objects.push_back(parts[k]);
+          sight.push_back(part_sight[k]);
+        }
+      }
+      for (int c = 0; c < m; ++c)
+        if (part_of[c] >= 0) cell_object[c] = index[part_of[c]];
+      ++out.split;
+    }
+  }
   // Hysteresis: Eq. 3 sees only part of a walker in some scans (cells uncovered in its own
   // shadow, a leg moving along the line of sight), leaving a cluster under min_cells. Such a
   // cluster continues an object of the previous scan when it lies within the gate.
@@ -288,7 +350,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     // The cells of a grazing surface are not moving cells either.
     std::vector<CellIndex> kept;
     for (int i = 0; i < m; ++i)
-      if (!grazing[slot[Find(parent_, i)]]) kept.push_back(cells[i]);
+      if (!grazing[cell_object[i]]) kept.push_back(cells[i]);
     out.moving_cells = std::move(kept);
   }
 

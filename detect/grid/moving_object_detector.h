@@ -113,6 +113,10 @@ struct MovingObjectOptions {
   // this many non-static hit cells of the latest scan lie within cluster_distance_m of it.
   // 0 or 1: off.
   int min_support_cells = 3;
+  // Split: a cluster holding the predictions of two or more moving objects of the previous
+  // scan that were at least this far apart (two walkers passing within cluster_distance_m)
+  // is divided between them, each cell to the nearest prediction. 0: off.
+  double split_min_separation_m = 0.3;  // measured (docs/GRID.md); a walker's legs are 0.2 m apart
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -130,6 +134,7 @@ struct MovingDetection {
   int rejected_grazing = 0;     // clusters rejected by the line-of-sight shape test
   int lost = 0;                 // objects kept unreported (lost_max_scans)
   int unsupported = 0;          // objects not reported for want of support (min_support_cells)
+  int split = 0;                // clusters divided between previous objects (split_min_separation_m)
 };
 
 class MovingObjectDetector {

@@ -9,9 +9,10 @@
 namespace lookout::grid {
 namespace {
 
-// A 180-degree scan (721 beams of 0.25 deg) of a wall at x = 9 and two leg discs (r 0.06 m).
+// A 180-degree scan (721 beams of 0.25 deg) of a wall at x = 9 and leg discs (r 0.06 m).
 // Beams with angles in [blind_from, blind_to) that miss the legs are invalid (NaN).
-LaserScan ScanOfLegs(const Eigen::Vector2d (&legs)[2], std::mt19937& rng, double blind_from,
+template <size_t kLegs>
+LaserScan ScanOfLegs(const Eigen::Vector2d (&legs)[kLegs], std::mt19937& rng, double blind_from,
                      double blind_to) {
   std::normal_distribution<double> noise(0.0, 0.005);
   LaserScan s;
@@ -125,7 +126,49 @@ MovingDetection FanThenHits(MovingObjectDetector& detector, Ranges ranges, bool 
   return with_laser ? detector.Detect(grid, Eigen::Vector2d::Zero()) : detector.Detect(grid);
 }
 
+// Two walkers at x = 4 along +y, legs side by side: A at 1.0 m/s from y = -1.0, B from
+// y = -2.2 at 1.4 m/s until it is 0.35 m behind A, then with A. Returns, per scan while B
+// closes up from 0.45 to 0.39 m behind A (their legs within the clustering distance: one
+// cluster), whether two objects were reported, each within 0.15 m of one walker. (Once B
+// walks in A's footsteps its cells were occupied a moment ago: Eq. 3 no longer sees it.)
+std::vector<bool> ClosingUp(const MovingObjectOptions& m) {
+  OccupancyGrid grid(Grid());
+  MovingObjectDetector detector(m);
+  std::mt19937 rng(9);
+  std::vector<bool> both;
+  double ya = -1.0, yb = -2.2;
+  for (int k = 0; k < 120; ++k) {
+    ya += 1.0 / 40;
+    yb = std::min(yb + 1.4 / 40, ya - 0.35);
+    const Eigen::Vector2d a(4.0, ya), b(4.0, yb), up(0, 0.1);
+    const Eigen::Vector2d legs[4] = {a + up, a - up, b + up, b - up};
+    grid.InsertScan(ScanOfLegs(legs, rng, 0, 0));
+    const auto det = detector.Detect(grid, Eigen::Vector2d::Zero());
+    if (k < 74 || k > 80) continue;
+    const auto near = [&](const Eigen::Vector2d& p) {
+      for (const auto& o : det.objects)
+        if ((o.centroid - p).norm() < 0.15) return true;
+      return false;
+    };
+    both.push_back(det.objects.size() == 2 && near(a) && near(b));
+  }
+  return both;
+}
+
 }  // namespace
+
+// Two walkers close enough to make one cluster stay two objects: the cluster is divided
+// between the previous scan's two objects; SPEC §3's clustering alone merges them.
+TEST(MovingObjectDetectorTest, WalkersSideBySideAreSplitBetweenTheirTracks) {
+  const auto split = ClosingUp({});
+  MovingObjectOptions off;
+  off.split_min_separation_m = 0;
+  const auto merged = ClosingUp(off);
+  const auto count = [](const std::vector<bool>& v) { return std::count(v.begin(), v.end(), true); };
+  ASSERT_EQ(split.size(), 7u);
+  EXPECT_GE(count(split), 6);
+  EXPECT_LE(count(merged), 2);
+}
 
 // Hits spread along the line of sight (a surface at grazing incidence: each beam ends
 // further along it, in cells the other beams crossed free) are Eq. 3-moving but not a person;
