@@ -41,6 +41,7 @@ pointing:
   target_min_speed_mps: 0.3
   target_min_span_s: 0.75   # a new track must have moved for this long to become the target
   target_switch_margin_m: 0
+  target_heir_gate_m: 0.5   # a new track this close to where a lost candidate was is that walker; 0: off
   anticipation_s: 0.6       # predictive: frame the track predicted nearest this far ahead; 0: off
   walker_memory_s: 8        # remember walkers lost at the laser's view edge this long; 0: off
   leave_for_next: true      # predictive: leave the target for a firm coming one when both do not fit

@@ -15,7 +15,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu;
   unsigned long seed = 1;
   double duration = 0, max_coast = 0, min_speed = 0, margin = 0, resolution = 0, ptu_speed = 0,
-         ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0;
+         ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0, heir_gate = 0;
   bool leave = true;
   opts.add_options()
       ("config", po::value(&config_file), "robot configuration (YAML)")
@@ -35,6 +35,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("target-min-speed", po::value(&min_speed), "m/s: slower tracks are no target (overrides the config)")
       ("target-min-span", po::value(&min_span), "s: a new track must have moved this long to be a target (overrides the config)")
       ("target-switch-margin", po::value(&margin), "m: keep the target unless another is nearer by more (overrides the config)")
+      ("target-heir-gate", po::value(&heir_gate), "m: a new track this close to where a lost candidate was last measured is that walker, 0 off (overrides the config)")
       ("ptu-speed", po::value(&ptu_speed), "pan speed, steps/s (PS; overrides the config)")
       ("ptu-acceleration", po::value(&ptu_accel), "pan acceleration, steps/s^2 (PA; overrides the config)")
       ("anticipation", po::value(&anticipation), "predictive rule: s ahead to anticipate a switch of target, 0 off (overrides the config)")
@@ -87,6 +88,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     if (vm.count("target-max-coast")) c.target_max_coast_s = max_coast;
     if (vm.count("target-min-speed")) c.target_min_speed_mps = min_speed;
     if (vm.count("target-min-span")) c.target_min_span_s = min_span;
+    if (vm.count("target-heir-gate")) c.target_heir_gate_m = heir_gate;
     if (vm.count("target-switch-margin")) c.target_switch_margin_m = margin;
     c.Validate();
   } catch (const std::invalid_argument& e) {

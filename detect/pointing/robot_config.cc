@@ -93,6 +93,7 @@ void RobotConfig::Validate() const {
   if (!(walker_memory_s >= 0)) bad("pointing.walker_memory_s", std::to_string(walker_memory_s));
   if (!(target_switch_margin_m >= 0))
     bad("pointing.target_switch_margin_m", std::to_string(target_switch_margin_m));
+  if (!(target_heir_gate_m >= 0)) bad("pointing.target_heir_gate_m", std::to_string(target_heir_gate_m));
   if (render_every < 1) bad("output.render_every", std::to_string(render_every));
 }
 
@@ -170,6 +171,7 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"target_min_speed_mps", num(&c.target_min_speed_mps, "pointing.target_min_speed_mps")},
            {"target_min_span_s", num(&c.target_min_span_s, "pointing.target_min_span_s")},
            {"target_switch_margin_m", num(&c.target_switch_margin_m, "pointing.target_switch_margin_m")},
+           {"target_heir_gate_m", num(&c.target_heir_gate_m, "pointing.target_heir_gate_m")},
            {"anticipation_s", num(&c.anticipation_s, "pointing.anticipation_s")},
            {"walker_memory_s", num(&c.walker_memory_s, "pointing.walker_memory_s")},
            {"leave_for_next", [&](const YAML::Node& n) {

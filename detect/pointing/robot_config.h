@@ -16,7 +16,8 @@
 //   pointing: {rule: paper|predictive, column_model: linear|pinhole, th_u_px: 40,
 //              roi_detection: true, mount: [x, y, theta_deg], deadband_fraction: 0.3,
 //              target_max_coast_s: 0.05, target_min_speed_mps: 0.3, target_min_span_s: 0.75,
-//              target_switch_margin_m: 0, anticipation_s: 0.6, walker_memory_s: 8,
+//              target_switch_margin_m: 0, target_heir_gate_m: 0.5, anticipation_s: 0.6,
+//              walker_memory_s: 8,
 //              leave_for_next: true}
 //   output:   {json: FILE, summary: FILE, render: DIR, render_every: 25}
 #pragma once
@@ -75,6 +76,7 @@ struct RobotConfig {
   double target_min_speed_mps = 0.3;  // RuntimeOptions::target_min_speed_mps
   double target_min_span_s = 0.75;    // RuntimeOptions::target_speed_min_span_s
   double target_switch_margin_m = 0.0;  // RuntimeOptions::target_switch_margin_m
+  double target_heir_gate_m = 0.5;       // RuntimeOptions::target_heir_gate_m
   double anticipation_s = 0.6;          // RuntimeOptions::anticipation_s (predictive rule)
   double walker_memory_s = 8.0;         // WalkerMemoryOptions::hold_s; 0: no walker memory
                                         // (both rules: adoption; predictive: switches)

@@ -43,6 +43,8 @@ void RuntimeOptions::Validate() const {
     Bad("target_speed_window_s", target_speed_window_s, "must be > 0");
   if (!(target_speed_min_span_s >= 0))
     Bad("target_speed_min_span_s", target_speed_min_span_s, "must be >= 0");
+  if (!(target_heir_gate_m >= 0) || !std::isfinite(target_heir_gate_m))
+    Bad("target_heir_gate_m", target_heir_gate_m, "must be >= 0");
   if (!(anticipation_s >= 0)) Bad("anticipation_s", anticipation_s, "must be >= 0");
   if (!(anticipation_step_s > 0))
     Bad("anticipation_step_s", anticipation_step_s, "must be > 0");
@@ -197,6 +199,9 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
   int target_id = -1;
   WalkerMemory memory(memory_options_);
   std::map<int, Eigen::Vector2d> walkers;  // the previous cycle's candidate targets, velocity
+  // Candidates that stopped being measured: where they were last measured, and when.
+  std::map<int, TrackSample> lost_walkers;
+  std::set<int> heirs;  // tracks born on a lost candidate: known walkers
   int leaving_for = -1;   // the camera left the target for this coming one last cycle
 
   for (;;) {
@@ -247,6 +252,33 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
                           [&](const grid::Track& tr) { return tr.id == kv.first; });
     });
     if (options_.walker_memory) memory.Update(lf.t, lf.robot, tracker.tracks(), walkers);
+    // A candidate of the last cycle that is not measured now is a lost walker for a while
+    // (the tracker's coasting time); a track born since, near where it was last measured,
+    // is its heir: the tracker started a new track on the same walker (turning round,
+    // Eq. 3 loses it for a moment), which need not prove again that it walks.
+    if (options_.target_heir_gate_m > 0) {
+      for (const auto& [id, v] : walkers) {
+        const auto it = std::find_if(tracker.tracks().begin(), tracker.tracks().end(),
+                                     [&](const grid::Track& tr) { return tr.id == id; });
+        const bool measured = it != tracker.tracks().end() &&
+                              lf.t - it->last_measurement <= options_.target_max_coast_s;
+        if (!measured && !history[id].empty()) lost_walkers[id] = history[id].back();
+      }
+      std::erase_if(lost_walkers, [&](const auto& kv) { return lf.t - kv.second.t > 1.0; });
+      for (const grid::Track& tr : tracker.tracks()) {
+        if (!tr.confirmed || heirs.count(tr.id) || lf.t - tr.last_measurement > options_.target_max_coast_s)
+          continue;
+        for (const auto& [id, last] : lost_walkers)
+          if (tr.id > id && (tr.position - last.position).norm() <= options_.target_heir_gate_m) {
+            heirs.insert(tr.id);
+            break;
+          }
+      }
+      std::erase_if(heirs, [&](int id) {
+        return std::none_of(tracker.tracks().begin(), tracker.tracks().end(),
+                            [&](const grid::Track& tr) { return tr.id == id; });
+      });
+    }
     walkers.clear();
     const grid::Track* target = nullptr;
     const grid::Track* previous = nullptr;
@@ -258,7 +290,7 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       if (!tr.confirmed) continue;
       rec.tracks.push_back(tr);
       const bool measured = lf.t - tr.last_measurement <= options_.target_max_coast_s;
-      const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id),
+      const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id) || heirs.count(tr.id) > 0,
                                      history[tr.id]);
       // A measured track too young for the speed test may be the coming target: framing
       // it early keeps the current target in view and costs nothing if it is structure.

@@ -102,7 +102,9 @@ struct RuntimeOptions {
   //    (measured, docs/notes/pointing_corners.md). This test is for becoming the target:
   //    the current target stays a candidate while measured (e.g. while turning round), and
   //    so does a track that took over a remembered walker (WalkerMemory::Adopted: it is
-  //    known to walk);
+  //    known to walk), and a track born within target_heir_gate_m of where a candidate
+  //    that is no longer measured was last measured (the tracker lost a walker turning
+  //    round and started a new track on it; 0: off);
   // and the current target stays the target unless another candidate is nearer by more
   // than target_switch_margin_m (hysteresis; 0 by measurement: the nearest is the target).
   // 1e9 / 0 / any / 0: every confirmed track, nearest first (the paper's rule).
@@ -112,6 +114,7 @@ struct RuntimeOptions {
   double target_speed_window_s = 1.0;
   double target_speed_min_span_s = 0.75;
   double target_switch_margin_m = 0.0;
+  double target_heir_gate_m = 0.5;
   // Predictive rule, anticipating a switch of target: the candidates (and the robot) are
   // predicted up to anticipation_s ahead, every anticipation_step_s; the first one then
   // nearest and inside the laser's view (laser_fov_rad about the robot's x axis: a track

@@ -199,6 +199,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   ro.target_min_speed_mps = config.target_min_speed_mps;
   ro.target_speed_min_span_s = config.target_min_span_s;
   ro.target_switch_margin_m = config.target_switch_margin_m;
+  ro.target_heir_gate_m = config.target_heir_gate_m;
   ro.anticipation_s = config.anticipation_s;
   ro.walker_memory = config.walker_memory_s > 0;
   if (ro.walker_memory) ro.memory.hold_s = config.walker_memory_s;

@@ -73,6 +73,7 @@ TEST(RobotConfigTest, ExampleConfigParsesAndShowsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.target_min_speed_mps, d.target_min_speed_mps);
   EXPECT_DOUBLE_EQ(c.target_min_span_s, d.target_min_span_s);
   EXPECT_DOUBLE_EQ(c.target_switch_margin_m, d.target_switch_margin_m);
+  EXPECT_DOUBLE_EQ(c.target_heir_gate_m, d.target_heir_gate_m);
   EXPECT_DOUBLE_EQ(c.anticipation_s, d.anticipation_s);
   EXPECT_DOUBLE_EQ(c.walker_memory_s, d.walker_memory_s);
   EXPECT_EQ(c.leave_for_next, d.leave_for_next);

@@ -197,6 +197,51 @@ TEST(RobotRuntimeTest, TargetIsTheWalkerNotFlickeringStructureOrACoastingGhost) 
   }
 }
 
+// Walker A runs along +y at x = 3 (2 m/s), is lost for 0.4 s at t = 3 s, and is seen again
+// 0.45 m behind where it was last measured, walking back (-y, 1 m/s): too far from its
+// coasting track's prediction, so the tracker starts a new track. Walker B walks at x = 6.
+// Truth: the walkers the laser sees.
+class TurningRunnerLaser : public LaserSource {
+ public:
+  bool Next(LaserFrame* f) override {
+    if (k_ >= 240) return false;
+    f->t = k_ * 0.025;
+    f->robot = {};
+    const Eigen::Vector2d b(6.0, -3.0 + f->t);
+    f->objects = {b};
+    f->truth = {{2, b}};
+    const double turn = 3.0;
+    if (f->t < turn || f->t >= turn + 0.4) {
+      const Eigen::Vector2d a = f->t < turn ? Eigen::Vector2d(3.0, -4.0 + 2 * f->t)
+                                            : Eigen::Vector2d(3.0, 2.0 - 0.025 - 0.45 - (f->t - turn - 0.4));
+      f->objects.push_back(a);
+      f->truth.push_back({1, a});
+    }
+    f->has_truth = true;
+    ++k_;
+    return true;
+  }
+
+ private:
+  int k_ = 0;
+};
+
+// The tracker's new track on a walker it lost a moment ago (here: turning round) inherits
+// the walker's standing: it is the target at once, not after target_speed_min_span_s.
+TEST(RobotRuntimeTest, NewTrackOnALostWalkerIsTheTargetAtOnce) {
+  double fraction[2] = {0, 0};
+  for (int heir : {0, 1}) {
+    TurningRunnerLaser laser;
+    ModelUnit unit;
+    RuntimeOptions o = Options(PointingRule::kPaper);
+    if (!heir) o.target_heir_gate_m = 0;
+    RobotRuntime rt(o, laser, nullptr, {}, unit, [&](double t) { unit.SetTime(t); });
+    fraction[heir] = rt.Run().target_correct_fraction();
+  }
+  EXPECT_GE(fraction[1], 0.95) << fraction[0];
+  EXPECT_GE(fraction[1], fraction[0] + 0.05);  // 0.75 s of the 6 s without it
+}
+
 TEST(RobotRuntimeTest, LoopKeepsRunningWhenThePanUnitIsSilent) {
   CircleLaser laser(120);
   ModelUnit unit;
@@ -239,6 +284,9 @@ TEST(RobotRuntimeTest, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("th_u_px"), std::string::npos);
   }
+  o = RuntimeOptions{};
+  o.target_heir_gate_m = -1;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 }  // namespace
