@@ -17,6 +17,16 @@ namespace {
   throw std::invalid_argument(s.str());
 }
 
+// Adds the cell centred at p to the object's sum of centres (the centroid once divided by
+// the count), extent and count.
+void AddCell(MovingObject& o, const Eigen::Vector2d& p) {
+  if (o.cells == 0) o.min = o.max = p;
+  o.centroid += p;
+  o.min = o.min.cwiseMin(p);
+  o.max = o.max.cwiseMax(p);
+  ++o.cells;
+}
+
 int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
@@ -201,18 +211,12 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     const int root = Find(parent_, i);
     if (slot[root] < 0) {
       slot[root] = static_cast<int>(objects.size());
-      MovingObject o;
-      o.min = o.max = grid.CellCenter(cells[i]);
-      objects.push_back(o);
+      objects.emplace_back();
       sight.emplace_back();
     }
-    MovingObject& o = objects[slot[root]];
     const Eigen::Vector2d p = grid.CellCenter(cells[i]);
     if (shape_test) sight[slot[root]].Add(p - *laser);
-    o.centroid += p;
-    o.min = o.min.cwiseMin(p);
-    o.max = o.max.cwiseMax(p);
-    ++o.cells;
+    AddCell(objects[slot[root]], p);
   }
   // Where each object of the previous scan should be now: constant velocity (one scan's
   // displacement) or, without prediction, where it was.
@@ -252,12 +256,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
         size_t best = 0;
         for (size_t k = 1; k < inside.size(); ++k)
           if ((p - predicted[inside[k]]).squaredNorm() < (p - predicted[inside[best]]).squaredNorm()) best = k;
-        MovingObject& o = parts[best];
-        if (o.cells == 0) o.min = o.max = p;
-        o.centroid += p;
-        o.min = o.min.cwiseMin(p);
-        o.max = o.max.cwiseMax(p);
-        ++o.cells;
+        AddCell(parts[best], p);
         if (shape_test) part_sight[best].Add(p - *laser);
         part_of[c] = static_cast<int>(best);
       }
@@ -395,11 +394,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
         if (is_static(c) || near_static(c)) continue;
         const Eigen::Vector2d p = grid.CellCenter(c);
         if (shape_test) extent.Add(p - *laser);
-        if (o.cells == 0) o.min = o.max = p;
-        o.centroid += p;
-        o.min = o.min.cwiseMin(p);
-        o.max = o.max.cwiseMax(p);
-        ++o.cells;
+        AddCell(o, p);
         taken.push_back(h);
       }
       if (o.cells < options_.track_min_cells || o.cells == 0) continue;

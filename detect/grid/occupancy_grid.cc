@@ -5,7 +5,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 
 namespace lookout::grid {
 namespace {
@@ -447,13 +446,10 @@ ScanInsertStats OccupancyGrid::InsertScan(const LaserScan& scan) {
   footprint.Finish();
 
   // Pass 2, misses: every cell before the end (and the whole ray of a no-return or
-  // invalid beam) observed free, unless already updated by this scan. The walk is
-  // Bresenham's (bresenham.h, the same cells) with the minor-axis step computed without
-  // a branch. The cells far from the sensor are nearly all in memory, not in cache, and
-  // each step's address does not depend on the previous update, so the walk runs ahead
-  // of the updates: it prefetches the line of each cell not at the clamp and queues the cell, and the
-  // update happens kLookahead cells later, by when the lines have usually arrived. The
-  // rays follow each other through the queue, so it never drains between beams.
+  // invalid beam) observed free, unless already updated by this scan. The walk covers
+  // Bresenham's cells (bresenham.h) run by run (WalkRay) and queues only the cells not at
+  // the lower clamp (FreeUpdates); the rays follow each other through the queue, so it
+  // never drains between beams.
   if (options_.collect_observed_occupied)
     stats.cells_visited += WalkFreeCells<true>(s, nb, stats);
   else

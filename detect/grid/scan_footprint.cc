@@ -26,6 +26,11 @@ constexpr float kPi = std::numbers::pi_v<float>, kTwoPi = 2 * kPi;
 
 }  // namespace
 
+// The buckets span [-pi - 1e-3, pi + 1e-3] (kBucketWidth): bucket b starts at BucketStart(b),
+// and an angle lies BucketPosition(angle) buckets from the first start.
+float ScanFootprint::BucketStart(int b) { return -kPi - 1e-3f + b * kBucketWidth; }
+float ScanFootprint::BucketPosition(float angle) { return (angle + kPi + 1e-3f) * (1.0f / kBucketWidth); }
+
 float ScanFootprint::Angle(int dx, int dy) {
   return FastAtan2(static_cast<float>(dy), static_cast<float>(dx));
 }
@@ -50,7 +55,7 @@ void ScanFootprint::Finish() {
   // longest_[b]: the most cells a ray in bucket b visited.
   size_t i = 0;
   for (int b = 0; b <= kBuckets; ++b) {
-    const float start = -kPi - 1e-3f + b * kBucketWidth;
+    const float start = BucketStart(b);
     int32_t longest = 0;
     while (i < rays_.size() && rays_[i].angle < start) longest = std::max(longest, rays_[i++].visited);
     bucket_[b] = static_cast<uint32_t>(i);
@@ -62,15 +67,15 @@ void ScanFootprint::Finish() {
 
 int32_t ScanFootprint::Longest(float lo, float hi) const {
   // Buckets one wider on each side, as in FirstAtLeast.
-  const int b0 = std::clamp(static_cast<int>((lo + kPi + 1e-3f) * (1.0f / kBucketWidth)) - 1, 0, kBuckets);
-  const int b1 = std::clamp(static_cast<int>((hi + kPi + 1e-3f) * (1.0f / kBucketWidth)) + 1, 0, kBuckets);
+  const int b0 = std::clamp(static_cast<int>(BucketPosition(lo)) - 1, 0, kBuckets);
+  const int b1 = std::clamp(static_cast<int>(BucketPosition(hi)) + 1, 0, kBuckets);
   int32_t longest = 0;
   for (int b = b0; b <= b1; ++b) longest = std::max(longest, longest_[b]);
   return longest;
 }
 
 size_t ScanFootprint::FirstAtLeast(float angle) const {
-  const float u = (angle + kPi + 1e-3f) * (1.0f / kBucketWidth);
+  const float u = BucketPosition(angle);
   if (!(u > 0.0f)) return 0;
   if (u >= kBuckets) return rays_.size();
   // One bucket early: the bucket starts here and in Finish may round apart.

@@ -51,6 +51,8 @@ class ScanFootprint {
   };
   static constexpr int kBuckets = 1024;
   static constexpr float kBucketWidth = (2 * 3.14159274f + 2e-3f) / kBuckets;
+  static float BucketStart(int b);
+  static float BucketPosition(float angle);
   size_t FirstAtLeast(float angle) const;  // the first ray (by angle) at or after `angle`
   int32_t Longest(float lo, float hi) const;  // at least the longest ray in [lo, hi]
 

@@ -262,7 +262,8 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
                                      [&](const grid::Track& tr) { return tr.id == id; });
         const bool measured = it != tracker.tracks().end() &&
                               lf.t - it->last_measurement <= options_.target_max_coast_s;
-        if (!measured && !history[id].empty()) lost_walkers[id] = history[id].back();
+        const auto h = history.find(id);
+        if (!measured && h != history.end() && !h->second.empty()) lost_walkers[id] = h->second.back();
       }
       std::erase_if(lost_walkers, [&](const auto& kv) { return lf.t - kv.second.t > 1.0; });
       for (const grid::Track& tr : tracker.tracks()) {
