@@ -3,7 +3,7 @@
 # Layout and meaning: detect/pointing/robot_config.h, docs/POINTING.md.
 laser:
   source: simulator        # simulator | log
-  scenario: moving         # static | moving | crowded (simulator)
+  scenario: moving         # static | moving | crowded | loop (simulator)
   seed: 1
   duration_s: 0            # 0: the scenario's own length
   # log: path/to/scans.robotlaser1.log.gz   (source: log; FLASER, ROBOTLASER1, CMU, gzip)

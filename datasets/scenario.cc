@@ -51,7 +51,8 @@ ScenarioKind ParseScenarioKind(const std::string& name) {
   if (name == "static") return ScenarioKind::kStatic;
   if (name == "moving") return ScenarioKind::kMoving;
   if (name == "crowded") return ScenarioKind::kCrowded;
-  throw std::invalid_argument("scenario '" + name + "': expected static, moving or crowded");
+  if (name == "loop") return ScenarioKind::kLoop;
+  throw std::invalid_argument("scenario '" + name + "': expected static, moving, crowded or loop");
 }
 
 std::string ScenarioName(ScenarioKind kind) {
@@ -59,6 +60,7 @@ std::string ScenarioName(ScenarioKind kind) {
     case ScenarioKind::kStatic: return "static";
     case ScenarioKind::kMoving: return "moving";
     case ScenarioKind::kCrowded: return "crowded";
+    case ScenarioKind::kLoop: return "loop";
   }
   return "?";
 }
@@ -157,7 +159,21 @@ Scenario Scenario::Make(ScenarioKind kind, uint64_t seed) {
       sc.robot_path_ = {{V(0, 0)}, 0.0};
       break;
     case ScenarioKind::kMoving:
-      // Experiment 2: the robot drives a loop while three people walk around it.
+      // Experiment 2, "similar to the first except that the robot and the pedestrians are
+      // moving": the robot drives straight ahead (+x along y = -8, the hangar's clear
+      // south half) at 0.3 m/s, and two pedestrians zigzag ahead of it as in experiment 1,
+      // A from 3 m to 11 m ahead and back, B from 9.5 m to 6.5 m, each turning point placed
+      // where the robot will be when the walker reaches it, so that their order of distance
+      // swaps four times in 30 s as in experiment 1. The robot's first corner (x = 22) lies
+      // beyond the 30 s; the loops close after it.
+      sc.duration_s_ = 30.0;
+      sc.robot_path_ = {{V(0, -8), V(22, -8), V(22, -10), V(0, -10)}, 0.3, 0.6};
+      sc.walkers_ = {{{V(3.5, -11), V(11, -5), V(7.5, -11), V(15, -5), V(12, -11), V(19, -5)}, 1.2},
+                     {{V(9.5, -10.5), V(6.5, -5.5), V(14, -10.5), V(11, -5.5), V(18.5, -10.5), V(15.5, -5.5)}, 1.0}};
+      break;
+    case ScenarioKind::kLoop:
+      // Beyond the paper: the robot drives a loop while three people walk around it,
+      // into and out of the laser's blind sector behind it as it turns.
       sc.duration_s_ = 40.0;
       // Corners on arcs at 45 deg/s (radius 0.6 / 0.785 = 0.76 m, 2 s per 90-degree
       // corner, centripetal acceleration 0.47 m/s^2): a small inspection robot carrying a

@@ -10,10 +10,16 @@
 // Scenarios:
 //   static  - robot parked at the origin facing +x; two pedestrians walk so that their
 //             order of distance to the robot swaps back and forth (paper, experiment 1);
-//   moving  - the robot drives a 10 m x 8 m loop at 0.6 m/s among three pedestrians
-//             (paper, experiment 2), rounding each corner on an arc at a yaw rate of
-//             kRobotYawRateRadS (a robot cannot turn 90 degrees between two scans);
-//   crowded - robot parked; twelve pedestrians on seeded random loops in front of it.
+//   moving  - the robot drives straight ahead at 0.3 m/s while two pedestrians zigzag
+//             ahead of it so that their order of distance swaps, as in experiment 1
+//             (paper, experiment 2: "similar to the first except that the robot and the
+//             pedestrians are moving");
+//   crowded - robot parked; twelve pedestrians on seeded random loops in front of it;
+//   loop    - beyond the paper: the robot drives a 10 m x 8 m loop at 0.6 m/s among three
+//             pedestrians who walk into and out of the laser's blind sector behind it as it
+//             turns, rounding each corner on an arc at a yaw rate of kRobotYawRateRadS (a
+//             robot cannot turn 90 degrees between two scans). The hardest of the four for
+//             the pointing rules (docs/POINTING.md).
 // Values are immutable after Make; all member functions are const and thread-safe.
 #pragma once
 
@@ -27,9 +33,9 @@
 
 namespace lookout::datasets {
 
-enum class ScenarioKind { kStatic, kMoving, kCrowded };
+enum class ScenarioKind { kStatic, kMoving, kCrowded, kLoop };
 
-// "static" | "moving" | "crowded"; throws std::invalid_argument naming the bad value.
+// "static" | "moving" | "crowded" | "loop"; throws std::invalid_argument naming the bad value.
 ScenarioKind ParseScenarioKind(const std::string& name);
 std::string ScenarioName(ScenarioKind kind);
 
@@ -69,7 +75,7 @@ struct WaypointLoop {
   void At(double t, Eigen::Vector2d* position, Eigen::Vector2d* velocity) const;
 };
 
-// The simulated robot's yaw rate on its corners, rad/s (moving scenario), see scenario.cc.
+// The simulated robot's yaw rate on its corners, rad/s (moving and loop scenarios), see scenario.cc.
 inline constexpr double kRobotYawRateRadS = 0.7853981633974483;  // 45 deg/s
 
 class Scenario {

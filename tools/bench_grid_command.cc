@@ -48,16 +48,18 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   namespace ds = lookout::datasets;
   namespace lg = lookout::grid;
   ds::SimulatorOptions sim;
-  sim.scenario = ds::ScenarioKind::kMoving;
-  std::string scenario = "moving";
+  // The loop scenario: a moving robot whose turns sweep its rays over the whole hangar
+  // (the moving scenario drives straight along one line).
+  sim.scenario = ds::ScenarioKind::kLoop;
+  std::string scenario = "loop";
   lg::OccupancyGridOptions g;
   lg::MovingObjectOptions m;
   int repeat = 3;
   po::options_description opts("options");
   opts.add_options()
-      ("scenario", po::value(&scenario)->default_value(scenario), "simulated scenario: static | moving | crowded")
+      ("scenario", po::value(&scenario)->default_value(scenario), "simulated scenario: static | moving | crowded | loop")
       ("seed", po::value(&sim.seed)->default_value(1), "simulation seed")
-      ("duration", po::value(&sim.duration_s)->default_value(0.0), "seconds of log; 0 = the scenario's own (moving: 40 s, 1600 scans)")
+      ("duration", po::value(&sim.duration_s)->default_value(0.0), "seconds of log; 0 = the scenario's own (loop: 40 s, 1600 scans)")
       ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side, m")
       ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J")
       ("repeat", po::value(&repeat)->default_value(repeat), "runs of each measurement, interleaved; the best counts");

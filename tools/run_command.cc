@@ -19,7 +19,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   bool leave = true;
   opts.add_options()
       ("config", po::value(&config_file), "robot configuration (YAML)")
-      ("scenario", po::value(&scenario), "static|moving|crowded: simulator, its camera, emulated PTU")
+      ("scenario", po::value(&scenario), "static|moving|crowded|loop: simulator, its camera, emulated PTU")
       ("people-crops", po::value(&crops), "crop list (as in ../shared/datasets) for the simulated camera")
       ("json", po::value(&json), "per-cycle JSON lines")
       ("summary", po::value(&summary), "summary JSON")
@@ -47,7 +47,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("quiet", "no progress line");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
-          argc, argv, "run (--config FILE | --scenario static|moving|crowded) [options]", opts, vm))
+          argc, argv, "run (--config FILE | --scenario static|moving|crowded|loop) [options]", opts, vm))
     return 0;
   lookout::tools::RequireOneOf(vm, {"config", "scenario"});
 

@@ -15,7 +15,7 @@ LOOKOUT_COMMAND(Sim, "sim", "simulate a laser scenario: CARMEN log + ground-trut
   bool plain = false;
   po::options_description opts("options");
   opts.add_options()
-      ("scenario", po::value(&scenario)->required(), "static | moving | crowded")
+      ("scenario", po::value(&scenario)->required(), "static | moving | crowded | loop")
       ("out", po::value(&out)->required(), "output folder (created)")
       ("seed", po::value(&o.seed)->default_value(1), "random seed (noise, crowded paths)")
       ("duration", po::value(&o.duration_s)->default_value(0.0), "seconds; 0 = the scenario's own")
@@ -26,7 +26,7 @@ LOOKOUT_COMMAND(Sim, "sim", "simulate a laser scenario: CARMEN log + ground-trut
       ("min-visible-beams", po::value(&o.min_visible_beams)->default_value(o.min_visible_beams), "beams on a person to list it in the ground truth")
       ("plain", po::bool_switch(&plain), "write DIR/NAME.log instead of .log.gz");
   po::variables_map vm;
-  if (!lookout::tools::ParseCommandLine(argc, argv, "sim --scenario static|moving|crowded --out DIR [options]", opts, vm))
+  if (!lookout::tools::ParseCommandLine(argc, argv, "sim --scenario static|moving|crowded|loop --out DIR [options]", opts, vm))
     return 0;
   try {
     o.scenario = ds::ParseScenarioKind(scenario);

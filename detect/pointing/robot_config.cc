@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "datasets/scenario.h"
 
 namespace lookout::pointing {
 namespace {
@@ -55,8 +56,11 @@ void RobotConfig::Validate() const {
   };
   if (laser_source != "simulator" && laser_source != "log") bad("laser.source", laser_source);
   if (laser_source == "log" && log.empty()) bad("laser.log", "''");
-  if (scenario != "static" && scenario != "moving" && scenario != "crowded")
-    bad("laser.scenario", scenario);
+  try {
+    datasets::ParseScenarioKind(scenario);  // the simulator's own list of names
+  } catch (const std::invalid_argument&) {
+    bad("laser.scenario", scenario + " (expected static, moving, crowded or loop)");
+  }
   if (!(laser_rate_hz > 0)) bad("laser.rate_hz", std::to_string(laser_rate_hz));
   if (!(duration_s >= 0)) bad("laser.duration_s", std::to_string(duration_s));
   if (!(grid_resolution_m >= 0.005 && grid_resolution_m <= 0.2))

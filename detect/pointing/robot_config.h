@@ -4,7 +4,7 @@
 // silently falls back to a default.
 //
 // YAML layout (all keys optional; defaults shown in the struct below):
-//   laser:    {source: simulator|log, scenario: static|moving|crowded, seed: 1,
+//   laser:    {source: simulator|log, scenario: static|moving|crowded|loop, seed: 1,
 //              duration_s: 0, log: FILE, rate_hz: 40, resolution_m: 0.03,
 //              neighbour_radius: 1, track_gate_m: 0.25}
 //   camera:   {source: simulated|video|index|none, video: FILE, index: 0,

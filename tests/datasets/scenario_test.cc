@@ -17,8 +17,8 @@ V Position(const grid::Pose2D& p) { return V(p.x, p.y); }
 
 }  // namespace
 
-TEST(ScenarioTest, MovingRobotTurnsItsCornersAtTheBoundedYawRate) {
-  const Scenario sc = Scenario::Make(ScenarioKind::kMoving, 1);
+TEST(ScenarioTest, LoopRobotTurnsItsCornersAtTheBoundedYawRate) {
+  const Scenario sc = Scenario::Make(ScenarioKind::kLoop, 1);
   const double dt = 1.0 / 40;  // the laser's scan period
   const double speed = sc.robot_path().speed_mps;
   double max_step = 0, total_turn = 0;
@@ -46,8 +46,8 @@ TEST(ScenarioTest, MovingRobotTurnsItsCornersAtTheBoundedYawRate) {
   EXPECT_NEAR(turning_scans * dt, 2 * (M_PI / 2) / kRobotYawRateRadS, 3 * dt);  // corners 1, 2
 }
 
-TEST(ScenarioTest, MovingRobotPathStillVisitsItsWaypoints) {
-  const Scenario sc = Scenario::Make(ScenarioKind::kMoving, 1);
+TEST(ScenarioTest, LoopRobotPathStillVisitsItsWaypoints) {
+  const Scenario sc = Scenario::Make(ScenarioKind::kLoop, 1);
   const WaypointLoop& path = sc.robot_path();
   ASSERT_EQ(path.waypoints.size(), 4u);
   ASSERT_GT(path.turn_radius_m, 0);
@@ -64,11 +64,41 @@ TEST(ScenarioTest, MovingRobotPathStillVisitsItsWaypoints) {
   EXPECT_NEAR(mid.y, 0.0, 1e-12);
   EXPECT_NEAR(mid.theta, 0.0, 1e-12);
   // Deterministic: the same pose from a second scenario value.
-  const Scenario again = Scenario::Make(ScenarioKind::kMoving, 7);
+  const Scenario again = Scenario::Make(ScenarioKind::kLoop, 7);
   for (double t : {0.0, 15.1, 27.9, 39.9}) {
     EXPECT_EQ(again.RobotPoseAt(t).x, sc.RobotPoseAt(t).x);
     EXPECT_EQ(again.RobotPoseAt(t).theta, sc.RobotPoseAt(t).theta);
   }
+}
+
+// The paper's experiment 2 is "similar to the first except that the robot and the
+// pedestrians are moving": two walkers whose order of distance to the driving robot swaps
+// (four times in 30 s, as in the static scenario), both ahead of it, in the laser's view
+// and within the 15 m that the laser metrics score.
+TEST(ScenarioTest, MovingScenarioIsExperimentOneWithTheRobotDriving) {
+  const Scenario sc = Scenario::Make(ScenarioKind::kMoving, 1);
+  ASSERT_EQ(sc.PeopleAt(0).size(), 2u);
+  const grid::Pose2D start = sc.RobotPoseAt(0), end = sc.RobotPoseAt(sc.duration_s());
+  EXPECT_GT(std::hypot(end.x - start.x, end.y - start.y), 8.0);  // it drives 9 m
+  int swaps = 0;
+  bool previous = false;
+  for (double t = 0; t <= sc.duration_s(); t += 1.0 / 40) {
+    const grid::Pose2D r = sc.RobotPoseAt(t);
+    const auto people = sc.PeopleAt(t);
+    double range[2];
+    for (int i = 0; i < 2; ++i) {
+      const V d = people[i].position - Position(r);
+      range[i] = d.norm();
+      ASSERT_GT(range[i], 2.0) << "t = " << t;
+      ASSERT_LT(range[i], 15.0) << "t = " << t;
+      ASSERT_LT(std::abs(Wrap(std::atan2(d.y(), d.x()) - r.theta)), M_PI / 3) << "t = " << t;
+    }
+    const bool first_nearer = range[0] < range[1];
+    if (t > 0 && first_nearer != previous) ++swaps;
+    previous = first_nearer;
+  }
+  EXPECT_GE(swaps, 4);
+  EXPECT_LE(swaps, 6);
 }
 
 TEST(ScenarioTest, SharpLoopsAreUnchangedAndShortLegsShrinkTheArc) {
@@ -102,7 +132,7 @@ TEST(ScenarioTest, SimulatedOdometryTurnsAtTheYawRate) {
   // The scans' robot poses (what the grid, the runtime and the camera use) through the
   // first corner.
   SimulatorOptions o;
-  o.scenario = ScenarioKind::kMoving;
+  o.scenario = ScenarioKind::kLoop;
   o.duration_s = 17.0;
   o.laser.beams = 31;  // the geometry is what is tested, not the ranges
   const auto scans = Simulate(o);
@@ -112,7 +142,7 @@ TEST(ScenarioTest, SimulatedOdometryTurnsAtTheYawRate) {
     max_turn = std::max(max_turn, std::abs(Wrap(scans[k].scan.robot_pose.theta - scans[k - 1].scan.robot_pose.theta)));
   EXPECT_LE(max_turn, kRobotYawRateRadS / 40 + 1e-9);
   EXPECT_NEAR(Wrap(scans.back().scan.robot_pose.theta), -M_PI / 2, 1e-9);  // past corner 1
-  const grid::Pose2D truth = Scenario::Make(ScenarioKind::kMoving, 1).RobotPoseAt(scans.back().scan.timestamp);
+  const grid::Pose2D truth = Scenario::Make(ScenarioKind::kLoop, 1).RobotPoseAt(scans.back().scan.timestamp);
   EXPECT_NEAR(scans.back().scan.robot_pose.x, truth.x, 1e-9);  // no odometry noise
   EXPECT_NEAR(scans.back().scan.robot_pose.y, truth.y, 1e-9);
 }

@@ -62,8 +62,11 @@ TEST(SimulatorTest, StaticScenarioSwapsTheOrderOfDistance) {
       EXPECT_LE(p.velocity.norm(), 2.0);
     }
   EXPECT_EQ(sc.RobotPoseAt(3.0).x, 0.0);
-  const Scenario mv = Scenario::Make(ScenarioKind::kMoving, 1);
-  EXPECT_GT((Eigen::Vector2d(mv.RobotPoseAt(5).x, mv.RobotPoseAt(5).y)).norm(), 1.0);
+  for (ScenarioKind kind : {ScenarioKind::kMoving, ScenarioKind::kLoop}) {
+    const Scenario mv = Scenario::Make(kind, 1);
+    const grid::Pose2D a = mv.RobotPoseAt(0), b = mv.RobotPoseAt(5);
+    EXPECT_GT(std::hypot(b.x - a.x, b.y - a.y), 1.0) << ScenarioName(kind);
+  }
 }
 
 TEST(SimulatorTest, SimCommandWritesALogAndGroundTruthThatTrackReads) {

@@ -133,7 +133,7 @@ TEST(OccupancyGridReferenceTest, RandomScansMatchThePlainRulesCellForCell) {
 
 TEST(OccupancyGridReferenceTest, SimulatedMovingRobotMatchesThePlainRules) {
   datasets::SimulatorOptions sim;
-  sim.scenario = datasets::ScenarioKind::kMoving;
+  sim.scenario = datasets::ScenarioKind::kLoop;
   sim.duration_s = 2.5;
   const auto scans = datasets::Simulate(sim);
   ASSERT_GT(scans.size(), 64u);  // past one sweep

@@ -94,6 +94,11 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(ErrorOf("camera: {width: wide}\n").find("camera.width"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: log}\n").find("laser.log"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: [1, 2\n").find("robot.yml"), std::string::npos);
+  // The scenario names are the simulator's own (datasets::ParseScenarioKind).
+  const std::string scenario = ErrorOf("laser: {scenario: corridor}\n");
+  EXPECT_NE(scenario.find("laser.scenario = corridor"), std::string::npos) << scenario;
+  EXPECT_NE(scenario.find("static, moving, crowded or loop"), std::string::npos) << scenario;
+  EXPECT_EQ(ErrorOf("laser: {scenario: loop}\n"), "");
 }
 
 TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
