@@ -109,6 +109,8 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
   }
   if (frames.empty()) throw std::runtime_error(video + ": cannot read frames");
   const lookout::cascade::Model model = lookout::cascade::LoadModel(lookout::tools::ModelPath(vm));
+  const lookout::cascade::WeightedScore weighted_score =
+      lookout::tools::WeightedScoreFromFlags(vm, model.weighted.has_value(), lookout::tools::ModelPath(vm));
   std::printf("lookout bench detect: %zu frames of %s at %dx%d, stride %d, scale step %.2f, "
               "min size %d, NMS %s; median over frames (OpenCV: same stride and step, "
               "no upsampling, its own grouping)\n",
@@ -147,7 +149,7 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
       o.measure_phases = phases;
       const lookout::vision::PedestrianDetector det(
           r.rule == lookout::cascade::CascadeRule::kWeighted
-              ? lookout::cascade::CascadeEvaluator(*model.weighted)
+              ? lookout::cascade::CascadeEvaluator(*model.weighted, weighted_score)
               : lookout::cascade::CascadeEvaluator(model.classical),
           o);
       lookout::vision::DetectionStats stats;

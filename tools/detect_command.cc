@@ -181,6 +181,8 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
               (long long)detections, rule == lookout::cascade::CascadeRule::kWeighted ? "weighted" : "classical",
               detector.options().threads,
               source.skipped() ? (", " + std::to_string(source.skipped()) + " skipped").c_str() : "");
+  if (rule == lookout::cascade::CascadeRule::kWeighted)
+    std::printf("weighted score: %s\n", lookout::cascade::WeightedScoreName(detector.evaluator().weighted_score()));
   std::printf("end to end (decode, resize, detect, write): %.1f frames/s\n", frames / total_s);
   std::printf("%.1f frames/s\n", frames / detect_s);
   return 0;

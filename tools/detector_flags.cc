@@ -12,6 +12,9 @@ void AddDetectorFlags(po::options_description& options) {
            .c_str())
       ("rule", po::value<std::string>()->default_value("auto"),
        "classical | weighted | auto (the model's own kind)")
+      ("weighted-score", po::value<std::string>()->default_value("signed"),
+       "weighted rule: how accepted windows are ranked: signed (sum of every stage's "
+       "response, the default) | paper (the final confidence C_L, Eq. 6)")
       ("scale-step", po::value<double>()->default_value(1.05), "pyramid scale step")
       ("stride", po::value<int>()->default_value(8), "window stride, pixels (multiple of 8)")
       ("min-size", po::value<int>()->default_value(0),
@@ -47,6 +50,23 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   return o;
 }
 
+cascade::WeightedScore WeightedScoreFromFlags(const po::variables_map& vm, bool weighted,
+                                              const std::string& model_file) {
+  const std::string name = vm["weighted-score"].as<std::string>();
+  cascade::WeightedScore score;
+  try {
+    score = cascade::ParseWeightedScore(name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--weighted-score: ") + e.what());
+  }
+  // An explicit choice that cannot apply is a mistake worth saying, not ignoring.
+  if (!weighted && !vm["weighted-score"].defaulted())
+    throw UsageError("--weighted-score " + name + ": " + model_file +
+                     " is evaluated with the classical rule, which has one score "
+                     "(--rule weighted, or a weighted model)");
+  return score;
+}
+
 vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::CascadeRule* rule_used) {
   const vision::DetectorOptions o = DetectorOptionsFromFlags(vm);
   const std::string rule = vm["rule"].as<std::string>();
@@ -58,8 +78,9 @@ vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::Ca
     throw UsageError("--rule weighted: " + ModelPath(vm) +
                      " holds a classical cascade (convert it with lookout convert)");
   if (rule_used) *rule_used = weighted ? cascade::CascadeRule::kWeighted : cascade::CascadeRule::kClassical;
+  const cascade::WeightedScore score = WeightedScoreFromFlags(vm, weighted, ModelPath(vm));
   try {
-    return weighted ? vision::PedestrianDetector(cascade::CascadeEvaluator(*model.weighted), o)
+    return weighted ? vision::PedestrianDetector(cascade::CascadeEvaluator(*model.weighted, score), o)
                     : vision::PedestrianDetector(cascade::CascadeEvaluator(model.classical), o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());

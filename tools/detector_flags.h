@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "cascade/cascade_evaluator.h"
 #include "cascade/model_file.h"
 #include "detect/vision/pedestrian_detector.h"
 #include "tools/command.h"
@@ -19,7 +20,7 @@ inline constexpr const char* kDefaultModelFile = "inria_scene15_weighted.lkm";
 // Measured: identified 1.00 against 0.59 on the static scenario (docs/POINTING.md).
 inline constexpr const char* kRuntimeModelFile = "inria_scene15_weighted_h992.lkm";
 
-// --model, --rule, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,
+// --model, --rule, --weighted-score, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,
 // --group-threshold, --threads.
 void AddDetectorFlags(po::options_description& options);
 
@@ -29,6 +30,11 @@ std::string ModelPath(const po::variables_map& vm);
 // The detector options the flags describe (bad --nms: UsageError; the values are
 // validated when a detector is built).
 vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm);
+
+// --weighted-score (bad name: UsageError; given explicitly for a cascade evaluated with the
+// classical rule, `weighted` false: UsageError naming model_file).
+cascade::WeightedScore WeightedScoreFromFlags(const po::variables_map& vm, bool weighted,
+                                              const std::string& model_file);
 
 // Loads the model and builds the detector the flags describe (bad values: UsageError;
 // unreadable model: the ModelFileError naming the file).

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "cascade/cascade_evaluator.h"
 #include "common/atomic_file.h"
 #include "common/progress.h"
 #include "datasets/annotation_file.h"
@@ -20,6 +21,8 @@
 #include "datasets/list_file.h"
 #include "datasets/scorer_factory.h"
 #include "datasets/window_evaluator.h"
+#include "train/cascade_model_loader.h"
+#include "train/cascade_window_scorer.h"
 #include "tools/command.h"
 
 namespace {
@@ -28,11 +31,34 @@ namespace ds = lookout::datasets;
 namespace po = lookout::tools::po;
 using nlohmann::json;
 
+// The weighted rule's score of a cascade scorer; nothing for a classical cascade or a peer.
+std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const ds::WindowScorer& s) {
+  const auto* c = dynamic_cast<const lookout::train::CascadeWindowScorer*>(&s);
+  if (!c || c->evaluator().rule() != lookout::cascade::CascadeRule::kWeighted) return std::nullopt;
+  return c->evaluator().weighted_score();
+}
+
 // The single place that builds the scorer under evaluation. A model-file loader (the
 // cascade adapter) plugs in with one line: ds::SetModelLoader(...) at start-up, or a
 // direct call here.
 std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
-  if (vm.count("model")) return ds::MakeModelScorer(vm["model"].as<std::string>());
+  if (vm.count("model")) {
+    const std::string file = vm["model"].as<std::string>();
+    const std::string name = vm["weighted-score"].as<std::string>();
+    lookout::cascade::WeightedScore score;
+    try {
+      score = lookout::cascade::ParseWeightedScore(name);
+    } catch (const std::invalid_argument& e) {
+      throw lookout::tools::UsageError(std::string("--weighted-score: ") + e.what());
+    }
+    auto scorer = lookout::train::LoadCascadeScorer(file, score);
+    if (!vm["weighted-score"].defaulted() && !WeightedScoreOf(*scorer))
+      throw lookout::tools::UsageError("--weighted-score " + name + ": " + file +
+                                       " holds a classical cascade, which has one score");
+    return scorer;
+  }
+  if (!vm["weighted-score"].defaulted())
+    throw lookout::tools::UsageError("--weighted-score goes with --model (a weighted cascade)");
   const std::string peer = vm["peer"].as<std::string>();
   const auto known = ds::PeerNames();
   if (std::find(known.begin(), known.end(), peer) == known.end())
@@ -76,6 +102,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   po::options_description opts("options");
   opts.add_options()
     ("model", po::value<std::string>(), "cascade model file to evaluate")
+    ("weighted-score", po::value<std::string>()->default_value("signed"),
+     "weighted cascade: how accepted windows are ranked: signed (sum of every stage's "
+     "response, the default) | paper (the final confidence C_L, Eq. 6)")
     ("peer", po::value<std::string>(), "named peer: opencv-default | dt-svm")
     ("peer-model", po::value<std::string>(), "weights file for --peer dt-svm (default: models/dt-svm.lsvm)")
     ("pos-list", po::value<std::string>(), "window level: list of positive crops (H96 convention)")
@@ -137,6 +166,12 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
   json out;
   out["scorer"] = scorer->Name();
+  const auto weighted_score = WeightedScoreOf(*scorer);
+  if (weighted_score) out["weighted_score"] = lookout::cascade::WeightedScoreName(*weighted_score);
+  else out["weighted_score"] = nullptr;
+  // The curve's name in plots and --plot-with: the paper score says so.
+  const std::string curve_name =
+      scorer->Name() + (weighted_score == lookout::cascade::WeightedScore::kConfidence ? ", paper score" : "");
   out["hog"] = scorer->Hog().ToString();
   out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.max_upscale}};
   ds::DetCurve curve;
@@ -185,7 +220,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     out["miss_rate_at_fppw"] = at;
     out["fppw_points"] = points;
     out["unreachable_fppw"] = unreachable;
-    curve.label = scorer->Name() + " (MR " + Fmt("%.3f", mr4) + " at 1e-4 FPPW)";
+    curve.label = curve_name + " (MR " + Fmt("%.3f", mr4) + " at 1e-4 FPPW)";
     curve.points = ds::WindowDetCurve(r);
   } else {
     std::vector<ds::AnnotatedImage> truth;
@@ -234,7 +269,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
               << r.false_positives << " FP, " << r.ignored_detections << " ignored), "
               << Fmt("%.1f", r.seconds) << " s\n  log-average miss rate: "
               << Fmt("%.4f", r.log_average_miss_rate) << "\n";
-    curve.label = scorer->Name() + " (LAMR " + Fmt("%.1f", 100 * r.log_average_miss_rate) + "%)";
+    curve.label = curve_name + " (LAMR " + Fmt("%.1f", 100 * r.log_average_miss_rate) + "%)";
     curve.points = Thin(r.curve);
     plot.x_label = "false positives per image (FPPI)";
     plot.x_min = 1e-3;

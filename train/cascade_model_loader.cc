@@ -6,13 +6,16 @@
 
 namespace lookout::train {
 
-std::unique_ptr<datasets::WindowScorer> LoadCascadeScorer(const std::filesystem::path& file) {
+std::unique_ptr<datasets::WindowScorer> LoadCascadeScorer(const std::filesystem::path& file,
+                                                           cascade::WeightedScore score) {
   const cascade::Model model = cascade::LoadModel(file);
   const std::string name = file.stem().string();
-  if (model.weighted) return std::make_unique<CascadeWindowScorer>(*model.weighted, name);
+  if (model.weighted) return std::make_unique<CascadeWindowScorer>(*model.weighted, name, score);
   return std::make_unique<CascadeWindowScorer>(model.classical, name);
 }
 
-void RegisterCascadeModelLoader() { datasets::SetModelLoader(&LoadCascadeScorer); }
+void RegisterCascadeModelLoader() {
+  datasets::SetModelLoader([](const std::filesystem::path& f) { return LoadCascadeScorer(f); });
+}
 
 }  // namespace lookout::train

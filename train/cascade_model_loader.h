@@ -7,12 +7,16 @@
 #include <filesystem>
 #include <memory>
 
+#include "cascade/cascade_evaluator.h"
 #include "datasets/window_scorer.h"
 
 namespace lookout::train {
 
-// Throws cascade::ModelFileError naming the file when it cannot be read.
-std::unique_ptr<datasets::WindowScorer> LoadCascadeScorer(const std::filesystem::path& file);
+// Throws cascade::ModelFileError naming the file when it cannot be read. `score` applies
+// to a weighted cascade (a classical one has a single score).
+std::unique_ptr<datasets::WindowScorer> LoadCascadeScorer(
+    const std::filesystem::path& file,
+    cascade::WeightedScore score = cascade::WeightedScore::kSignedConfidence);
 
 // datasets::SetModelLoader(LoadCascadeScorer). Call once at start-up (not thread-safe).
 void RegisterCascadeModelLoader();

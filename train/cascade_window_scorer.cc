@@ -7,8 +7,9 @@ namespace lookout::train {
 CascadeWindowScorer::CascadeWindowScorer(const cascade::ClassicalCascade& c, std::string name)
     : evaluator_(c), name_(std::move(name)) {}
 
-CascadeWindowScorer::CascadeWindowScorer(const cascade::WeightedCascade& c, std::string name)
-    : evaluator_(c), name_(std::move(name)) {}
+CascadeWindowScorer::CascadeWindowScorer(const cascade::WeightedCascade& c, std::string name,
+                                         cascade::WeightedScore score)
+    : evaluator_(c, score), name_(std::move(name)) {}
 
 void CascadeWindowScorer::ScoreWindows(const hog::HogGrid& grid, std::vector<float>* scores) const {
   if (!(grid.options() == evaluator_.hog()))

@@ -16,7 +16,9 @@ namespace lookout::train {
 class CascadeWindowScorer : public datasets::WindowScorer {
  public:
   CascadeWindowScorer(const cascade::ClassicalCascade& cascade, std::string name);
-  CascadeWindowScorer(const cascade::WeightedCascade& cascade, std::string name);
+  // `score`: how the weighted rule ranks the windows it accepts (decisions do not change).
+  CascadeWindowScorer(const cascade::WeightedCascade& cascade, std::string name,
+                      cascade::WeightedScore score = cascade::WeightedScore::kSignedConfidence);
 
   std::string Name() const override { return name_; }
   const hog::HogOptions& Hog() const override { return evaluator_.hog(); }

@@ -77,6 +77,40 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
   EXPECT_LE(j["log_average_miss_rate"].get<double>(), 1.0);
 }
 
+// --weighted-score reaches the cascade's evaluator: the JSON names the score the scorer
+// uses (null for a peer) and the paper score's curve says so; misuse is a usage error.
+TEST(EvalCommandTest, WeightedScoreIsTheEvaluatorsAndMisuseIsAUsageError) {
+  const auto d = WriteWindowSet();
+  const std::filesystem::path models = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models";
+  const std::string lists = " --pos-list " + (d / "pos.lst").string() + " --pos-root " +
+                            d.string() + " --neg-list " + (d / "neg.lst").string() +
+                            " --neg-root " + d.string() + " --quiet --threads 1";
+  const std::string weighted = " --model '" + (models / "inria_scene15_weighted.lkm").string() + "'";
+  for (const std::string score : {"", "signed", "paper"}) {
+    const auto json = d / ("w" + score + ".json");
+    const auto r = testing::RunLookout("eval" + weighted + lists + " --json " + json.string() +
+                                       (score.empty() ? "" : " --weighted-score " + score));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto j = nlohmann::json::parse(ReadFile(json));
+    EXPECT_EQ(j["weighted_score"], score.empty() ? "signed" : score);
+    EXPECT_EQ(j["label"].get<std::string>().find("paper score") != std::string::npos, score == "paper");
+  }
+  const auto peer = d / "peer.json";
+  ASSERT_EQ(testing::RunLookout("eval --peer opencv-default" + lists + " --json " + peer.string()).exit_code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(peer))["weighted_score"].is_null());
+
+  auto r = testing::RunLookout("eval" + weighted + lists + " --weighted-score sideways");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("sideways"), std::string::npos) << r.output;
+  r = testing::RunLookout("eval --peer opencv-default" + lists + " --weighted-score paper");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--weighted-score goes with --model"), std::string::npos) << r.output;
+  r = testing::RunLookout("eval --model '" + (models / "inria_scene15_cascade.lkm").string() + "'" + lists +
+                          " --weighted-score paper");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("inria_scene15_cascade.lkm holds a classical cascade"), std::string::npos) << r.output;
+}
+
 TEST(EvalCommandTest, UsageErrorsAndUnreadableModels) {
   const auto d = WriteWindowSet();
   const std::string lists = " --pos-list " + (d / "pos.lst").string() + " --pos-root " +

@@ -9,6 +9,8 @@
 
 #include <fstream>
 #include <regex>
+#include <set>
+#include <tuple>
 #include <sstream>
 
 #include "common/atomic_file.h"
@@ -71,6 +73,54 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
     ++n;
   }
   EXPECT_EQ(n, 3);
+}
+
+// --weighted-score ranks the windows the weighted rule accepts; it never changes which
+// windows those are. Without NMS the two scores give the same boxes with other scores.
+TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
+  const auto frames = Frames();
+  const auto out = testing::ScratchDir("score");
+  nlohmann::json runs[2];
+  const char* scores[2] = {"signed", "paper"};
+  for (int i = 0; i < 2; ++i) {
+    const auto j = out / (std::string(scores[i]) + ".jsonl");
+    const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
+                                       frames.string() + "' --json '" + j.string() +
+                                       "' --min-size 100 --nms none --weighted-score " + scores[i]);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(std::string("weighted score: ") + scores[i]), std::string::npos) << r.output;
+    std::istringstream lines(ReadFile(j));
+    std::string line;
+    while (std::getline(lines, line)) runs[i].push_back(nlohmann::json::parse(line));
+  }
+  ASSERT_EQ(runs[0].size(), 3u);
+  ASSERT_EQ(runs[1].size(), 3u);
+  size_t boxes = 0, differing = 0;
+  for (int f = 0; f < 3; ++f) {
+    const auto& a = runs[0][f]["detections"];
+    const auto& b = runs[1][f]["detections"];
+    ASSERT_EQ(a.size(), b.size()) << "frame " << f;
+    // Same windows (compared as sets: the order follows the score).
+    std::multiset<std::tuple<double, double, double, double>> sa, sb;
+    for (const auto& d : a) sa.insert({d["x"].get<double>(), d["y"].get<double>(), d["w"].get<double>(), d["h"].get<double>()});
+    for (const auto& d : b) sb.insert({d["x"].get<double>(), d["y"].get<double>(), d["w"].get<double>(), d["h"].get<double>()});
+    EXPECT_EQ(sa, sb) << "frame " << f;
+    std::multiset<double> ka, kb;
+    for (const auto& d : a) ka.insert(d["score"].get<double>());
+    for (const auto& d : b) kb.insert(d["score"].get<double>());
+    differing += ka != kb;
+    boxes += a.size();
+  }
+  ASSERT_GT(boxes, 0u) << "the test frames must hold windows the cascade accepts";
+  EXPECT_GT(differing, 0u);
+  // Bad names, and a score for a cascade evaluated by the classical rule, are usage errors.
+  const std::string input = " --input '" + frames.string() + "'";
+  auto r = testing::RunLookout("detect --model '" + Model().string() + "'" + input + " --weighted-score sideways");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("sideways"), std::string::npos) << r.output;
+  r = testing::RunLookout("detect --model '" + Model().string() + "'" + input + " --rule classical --weighted-score paper");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("classical rule"), std::string::npos) << r.output;
 }
 
 TEST(DetectCommandTest, BadModelOrInputFailsNamingIt) {
