@@ -34,6 +34,9 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options iostreams)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# liblz4 (Debian liblz4-dev): the lz4 frames of compressed ROS bag chunks.
+find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
 
 # Modules, lowest first. Each folder's CMakeLists.txt declares one library with
 # lookout_module(); sources are found by file name (foo.cc, never *_test.cc).

@@ -6,7 +6,8 @@ laser:
   scenario: moving         # static | moving | crowded | loop (simulator)
   seed: 1
   duration_s: 0            # 0: the scenario's own length
-  # log: path/to/scans.robotlaser1.log.gz   (source: log; FLASER, ROBOTLASER1, CMU, gzip)
+  # log: path/to/scans.robotlaser1.log.gz   (source: log; FLASER, ROBOTLASER1, CMU, gzip, ROS1 bag)
+  # topic: /scan           # a ROS bag's sensor_msgs/LaserScan topic (default: its only one)
   rate_hz: 40
   resolution_m: 0.03       # runtime grid (the paper's 1 cm is lookout track's default)
   neighbour_radius: 1      # static-neighbour filter, cells

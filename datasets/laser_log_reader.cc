@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "datasets/ros_bag_reader.h"
+
 namespace lookout::datasets {
 namespace {
 
@@ -230,6 +232,12 @@ void ReadLines(std::istream& in, const std::string& name, LineParser& parser, La
 
 std::string LaserLogReport::Summary() const {
   std::ostringstream s;
+  if (format == LaserLogFormat::kRosBag) {
+    s << scans << " scans (ROS bag, " << lines << " records), " << ignored << " messages of other topics, "
+      << skipped << " records skipped, " << invalid_ranges << " NaN/inf/non-positive readings"
+      << (truncated ? ", TRUNCATED" : "");
+    return s.str();
+  }
   s << scans << " scans, " << odometry << " odometry records, " << skipped << " lines skipped"
     << " (bad number " << bad_number << ", beam count mismatch " << beam_count_mismatch
     << ", bad pose " << bad_pose << "), " << invalid_ranges << " NaN/inf/non-positive readings"
@@ -249,6 +257,7 @@ LaserLog ParseLaserLog(std::istream& in, const std::string& name, const LaserLog
 LaserLog ReadLaserLog(const std::filesystem::path& path, const LaserLogReadOptions& options) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error(path.string() + ": cannot open laser log");
+  if (IsRosBag(path)) return ReadRosBagLaserScans(path, options).log;
   char magic[2] = {0, 0};
   file.read(magic, 2);
   file.clear();

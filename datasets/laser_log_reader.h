@@ -1,6 +1,7 @@
 // Readers for 2D laser logs: CARMEN FLASER, CARMEN ROBOTLASER1 (with ODOM records) and
-// the CMU 16-831 format (L/O records, centimetres). The format is detected from the
-// content and gzip files (magic 1f 8b) are decompressed on the fly (Boost.Iostreams).
+// the CMU 16-831 format (L/O records, centimetres), and ROS1 bags (sensor_msgs/LaserScan,
+// datasets/ros_bag_reader.h). The format is detected from the content and gzip files
+// (magic 1f 8b) are decompressed on the fly (Boost.Iostreams).
 //
 // Output: grid::LaserScan values (detect/grid/laser_scan.h) with no-return readings as
 // +inf and invalid readings as NaN, so downstream code need not know the log's
@@ -31,11 +32,12 @@
 
 namespace lookout::datasets {
 
-enum class LaserLogFormat { kUnknown, kCarmen, kCmu };
+enum class LaserLogFormat { kUnknown, kCarmen, kCmu, kRosBag };
 
 struct LaserLogReadOptions {
   grid::Pose2D mount;                      // laser pose in the robot frame
   bool apply_mount_to_robotlaser = false;  // see the header comment
+  std::string ros_topic;                   // ROS bags: the LaserScan topic (empty: the only one)
   int max_problems_kept = 20;
 };
 

@@ -16,7 +16,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libopencv-dev opencv-doc libeigen3-dev libtbb-dev
   libboost-program-options-dev libboost-iostreams-dev libboost-dev
-  nlohmann-json3-dev libyaml-cpp-dev zlib1g-dev
+  nlohmann-json3-dev libyaml-cpp-dev zlib1g-dev libbz2-dev liblz4-dev
   libgtest-dev libgmock-dev python3-numpy
 )
 missing=()

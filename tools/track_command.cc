@@ -58,11 +58,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   lg::OccupancyGridOptions g;
   lg::MovingObjectOptions m;
   ds::TrackScoreOptions score;
+  ds::LaserLogReadOptions read;
   int render_every = 10;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
-      ("log", po::value(&log_path)->required(), "laser log (FLASER, ROBOTLASER1 or CMU; gzip ok)")
+      ("log", po::value(&log_path)->required(), "laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag of sensor_msgs/LaserScan)")
+      ("topic", po::value(&read.ros_topic), "ROS bag: the LaserScan topic (default: the bag's only one)")
       ("gt", po::value(&gt_path), "ground-truth CSV (scan_index, x_odom,y_odom or x_laser,y_laser)")
       ("json", po::value(&json_path), "write metrics JSON here")
       ("objects", po::value(&objects_path), "write per-scan moving objects as JSON lines ('-': stdout)")
@@ -75,7 +77,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame)")
       ("max-range", po::value(&score.max_range_m)->default_value(0.0), "score only within this range of the laser, m (0: all)")
       ("static-radius", po::value(&static_radius)->default_value(static_radius), "an object this close to static structure counts as false, m")
-      ("mount", po::value(&mount_text), "x,y,theta laser mount for FLASER logs")
+      ("mount", po::value(&mount_text), "x,y,theta laser mount for FLASER logs and ROS bags")
       ("origin", po::value(&origin_text), "x0,y0 grid corner (default: the first laser pose minus half the size)")
       ("width", po::value(&g.width_m)->default_value(g.width_m), "grid width, m")
       ("height", po::value(&g.height_m)->default_value(g.height_m), "grid height, m")
@@ -130,7 +132,6 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     const auto v = ParseList("roi", roi_text, 4);
     score.roi = Eigen::Vector4d(v[0], v[1], v[2], v[3]);
   }
-  ds::LaserLogReadOptions read;
   if (!mount_text.empty()) {
     const auto v = ParseList("mount", mount_text, 3);
     read.mount = {v[0], v[1], v[2]};

@@ -53,9 +53,11 @@ void PtuMotionModel::Advance(double dt) {
     left -= h;
     const double d = target_ - position_;
     if (std::abs(d) < 0.5 && std::abs(velocity_) <= a * h) {
+      // At rest on the target, which nothing changes until the next command: the rest of
+      // dt is spent here (a log replayed on its own clock starts ~1.5e9 s after 0).
       position_ = target_;
       velocity_ = 0;
-      continue;
+      break;
     }
     const double dir = d > 0 ? 1.0 : -1.0;
     // Within the base speed the velocity changes at once (turning round included).

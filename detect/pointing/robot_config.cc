@@ -132,6 +132,7 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"seed", [&](const YAML::Node& n) { c.seed = As<unsigned long>(name, "laser.seed", n); }},
            {"duration_s", num(&c.duration_s, "laser.duration_s")},
            {"log", str(&c.log, "laser.log")},
+           {"topic", str(&c.log_topic, "laser.topic")},
            {"rate_hz", num(&c.laser_rate_hz, "laser.rate_hz")},
            {"resolution_m", num(&c.grid_resolution_m, "laser.resolution_m")},
            {"neighbour_radius", integer(&c.neighbour_radius, "laser.neighbour_radius")},

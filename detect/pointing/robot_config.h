@@ -5,7 +5,7 @@
 //
 // YAML layout (all keys optional; defaults shown in the struct below):
 //   laser:    {source: simulator|log, scenario: static|moving|crowded|loop, seed: 1,
-//              duration_s: 0, log: FILE, rate_hz: 40, resolution_m: 0.03,
+//              duration_s: 0, log: FILE, topic: NAME, rate_hz: 40, resolution_m: 0.03,
 //              neighbour_radius: 1, track_gate_m: 0.25}
 //   camera:   {source: simulated|video|index|none, video: FILE, index: 0,
 //              people_crops: LIST, width: 572, height: 434, fov_deg: 60}
@@ -37,6 +37,7 @@ struct RobotConfig {
   unsigned long seed = 1;
   double duration_s = 0;  // 0: the scenario's own
   std::string log;
+  std::string log_topic;  // laser.topic: a ROS bag's LaserScan topic (empty: its only one)
   double laser_rate_hz = 40;
   // The runtime's grid: 3 cm cells, the 8 neighbours for the static filter and a 0.25 m
   // hysteresis gate (measured on the simulated scenarios: P/R >= 0.95 on both and ~2.5x

@@ -93,7 +93,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     simulator = std::make_unique<datasets::Simulator>(so);
     provider = SimulatorScans(*simulator);
   } else {
-    log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log));
+    datasets::LaserLogReadOptions read;
+    read.ros_topic = config.log_topic;
+    log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, read));
     result.notes.push_back("log: " + log->report.Summary());
     provider = LogScans(log, config.laser_rate_hz);
   }

@@ -27,6 +27,22 @@ TEST(PtuMotionModelTest, ReachesTargetWithinSpeedLimitAndStops) {
   EXPECT_NEAR(PtuMotionModel::TravelTime(2000, 1000, 2000), 2.5, 1e-12);
 }
 
+// A replayed log's clock starts at its recording's epoch time (~1.5e9 s): the first step
+// of the unit's clock is that long, and the unit must simply be where its move ended.
+TEST(PtuMotionModelTest, AnHourOrAnEpochOfTimeEndsAtRestOnTheTarget) {
+  PtuMotionModel m({-3000, 3000, 1000, 2000});
+  m.Advance(1.5e9);  // at rest from the start
+  EXPECT_EQ(m.position(), 0);
+  m.SetTarget(2000);
+  m.Advance(1.5e9);
+  EXPECT_EQ(m.position(), 2000);
+  EXPECT_EQ(m.velocity(), 0);
+  EXPECT_FALSE(m.moving());
+  m.SetTarget(-500);
+  m.Advance(3600);
+  EXPECT_EQ(m.position(), -500);
+}
+
 TEST(PtuMotionModelTest, TimeToPassMatchesTheMotionOnTheWay) {
   // Long (cruising) and short (triangular) moves, with and without a base speed: the time
   // at which the model passes a point agrees with TimeToPass; the ends are 0 and TravelTime.

@@ -22,7 +22,7 @@ std::string ErrorOf(const std::string& yaml) {
 
 TEST(RobotConfigTest, ReadsEverySection) {
   const RobotConfig c = ParseRobotConfig(
-      "laser: {source: simulator, scenario: moving, seed: 4}\n"
+      "laser: {source: simulator, scenario: moving, seed: 4, topic: /front_scan}\n"
       "camera: {source: simulated, width: 320, height: 240, fov_deg: 50}\n"
       "detector: {peer: none}\n"
       "ptu: {device: emulator, timeout_ms: 50}\n"
@@ -31,6 +31,7 @@ TEST(RobotConfigTest, ReadsEverySection) {
       "robot.yml");
   EXPECT_EQ(c.scenario, "moving");
   EXPECT_EQ(c.seed, 4u);
+  EXPECT_EQ(c.log_topic, "/front_scan");
   EXPECT_EQ(c.width, 320);
   EXPECT_EQ(c.detector_peer, "none");
   EXPECT_EQ(c.ptu_timeout_ms, 50);
@@ -114,6 +115,28 @@ TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
   const std::string lines = ReadFile(dir / "c.jsonl");
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
+}
+
+// A real log's scans carry the recording's epoch time: the loop (and the emulated unit on
+// the laser's clock) runs on it and ends with the log.
+TEST(RunCommandTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
+  const auto dir = testing::ScratchDir("log");
+  std::string log;
+  for (int k = 0; k < 30; ++k) {
+    log += "ROBOTLASER1 0 -1.570796 3.141593 0.017453 30.0 0.01 0 181";
+    for (int i = 0; i < 181; ++i) log += " " + std::to_string(4.0 + 0.01 * (i % 7) + (k > 15 && i == 90 ? -1.5 : 0.0));
+    log += " 0 0 0 0 0 0 0 0 0 0 0 0 " + std::to_string(1483992048.5 + 0.1 * k) + " host 0\n";
+  }
+  WriteFileAtomically(dir / "epoch.robotlaser1.log", log);
+  WriteFileAtomically(dir / "robot.yml", "laser: {source: log, log: '" + (dir / "epoch.robotlaser1.log").string() +
+                                             "', rate_hz: 10}\ncamera: {source: none}\ndetector: {peer: none}\n");
+  const auto r = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --quiet --summary '" +
+                                     (dir / "s.json").string() + "' --json '" + (dir / "c.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(ReadFile(dir / "s.json").find("\"cycles\": 30"), std::string::npos) << ReadFile(dir / "s.json");
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 30);
+  EXPECT_NE(lines.find("\"t\":1483992048.5"), std::string::npos) << lines.substr(0, 300);
 }
 
 TEST(RunCommandTest, UsageErrorsExitWithTwo) {

@@ -1,0 +1,54 @@
+// Reads sensor_msgs/LaserScan messages from a ROS1 bag (format 2.0) without ROS: the
+// recordings robots running ROS make (the paper's system is ROS based), read directly
+// instead of through a CARMEN export.
+//
+// Format (wiki.ros.org/Bags/Format/2.0): "#ROSBAG V2.0\n", then records, each
+// <int32 header_len><header: <int32 len>name=value ...><int32 data_len><data>. Read here:
+// the bag header (op 0x03: index_pos), chunks (op 0x05; compression none, bz2 through
+// Boost.Iostreams, lz4 frames through liblz4) and, inside them, connections (op 0x07: topic
+// and type) and messages (op 0x02: conn, time). Index records (0x04, 0x06) are skipped:
+// the chunks hold everything, in recording order. Reading stops at index_pos, or at the
+// end of the file for a bag that was never indexed (a recording that was cut off).
+//
+// LaserScan -> grid::LaserScan: start_angle = angle_min, angle_increment, min/max_range
+// = range_min/range_max, ranges as recorded (REP 117: +inf no return, -inf and NaN
+// invalid; grid::LaserScan::Kind applies the same rules and treats readings >= range_max
+// as no return), timestamp = header.stamp (the record's time when the stamp is 0). A bag
+// has no odometry here: the robot is at the origin and the laser pose is the mount.
+//
+// Topic: options.topic, or the bag's only LaserScan topic; several and none chosen is an
+// error that lists them. Bad input never throws past the opening: a message that does not
+// parse as a LaserScan, an unknown compression, or a chunk that does not decompress is
+// skipped, counted and described ("file: byte N: reason"), and a file that ends inside a
+// record sets `truncated`. Throws std::runtime_error naming the file when it cannot be
+// opened, is not a version 2.0 bag, or has no LaserScan messages on the chosen topic.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "datasets/laser_log_reader.h"
+
+namespace lookout::datasets {
+
+// True when the file starts with a ROS bag's "#ROSBAG V" line (any version).
+bool IsRosBag(const std::filesystem::path& path);
+
+struct RosBagTopic {
+  std::string name;
+  std::string type;       // e.g. "sensor_msgs/LaserScan"
+  int64_t messages = 0;
+};
+
+struct RosBagLaserLog {
+  LaserLog log;                     // report.format = kRosBag; report.lines counts records
+  std::string topic;                // the topic read
+  std::vector<RosBagTopic> topics;  // every topic of the bag, in order of first connection
+};
+
+// options.ros_topic chooses the topic and options.mount places the laser on the robot.
+RosBagLaserLog ReadRosBagLaserScans(const std::filesystem::path& path, const LaserLogReadOptions& options = {});
+
+}  // namespace lookout::datasets
