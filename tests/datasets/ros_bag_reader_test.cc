@@ -94,8 +94,14 @@ std::string Compress(const std::string& plain, const std::string& how) {
     boost::iostreams::copy(in, boost::iostreams::back_inserter(out));
     return out;
   }
-  std::string out(LZ4F_compressFrameBound(plain.size(), nullptr), '\0');
-  const size_t n = LZ4F_compressFrame(out.data(), out.size(), plain.data(), plain.size(), nullptr);
+  // The frame rosbag's roslz4 writes: independent blocks of at most 1 MiB (block size id
+  // 6), a content checksum, no content size.
+  LZ4F_preferences_t prefs{};
+  prefs.frameInfo.blockSizeID = LZ4F_max1MB;
+  prefs.frameInfo.blockMode = LZ4F_blockIndependent;
+  prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;
+  std::string out(LZ4F_compressFrameBound(plain.size(), &prefs), '\0');
+  const size_t n = LZ4F_compressFrame(out.data(), out.size(), plain.data(), plain.size(), &prefs);
   EXPECT_FALSE(LZ4F_isError(n));
   out.resize(n);
   return out;
