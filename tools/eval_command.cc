@@ -38,9 +38,9 @@ std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const ds::WindowS
   return c->evaluator().weighted_score();
 }
 
-// The single place that builds the scorer under evaluation. A model-file loader (the
-// cascade adapter) plugs in with one line: ds::SetModelLoader(...) at start-up, or a
-// direct call here.
+// The single place that builds the scorer under evaluation. A cascade file is loaded
+// here directly (not through ds::MakeModelScorer) because --weighted-score is a choice
+// of the cascade adapter.
 std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (vm.count("model")) {
     const std::string file = vm["model"].as<std::string>();
