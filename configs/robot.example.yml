@@ -2,12 +2,15 @@
 # Every key is optional (defaults shown); an unknown key is an error naming it and its line.
 # Layout and meaning: detect/pointing/robot_config.h, docs/POINTING.md.
 laser:
-  source: simulator        # simulator | log
+  source: simulator        # simulator | log | hokuyo
   scenario: moving         # static | moving | crowded | loop (simulator)
   seed: 1
   duration_s: 0            # 0: the scenario's own length
   # log: path/to/scans.robotlaser1.log.gz   (source: log; FLASER, ROBOTLASER1, CMU, gzip, ROS1 bag)
   # topic: /scan           # a ROS bag's sensor_msgs/LaserScan topic (default: its only one)
+  # device: /dev/ttyACM0   (source: hokuyo; a UTM-30LX over SCIP 2.0, or `lookout laser-emulator`)
+  timeout_ms: 200          # hokuyo: longest wait for one scan
+  max_silence_s: 5         # hokuyo: the run ends after this long without a scan
   rate_hz: 40
   resolution_m: 0.03       # runtime grid (the paper's 1 cm is lookout track's default)
   neighbour_radius: 1      # static-neighbour filter, cells

@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
+
 namespace lookout::pointing {
 
 ScanProvider SimulatorScans(datasets::Simulator& simulator) {
@@ -29,6 +31,25 @@ ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate
     truth->clear();
     *has_truth = false;
     return true;
+  };
+}
+
+ScanProvider LiveScans(std::function<bool(grid::LaserScan*)> read, const LiveScanOptions& options) {
+  auto first_t = std::make_shared<double>(-1);
+  return [read = std::move(read), options, first_t](grid::LaserScan* scan, std::vector<TruthPerson>* truth,
+                                                    bool* has_truth) {
+    truth->clear();
+    *has_truth = false;
+    const auto silent_since = std::chrono::steady_clock::now();
+    while (!read(scan)) {
+      // A dead or unplugged sensor: the driver reconnects on its own; the run gives up
+      // only after a long silence (each read is bounded by the driver's timeout).
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - silent_since).count() >=
+          options.max_silence_s)
+        return false;
+    }
+    if (*first_t < 0) *first_t = scan->timestamp;
+    return !(options.duration_s > 0 && scan->timestamp - *first_t > options.duration_s);
   };
 }
 

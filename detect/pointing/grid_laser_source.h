@@ -29,6 +29,16 @@ ScanProvider SimulatorScans(datasets::Simulator& simulator);
 // index / rate_hz (old logs carry garbage times).
 ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate_hz);
 
+// Scans of a live sensor: `read` waits (bounded) for the next one and returns false when
+// none came in time. The provider keeps asking until a scan comes, and ends the run after
+// max_silence_s of host time without one, or once duration_s (> 0) of laser time has
+// passed since the first scan. Laser time is the scans' own timestamps.
+struct LiveScanOptions {
+  double duration_s = 0;     // 0: no limit
+  double max_silence_s = 5;
+};
+ScanProvider LiveScans(std::function<bool(grid::LaserScan*)> read, const LiveScanOptions& options);
+
 struct GridLaserSourceOptions {
   grid::OccupancyGridOptions grid;
   grid::MovingObjectOptions objects;

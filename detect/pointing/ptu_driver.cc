@@ -1,9 +1,6 @@
 #include "detect/pointing/ptu_driver.h"
 
-#include <termios.h>
-
-#include <boost/asio/read_until.hpp>
-#include <boost/asio/write.hpp>
+#include <boost/asio/buffers_iterator.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -44,41 +41,20 @@ PtuDriver::PtuDriver(const PtuDriverOptions& options)
 
 PtuDriver::~PtuDriver() { Close(); }
 
-bool PtuDriver::connected() const { return port_ && port_->is_open(); }
+bool PtuDriver::connected() const { return line_.is_open(); }
 
-void PtuDriver::Drop() {
-  // The retry interval counts from the failure, so a dead unit costs one timeout per
-  // interval however long each timeout is.
-  attempted_ = true;
-  last_attempt_ = std::chrono::steady_clock::now();
-  Close();
-}
+// The retry interval counts from the failure, so a dead unit costs one timeout per
+// interval however long each timeout is.
+void PtuDriver::Drop() { line_.Fail(); }
 
-void PtuDriver::Close() {
-  if (port_) {
-    boost::system::error_code ec;
-    port_->close(ec);
-    port_.reset();
-  }
-  buffer_.consume(buffer_.size());
-}
+void PtuDriver::Close() { line_.Close(); }
 
 void PtuDriver::Connect() {
-  Close();
-  port_ = std::make_unique<asio::serial_port>(io_);
-  boost::system::error_code ec;
-  port_->open(options_.device, ec);
-  if (ec) {
-    port_.reset();
-    throw PtuTimeout("PTU: cannot open " + options_.device + ": " + ec.message());
+  try {
+    line_.Open(options_.device, options_.baud_rate);
+  } catch (const std::runtime_error& e) {
+    throw PtuTimeout(std::string("PTU: ") + e.what());
   }
-  // Line settings; a pseudo-terminal accepts and ignores the speed.
-  port_->set_option(asio::serial_port::baud_rate(options_.baud_rate), ec);
-  port_->set_option(asio::serial_port::character_size(8), ec);
-  port_->set_option(asio::serial_port::parity(asio::serial_port::parity::none), ec);
-  port_->set_option(asio::serial_port::stop_bits(asio::serial_port::stop_bits::one), ec);
-  port_->set_option(asio::serial_port::flow_control(asio::serial_port::flow_control::none), ec);
-  tcflush(port_->native_handle(), TCIOFLUSH);
   try {
     // Echo off and terse replies make parsing unambiguous; the parser copes with both
     // anyway, because the first command is sent while the unit may still echo.
@@ -108,12 +84,9 @@ void PtuDriver::Connect() {
 
 void PtuDriver::EnsureConnected() {
   if (connected()) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (attempted_ &&
-      now - last_attempt_ < std::chrono::milliseconds(options_.reconnect_interval_ms))
+  if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
     throw PtuTimeout("PTU: " + options_.device + " not connected (waiting to reconnect)");
-  attempted_ = true;
-  last_attempt_ = now;
+  line_.MarkAttempt();
   const bool again = ever_connected_;
   Connect();
   if (again) ++reconnects_;
@@ -122,55 +95,34 @@ void PtuDriver::EnsureConnected() {
 std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   // A reply that arrived after an earlier timeout must not answer this command.
-  buffer_.consume(buffer_.size());
-  tcflush(port_->native_handle(), TCIFLUSH);
-
-  boost::system::error_code ec;
-  asio::write(*port_, asio::buffer(command + " "), ec);
-  if (ec) {
+  line_.DiscardInput();
+  std::string error;
+  if (!line_.Write(command + " ", &error)) {
     Drop();
-    throw PtuTimeout("PTU: write to " + options_.device + " failed: " + ec.message());
+    throw PtuTimeout("PTU: write to " + options_.device + " failed: " + error);
   }
   for (;;) {
     // A complete line already buffered?
-    const auto data = buffer_.data();
+    const auto data = line_.buffer().data();
     const std::string pending(asio::buffers_begin(data), asio::buffers_end(data));
     const size_t nl = pending.find('\n');
     if (nl != std::string::npos) {
-      buffer_.consume(nl + 1);
+      line_.buffer().consume(nl + 1);
       const auto reply = ParsePtuReply(std::string_view(pending).substr(0, nl));
       if (!reply) continue;  // an echo-only or empty line
       if (!reply->ok) throw PtuError("PTU: '" + command + "': " + reply->text);
       return reply->text;
     }
-    const auto left = deadline - std::chrono::steady_clock::now();
-    bool done = false;
-    boost::system::error_code read_ec;
-    if (left > std::chrono::steady_clock::duration::zero()) {
-      io_.restart();
-      asio::async_read_until(*port_, buffer_, '\n',
-                             [&](const boost::system::error_code& e, size_t) {
-                               read_ec = e;
-                               done = true;
-                             });
-      io_.run_for(left);
-      if (!done) {
-        // Cancel and let the aborted handler run before its captures go out of scope.
-        port_->cancel(ec);
-        io_.restart();
-        io_.run();
-        done = false;
-      }
-    }
-    if (!done) {
+    const SerialLine::Wait w = line_.ReadUntil("\n", deadline, &error);
+    if (w == SerialLine::Wait::kTimeout) {
       ++timeouts_;
       Drop();
       throw PtuTimeout("PTU: no reply to '" + command + "' from " + options_.device +
                        " within " + std::to_string(timeout_ms) + " ms");
     }
-    if (read_ec) {
+    if (w == SerialLine::Wait::kError) {
       Drop();
-      throw PtuTimeout("PTU: read from " + options_.device + " failed: " + read_ec.message());
+      throw PtuTimeout("PTU: read from " + options_.device + " failed: " + error);
     }
   }
 }

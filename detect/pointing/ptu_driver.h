@@ -12,10 +12,6 @@
 // Thread safety: none; one thread uses a driver.
 #pragma once
 
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/serial_port.hpp>
-#include <boost/asio/streambuf.hpp>
-
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -23,6 +19,7 @@
 #include <string>
 
 #include "detect/pointing/pan_unit.h"
+#include "detect/pointing/serial_line.h"
 
 namespace lookout::pointing {
 
@@ -102,12 +99,7 @@ class PtuDriver : public PanUnit {
   void Drop();  // close after a failure and start the retry interval
 
   PtuDriverOptions options_;
-  boost::asio::io_context io_;
-  std::unique_ptr<boost::asio::serial_port> port_;
-  boost::asio::streambuf buffer_;
-  bool connecting_ = false;
-  std::chrono::steady_clock::time_point last_attempt_{};
-  bool attempted_ = false;
+  SerialLine line_;
   bool ever_connected_ = false;
   long pan_min_, pan_max_;
   double speed_steps_, accel_steps_;

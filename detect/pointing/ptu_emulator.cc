@@ -14,6 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detect/pointing/pseudo_terminal.h"
+
 namespace lookout::pointing {
 namespace {
 
@@ -241,46 +243,12 @@ std::string PtuEmulator::Poll() {
 
 void PtuEmulator::Start() {
   if (running_) return;
-  const int m = posix_openpt(O_RDWR | O_NOCTTY);
-  if (m < 0) throw std::runtime_error(std::string("PTU emulator: posix_openpt: ") + std::strerror(errno));
-  if (grantpt(m) != 0 || unlockpt(m) != 0) {
-    close(m);
-    throw std::runtime_error(std::string("PTU emulator: grantpt/unlockpt: ") + std::strerror(errno));
-  }
-  const char* name = ptsname(m);
-  if (!name) {
-    close(m);
-    throw std::runtime_error("PTU emulator: ptsname failed");
-  }
-  const std::string path = name;
-  const int s = open(path.c_str(), O_RDWR | O_NOCTTY);
-  if (s < 0) {
-    close(m);
-    throw std::runtime_error("PTU emulator: cannot open " + path + ": " + std::strerror(errno));
-  }
-  // Raw mode: no line editing, no echo by the terminal itself, no CR/LF translation; the
-  // unit's own echo is protocol behaviour.
-  termios tio{};
-  tcgetattr(s, &tio);
-  cfmakeraw(&tio);
-  tcsetattr(s, TCSANOW, &tio);
-  fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
-  if (!options_.link_path.empty()) {
-    std::error_code ec;
-    std::filesystem::remove(options_.link_path, ec);
-    std::filesystem::create_symlink(path, options_.link_path, ec);
-    if (ec) {
-      close(s);
-      close(m);
-      throw std::runtime_error("PTU emulator: cannot link " + options_.link_path + ": " +
-                               ec.message());
-    }
-  }
+  PseudoTerminal pty = OpenPseudoTerminal("PTU emulator", options_.link_path);
   {
     std::lock_guard lock(mu_);
-    master_fd_ = m;
-    slave_fd_ = s;
-    slave_path_ = path;
+    master_fd_ = pty.master_fd;
+    slave_fd_ = pty.slave_fd;
+    slave_path_ = pty.slave_path;
     last_time_ = -1;
   }
   stop_ = false;
@@ -294,14 +262,8 @@ void PtuEmulator::Stop() {
   if (thread_.joinable()) thread_.join();
   running_ = false;
   std::lock_guard lock(mu_);
-  if (!options_.link_path.empty()) {
-    std::error_code ec;
-    if (std::filesystem::is_symlink(options_.link_path, ec) &&
-        std::filesystem::read_symlink(options_.link_path, ec) == slave_path_)
-      std::filesystem::remove(options_.link_path, ec);
-  }
-  close(master_fd_);
-  close(slave_fd_);
+  PseudoTerminal pty{master_fd_, slave_fd_, slave_path_};
+  ClosePseudoTerminal(&pty, options_.link_path);
   master_fd_ = slave_fd_ = -1;
 }
 

@@ -54,8 +54,12 @@ void RobotConfig::Validate() const {
   auto bad = [](const std::string& f, const std::string& v) {
     throw std::invalid_argument("robot config: " + f + " = " + v + " is not valid");
   };
-  if (laser_source != "simulator" && laser_source != "log") bad("laser.source", laser_source);
+  if (laser_source != "simulator" && laser_source != "log" && laser_source != "hokuyo")
+    bad("laser.source", laser_source + " (expected simulator, log or hokuyo)");
   if (laser_source == "log" && log.empty()) bad("laser.log", "''");
+  if (laser_source == "hokuyo" && laser_device.empty()) bad("laser.device", "''");
+  if (laser_timeout_ms < 1) bad("laser.timeout_ms", std::to_string(laser_timeout_ms));
+  if (!(laser_max_silence_s > 0)) bad("laser.max_silence_s", std::to_string(laser_max_silence_s));
   try {
     datasets::ParseScenarioKind(scenario);  // the simulator's own list of names
   } catch (const std::invalid_argument&) {
@@ -133,6 +137,9 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"duration_s", num(&c.duration_s, "laser.duration_s")},
            {"log", str(&c.log, "laser.log")},
            {"topic", str(&c.log_topic, "laser.topic")},
+           {"device", str(&c.laser_device, "laser.device")},
+           {"timeout_ms", integer(&c.laser_timeout_ms, "laser.timeout_ms")},
+           {"max_silence_s", num(&c.laser_max_silence_s, "laser.max_silence_s")},
            {"rate_hz", num(&c.laser_rate_hz, "laser.rate_hz")},
            {"resolution_m", num(&c.grid_resolution_m, "laser.resolution_m")},
            {"neighbour_radius", integer(&c.neighbour_radius, "laser.neighbour_radius")},

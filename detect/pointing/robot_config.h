@@ -4,8 +4,9 @@
 // silently falls back to a default.
 //
 // YAML layout (all keys optional; defaults shown in the struct below):
-//   laser:    {source: simulator|log, scenario: static|moving|crowded|loop, seed: 1,
-//              duration_s: 0, log: FILE, topic: NAME, rate_hz: 40, resolution_m: 0.03,
+//   laser:    {source: simulator|log|hokuyo, scenario: static|moving|crowded|loop, seed: 1,
+//              duration_s: 0, log: FILE, topic: NAME, device: /dev/ttyACM0,
+//              timeout_ms: 200, max_silence_s: 5, rate_hz: 40, resolution_m: 0.03,
 //              neighbour_radius: 1, track_gate_m: 0.25}
 //   camera:   {source: simulated|video|index|none, video: FILE, index: 0,
 //              people_crops: LIST, width: 572, height: 434, fov_deg: 60}
@@ -38,6 +39,13 @@ struct RobotConfig {
   double duration_s = 0;  // 0: the scenario's own
   std::string log;
   std::string log_topic;  // laser.topic: a ROS bag's LaserScan topic (empty: its only one)
+  // laser.source hokuyo: a UTM-30LX (SCIP 2.0) on this serial device, e.g. /dev/ttyACM0 or
+  // a `lookout laser-emulator` pseudo-terminal; each wait for a scan is bounded by
+  // timeout_ms, and the run ends when no scan came for max_silence_s (or after duration_s,
+  // when > 0, of laser time).
+  std::string laser_device;
+  int laser_timeout_ms = 200;
+  double laser_max_silence_s = 5;
   double laser_rate_hz = 40;
   // The runtime's grid: 3 cm cells, the 8 neighbours for the static filter and a 0.25 m
   // hysteresis gate (measured on the simulated scenarios: P/R >= 0.95 on both and ~2.5x

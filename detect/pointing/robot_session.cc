@@ -14,6 +14,7 @@
 #include "datasets/scorer_factory.h"
 #include "datasets/sliding_window_detector.h"
 #include "detect/pointing/grid_laser_source.h"
+#include "detect/pointing/hokuyo_driver.h"
 #include "detect/pointing/ptu_driver.h"
 #include "detect/pointing/ptu_emulator.h"
 #include "detect/pointing/runtime_render.h"
@@ -83,6 +84,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   // Laser side.
   std::unique_ptr<datasets::Simulator> simulator;
   std::shared_ptr<datasets::LaserLog> log;
+  std::unique_ptr<HokuyoDriver> hokuyo;
   ScanProvider provider;
   if (config.laser_source == "simulator") {
     datasets::SimulatorOptions so;
@@ -92,6 +94,19 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     so.laser.rate_hz = config.laser_rate_hz;
     simulator = std::make_unique<datasets::Simulator>(so);
     provider = SimulatorScans(*simulator);
+  } else if (config.laser_source == "hokuyo") {
+    // A live UTM-30LX: the driver connects on its first read and reconnects on its own;
+    // scans carry the host's steady clock, which is then the run's (and the emulated
+    // PTU's) clock. No odometry input yet: the robot stands at the origin.
+    HokuyoDriverOptions ho;
+    ho.device = config.laser_device;
+    ho.timeout_ms = config.laser_timeout_ms;
+    hokuyo = std::make_unique<HokuyoDriver>(ho);
+    LiveScanOptions lo;
+    lo.duration_s = config.duration_s;
+    lo.max_silence_s = config.laser_max_silence_s;
+    provider = LiveScans([driver = hokuyo.get()](grid::LaserScan* s) { return driver->ReadScan(s); }, lo);
+    result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.laser_device);
   } else {
     datasets::LaserLogReadOptions read;
     read.ros_topic = config.log_topic;
@@ -230,6 +245,13 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
       },
       progress);
   if (emulator) emulator->Stop();
+  if (hokuyo) {
+    const HokuyoStats& hs = hokuyo->stats();
+    result.notes.push_back("laser: " + std::to_string(hs.scans) + " scans, " + std::to_string(hs.checksum_errors) +
+                           " checksum errors, " + std::to_string(hs.malformed) + " malformed, " +
+                           std::to_string(hs.timeouts) + " timeouts, " + std::to_string(hs.reconnects) +
+                           " reconnects" + (hokuyo->last_error().empty() ? "" : "; last error: " + hokuyo->last_error()));
+  }
 
   const RuntimeSummary& s = result.summary;
   nlohmann::json j;

@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <mutex>
 
 #include "common/atomic_file.h"
+#include "datasets/simulator.h"
+#include "detect/pointing/hokuyo_emulator.h"
+#include "detect/pointing/robot_session.h"
 #include "tests/test_support.h"
 
 namespace lookout::pointing {
@@ -54,6 +58,8 @@ TEST(RobotConfigTest, ExampleConfigParsesAndShowsTheDefaults) {
   EXPECT_EQ(c.summary, "run-summary.json");
   EXPECT_EQ(c.laser_source, d.laser_source);
   EXPECT_DOUBLE_EQ(c.laser_rate_hz, d.laser_rate_hz);
+  EXPECT_EQ(c.laser_timeout_ms, d.laser_timeout_ms);
+  EXPECT_DOUBLE_EQ(c.laser_max_silence_s, d.laser_max_silence_s);
   EXPECT_DOUBLE_EQ(c.grid_resolution_m, d.grid_resolution_m);
   EXPECT_EQ(c.neighbour_radius, d.neighbour_radius);
   EXPECT_DOUBLE_EQ(c.track_gate_m, d.track_gate_m);
@@ -94,6 +100,10 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(ErrorOf("pointing: {th_u_px: -1}\n").find("pointing.th_u_px"), std::string::npos);
   EXPECT_NE(ErrorOf("camera: {width: wide}\n").find("camera.width"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: log}\n").find("laser.log"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: hokuyo}\n").find("laser.device"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: lidar}\n").find("expected simulator, log or hokuyo"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: hokuyo, device: /dev/null, timeout_ms: 0}\n").find("laser.timeout_ms"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("laser: [1, 2\n").find("robot.yml"), std::string::npos);
   // The scenario names are the simulator's own (datasets::ParseScenarioKind).
   const std::string scenario = ErrorOf("laser: {scenario: corridor}\n");
@@ -137,6 +147,45 @@ TEST(RunCommandTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
   const std::string lines = ReadFile(dir / "c.jsonl");
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 30);
   EXPECT_NE(lines.find("\"t\":1483992048.5"), std::string::npos) << lines.substr(0, 300);
+}
+
+// laser.source hokuyo: the runtime on a live UTM-30LX, here the emulated one on a
+// pseudo-terminal serving the static scenario's scans in real time. The walker is tracked
+// from the streamed scans and the run ends after duration_s of laser time.
+TEST(RunCommandTest, HokuyoSourceRunsOnTheStreamedScans) {
+  datasets::SimulatorOptions so;
+  so.scenario = datasets::ScenarioKind::kStatic;
+  datasets::Simulator sim(so);
+  std::mutex mu;
+  HokuyoEmulatorOptions eo;
+  eo.source = [&](double, grid::LaserScan* scan) {
+    std::lock_guard lock(mu);
+    datasets::SimulatedScan s;
+    if (!sim.Next(&s)) return false;
+    *scan = s.scan;
+    return true;
+  };
+  HokuyoEmulator emulator(eo);
+  emulator.Start();
+  RobotConfig c;
+  c.laser_source = "hokuyo";
+  c.laser_device = emulator.slave_path();
+  c.duration_s = 2.0;
+  c.camera_source = "none";
+  c.detector_peer = "none";
+  const auto dir = testing::ScratchDir("hokuyo");
+  c.json = (dir / "c.jsonl").string();
+  const SessionResult r = RunRobotSession(c);
+  emulator.Stop();
+  // 2 s at 40 Hz, some dropped for newer ones if the loop falls behind.
+  EXPECT_GE(r.summary.cycles, 40);
+  EXPECT_LE(r.summary.cycles, 90);
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
+  std::string notes;
+  for (const auto& n : r.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.laser_device), std::string::npos) << notes;
+  EXPECT_NE(notes.find(" 0 checksum errors"), std::string::npos) << notes;
 }
 
 TEST(RunCommandTest, UsageErrorsExitWithTwo) {
