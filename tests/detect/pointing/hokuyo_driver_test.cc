@@ -204,7 +204,11 @@ TEST(HokuyoDriverTest, CorruptedScansAreSkippedAndCounted) {
 TEST(HokuyoDriverTest, SilentSensorTimesOutAndFailsFastUntilRetry) {
   HokuyoEmulator emu(Sequence());
   emu.Start();
-  HokuyoDriver laser(DriverFor(emu.slave_path()));
+  // A retry interval long enough that the "within the interval" check below holds on a
+  // loaded machine (a descheduled test thread must not reach the retry by accident).
+  HokuyoDriverOptions o = DriverFor(emu.slave_path());
+  o.reconnect_interval_ms = 400;
+  HokuyoDriver laser(o);
   laser.Connect();
   grid::LaserScan scan;
   ASSERT_TRUE(laser.ReadScan(&scan));
@@ -222,7 +226,7 @@ TEST(HokuyoDriverTest, SilentSensorTimesOutAndFailsFastUntilRetry) {
   EXPECT_EQ(laser.stats().timeouts, 1);
   // Sensor back: after the interval the driver reconnects by itself.
   emu.SetSilent(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  std::this_thread::sleep_for(std::chrono::milliseconds(450));
   ASSERT_TRUE(laser.ReadScan(&scan)) << laser.last_error();
   CheckScan(scan);
   EXPECT_EQ(laser.stats().reconnects, 1);
