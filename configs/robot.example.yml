@@ -9,6 +9,7 @@ laser:
   # log: path/to/scans.robotlaser1.log.gz   (source: log; FLASER, ROBOTLASER1, CMU, gzip, ROS1 bag)
   # topic: /scan           # a ROS bag's sensor_msgs/LaserScan topic (default: its only one)
   # device: /dev/ttyACM0   (source: hokuyo; a UTM-30LX over SCIP 2.0, or `lookout laser-emulator`)
+  mount: [0, 0, 0]         # x, y (m), theta (deg) of the laser in the robot frame (hokuyo, bags, FLASER)
   timeout_ms: 200          # hokuyo: longest wait for one scan
   max_silence_s: 5         # hokuyo: the run ends after this long without a scan
   rate_hz: 40

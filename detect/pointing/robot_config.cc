@@ -48,6 +48,12 @@ void Section(const std::string& name, const YAML::Node& root, const std::string&
   }
 }
 
+// [x, y, theta_deg] -> a pose in the robot frame (radians).
+Pose2D MountOf(const std::string& file, const std::string& key, const YAML::Node& n) {
+  if (!n.IsSequence() || n.size() != 3) Fail(file, n, "'" + key + "' must be [x, y, theta_deg]");
+  return {As<double>(file, key, n[0]), As<double>(file, key, n[1]), As<double>(file, key, n[2]) * std::numbers::pi / 180};
+}
+
 }  // namespace
 
 void RobotConfig::Validate() const {
@@ -138,6 +144,7 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"log", str(&c.log, "laser.log")},
            {"topic", str(&c.log_topic, "laser.topic")},
            {"device", str(&c.laser_device, "laser.device")},
+           {"mount", [&](const YAML::Node& n) { c.laser_mount = MountOf(name, "laser.mount", n); }},
            {"timeout_ms", integer(&c.laser_timeout_ms, "laser.timeout_ms")},
            {"max_silence_s", num(&c.laser_max_silence_s, "laser.max_silence_s")},
            {"rate_hz", num(&c.laser_rate_hz, "laser.rate_hz")},
@@ -172,12 +179,7 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
            {"th_u_px", num(&c.th_u_px, "pointing.th_u_px")},
            {"roi_detection", [&](const YAML::Node& n) {
               c.roi_detection = As<bool>(name, "pointing.roi_detection", n); }},
-           {"mount", [&](const YAML::Node& n) {
-              if (!n.IsSequence() || n.size() != 3)
-                Fail(name, n, "'pointing.mount' must be [x, y, theta_deg]");
-              c.mount = {As<double>(name, "pointing.mount", n[0]), As<double>(name, "pointing.mount", n[1]),
-                         As<double>(name, "pointing.mount", n[2]) * std::numbers::pi / 180};
-            }},
+           {"mount", [&](const YAML::Node& n) { c.mount = MountOf(name, "pointing.mount", n); }},
            {"deadband_fraction", num(&c.deadband_fraction, "pointing.deadband_fraction")},
            {"target_max_coast_s", num(&c.target_max_coast_s, "pointing.target_max_coast_s")},
            {"target_min_speed_mps", num(&c.target_min_speed_mps, "pointing.target_min_speed_mps")},

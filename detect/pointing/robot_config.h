@@ -5,7 +5,7 @@
 //
 // YAML layout (all keys optional; defaults shown in the struct below):
 //   laser:    {source: simulator|log|hokuyo, scenario: static|moving|crowded|loop, seed: 1,
-//              duration_s: 0, log: FILE, topic: NAME, device: /dev/ttyACM0,
+//              duration_s: 0, log: FILE, topic: NAME, device: /dev/ttyACM0, mount: [0, 0, 0],
 //              timeout_ms: 200, max_silence_s: 5, rate_hz: 40, resolution_m: 0.03,
 //              neighbour_radius: 1, track_gate_m: 0.25}
 //   camera:   {source: simulated|video|index|none, video: FILE, index: 0,
@@ -44,6 +44,9 @@ struct RobotConfig {
   // timeout_ms, and the run ends when no scan came for max_silence_s (or after duration_s,
   // when > 0, of laser time).
   std::string laser_device;
+  // laser.mount [x, y, theta_deg]: the laser in the robot frame, for sources whose scans
+  // do not carry it (hokuyo, ROS bags, FLASER logs); ROBOTLASER1 logs carry their own.
+  Pose2D laser_mount;
   int laser_timeout_ms = 200;
   double laser_max_silence_s = 5;
   double laser_rate_hz = 40;

@@ -105,11 +105,19 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     LiveScanOptions lo;
     lo.duration_s = config.duration_s;
     lo.max_silence_s = config.laser_max_silence_s;
-    provider = LiveScans([driver = hokuyo.get()](grid::LaserScan* s) { return driver->ReadScan(s); }, lo);
+    const grid::Pose2D mount{config.laser_mount.x, config.laser_mount.y, config.laser_mount.theta};
+    provider = LiveScans(
+        [driver = hokuyo.get(), mount](grid::LaserScan* s) {
+          if (!driver->ReadScan(s)) return false;
+          s->laser_pose = mount;  // the robot at the origin: the laser at its mount
+          return true;
+        },
+        lo);
     result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.laser_device);
   } else {
     datasets::LaserLogReadOptions read;
     read.ros_topic = config.log_topic;
+    read.mount = {config.laser_mount.x, config.laser_mount.y, config.laser_mount.theta};
     log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, read));
     result.notes.push_back("log: " + log->report.Summary());
     provider = LogScans(log, config.laser_rate_hz);

@@ -26,7 +26,7 @@ std::string ErrorOf(const std::string& yaml) {
 
 TEST(RobotConfigTest, ReadsEverySection) {
   const RobotConfig c = ParseRobotConfig(
-      "laser: {source: simulator, scenario: moving, seed: 4, topic: /front_scan}\n"
+      "laser: {source: simulator, scenario: moving, seed: 4, topic: /front_scan, mount: [0.25, 0, 180]}\n"
       "camera: {source: simulated, width: 320, height: 240, fov_deg: 50}\n"
       "detector: {peer: none}\n"
       "ptu: {device: emulator, timeout_ms: 50}\n"
@@ -36,6 +36,8 @@ TEST(RobotConfigTest, ReadsEverySection) {
   EXPECT_EQ(c.scenario, "moving");
   EXPECT_EQ(c.seed, 4u);
   EXPECT_EQ(c.log_topic, "/front_scan");
+  EXPECT_DOUBLE_EQ(c.laser_mount.x, 0.25);
+  EXPECT_NEAR(c.laser_mount.theta, M_PI, 1e-12);
   EXPECT_EQ(c.width, 320);
   EXPECT_EQ(c.detector_peer, "none");
   EXPECT_EQ(c.ptu_timeout_ms, 50);
@@ -59,6 +61,8 @@ TEST(RobotConfigTest, ExampleConfigParsesAndShowsTheDefaults) {
   EXPECT_EQ(c.laser_source, d.laser_source);
   EXPECT_DOUBLE_EQ(c.laser_rate_hz, d.laser_rate_hz);
   EXPECT_EQ(c.laser_timeout_ms, d.laser_timeout_ms);
+  EXPECT_DOUBLE_EQ(c.laser_mount.x, d.laser_mount.x);
+  EXPECT_DOUBLE_EQ(c.laser_mount.theta, d.laser_mount.theta);
   EXPECT_DOUBLE_EQ(c.laser_max_silence_s, d.laser_max_silence_s);
   EXPECT_DOUBLE_EQ(c.grid_resolution_m, d.grid_resolution_m);
   EXPECT_EQ(c.neighbour_radius, d.neighbour_radius);
