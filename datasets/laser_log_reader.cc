@@ -257,9 +257,11 @@ LaserLog ParseLaserLog(std::istream& in, const std::string& name, const LaserLog
 LaserLog ReadLaserLog(const std::filesystem::path& path, const LaserLogReadOptions& options) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error(path.string() + ": cannot open laser log");
-  if (IsRosBag(path)) return ReadRosBagLaserScans(path, options).log;
-  char magic[2] = {0, 0};
-  file.read(magic, 2);
+  // The format from the first bytes: a ROS bag's "#ROSBAG V" line, gzip's 1f 8b, or text.
+  char magic[9] = {};
+  file.read(magic, sizeof magic);
+  if (StartsLikeRosBag(std::string_view(magic, static_cast<size_t>(file.gcount()))))
+    return ReadRosBagLaserScans(path, options).log;
   file.clear();
   file.seekg(0);
   if (static_cast<unsigned char>(magic[0]) == 0x1f && static_cast<unsigned char>(magic[1]) == 0x8b) {

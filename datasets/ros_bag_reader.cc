@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 
 namespace lookout::datasets {
 namespace {
@@ -90,7 +91,7 @@ class BagParser {
   // The whole file, mapped: records are read in place, and a damaged stretch can be
   // stepped over to the next record.
   void Read(const char* b, size_t n) {
-    if (n < 9 || std::memcmp(b, "#ROSBAG V", 9) != 0)
+    if (!StartsLikeRosBag(std::string_view(b, n)))
       throw std::runtime_error(name_ + ": not a ROS bag (no '#ROSBAG V' line)");
     if (n < kMagicSize || std::memcmp(b, kMagic, kMagicSize) != 0)
       throw std::runtime_error(name_ + ": ROS bag version " + std::string(b + 9, std::min<size_t>(3, n - 9)) +
@@ -120,9 +121,9 @@ class BagParser {
         const auto it = r.fields.find("index_pos");
         if (it != r.fields.end() && it->second.size() == 8) std::memcpy(&index_pos_, it->second.data(), 8);
       } else if (r.op == kChunk) {
-        Chunk(p, r.fields, std::string(r.data, r.data_size));
+        Chunk(p, r.fields, std::string_view(r.data, r.data_size));
       } else {
-        Record(p, r.op, r.fields, std::string(r.data, r.data_size));
+        Record(p, r.op, r.fields, std::string_view(r.data, r.data_size));
       }
       p = r.end;
     }
@@ -203,24 +204,26 @@ class BagParser {
     return n;
   }
 
-  void Chunk(uint64_t at, const Fields& fields, const std::string& data) {
+  void Chunk(uint64_t at, const Fields& fields, std::string_view data) {
     const auto c = fields.find("compression");
     const std::string compression = c == fields.end() ? "none" : c->second;
     uint32_t size = 0;
     if (const auto s = fields.find("size"); s != fields.end() && s->second.size() == 4) size = U32(s->second.data());
-    std::string plain;
+    // An uncompressed chunk is read in place (the mapped file); others are decompressed.
+    std::string decompressed;
+    std::string_view plain = data;
     try {
-      if (compression == "none") {
-        plain = data;
-      } else if (compression == "bz2") {
+      if (compression == "bz2") {
         boost::iostreams::filtering_istream in;
         in.push(boost::iostreams::bzip2_decompressor());
         in.push(boost::iostreams::array_source(data.data(), data.size()));
-        plain.reserve(size);
-        boost::iostreams::copy(in, boost::iostreams::back_inserter(plain));
+        decompressed.reserve(size);
+        boost::iostreams::copy(in, boost::iostreams::back_inserter(decompressed));
+        plain = decompressed;
       } else if (compression == "lz4") {
-        plain = Lz4(data, size);
-      } else {
+        decompressed = Lz4(data, size);
+        plain = decompressed;
+      } else if (compression != "none") {
         ++log_.report.skipped;
         Problem(at, "chunk compression '" + compression + "' is not supported (none, bz2, lz4); chunk skipped");
         return;
@@ -241,7 +244,7 @@ class BagParser {
     RecordView r;
     while (i < plain.size() && RecordAt(plain.data(), plain.size(), i, &r)) {
       ++log_.report.lines;
-      Record(at, r.op, r.fields, std::string(r.data, r.data_size));
+      Record(at, r.op, r.fields, std::string_view(r.data, r.data_size));
       i = r.end;
     }
     if (i != plain.size()) {
@@ -250,7 +253,7 @@ class BagParser {
     }
   }
 
-  static std::string Lz4(const std::string& data, uint32_t size) {
+  static std::string Lz4(std::string_view data, uint32_t size) {
     LZ4F_dctx* ctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw std::runtime_error("lz4 context");
     std::string out(size, '\0');
@@ -273,7 +276,7 @@ class BagParser {
     return out;
   }
 
-  void Record(uint64_t at, uint8_t op, const Fields& fields, const std::string& data) {
+  void Record(uint64_t at, uint8_t op, const Fields& fields, std::string_view data) {
     if (op == kConnection) {
       Connection(at, fields, data);
     } else if (op == kMessage) {
@@ -283,7 +286,7 @@ class BagParser {
     }
   }
 
-  void Connection(uint64_t at, const Fields& fields, const std::string& data) {
+  void Connection(uint64_t at, const Fields& fields, std::string_view data) {
     const auto c = fields.find("conn");
     const auto t = fields.find("topic");
     const auto d = ParseFields(data.data(), data.size());
@@ -300,7 +303,7 @@ class BagParser {
     topics_.push_back({t->second, conns_[conn].type, 0});
   }
 
-  void Message(uint64_t at, const Fields& fields, const std::string& data) {
+  void Message(uint64_t at, const Fields& fields, std::string_view data) {
     const auto c = fields.find("conn");
     if (c == fields.end() || c->second.size() != 4) {
       ++log_.report.skipped;
@@ -333,7 +336,7 @@ class BagParser {
     scans_[conn->second.topic].push_back(std::move(s));
   }
 
-  bool LaserScan(const std::string& data, double record_time, grid::LaserScan* s) const {
+  bool LaserScan(std::string_view data, double record_time, grid::LaserScan* s) const {
     Cursor cur(data.data(), data.size());
     uint32_t seq, sec, nsec, frame_len, n, m;
     float angle_min, angle_max, increment, time_increment, scan_time, range_min, range_max;
@@ -373,11 +376,13 @@ class BagParser {
 
 }  // namespace
 
+bool StartsLikeRosBag(std::string_view head) { return head.substr(0, 9) == "#ROSBAG V"; }
+
 bool IsRosBag(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
-  char magic[9];
-  f.read(magic, 9);
-  return f.gcount() == 9 && std::memcmp(magic, "#ROSBAG V", 9) == 0;
+  char head[9];
+  f.read(head, sizeof head);
+  return StartsLikeRosBag(std::string_view(head, static_cast<size_t>(f.gcount())));
 }
 
 RosBagLaserLog ReadRosBagLaserScans(const std::filesystem::path& path, const LaserLogReadOptions& options) {

@@ -27,13 +27,16 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "datasets/laser_log_reader.h"
 
 namespace lookout::datasets {
 
-// True when the file starts with a ROS bag's "#ROSBAG V" line (any version).
+// True when `head` (a file's first bytes) starts with a ROS bag's "#ROSBAG V" line (any
+// version); IsRosBag reads them from the file.
+bool StartsLikeRosBag(std::string_view head);
 bool IsRosBag(const std::filesystem::path& path);
 
 struct RosBagTopic {
