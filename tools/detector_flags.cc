@@ -50,18 +50,20 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   return o;
 }
 
-cascade::WeightedScore WeightedScoreFromFlags(const po::variables_map& vm, bool weighted,
-                                              const std::string& model_file) {
-  const std::string name = vm["weighted-score"].as<std::string>();
-  cascade::WeightedScore score;
+cascade::WeightedScore ParseWeightedScoreFlag(const po::variables_map& vm) {
   try {
-    score = cascade::ParseWeightedScore(name);
+    return cascade::ParseWeightedScore(vm["weighted-score"].as<std::string>());
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--weighted-score: ") + e.what());
   }
+}
+
+cascade::WeightedScore WeightedScoreFromFlags(const po::variables_map& vm, bool weighted,
+                                              const std::string& model_file) {
+  const cascade::WeightedScore score = ParseWeightedScoreFlag(vm);
   // An explicit choice that cannot apply is a mistake worth saying, not ignoring.
   if (!weighted && !vm["weighted-score"].defaulted())
-    throw UsageError("--weighted-score " + name + ": " + model_file +
+    throw UsageError("--weighted-score " + vm["weighted-score"].as<std::string>() + ": " + model_file +
                      " is evaluated with the classical rule, which has one score "
                      "(--rule weighted, or a weighted model)");
   return score;

@@ -31,6 +31,10 @@ std::string ModelPath(const po::variables_map& vm);
 // validated when a detector is built).
 vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm);
 
+// --weighted-score as given (bad name: UsageError naming it); also for `eval`, whose
+// cascade adapter takes the score before it knows whether the model is weighted.
+cascade::WeightedScore ParseWeightedScoreFlag(const po::variables_map& vm);
+
 // --weighted-score (bad name: UsageError; given explicitly for a cascade evaluated with the
 // classical rule, `weighted` false: UsageError naming model_file).
 cascade::WeightedScore WeightedScoreFromFlags(const po::variables_map& vm, bool weighted,

@@ -24,6 +24,7 @@
 #include "train/cascade_model_loader.h"
 #include "train/cascade_window_scorer.h"
 #include "tools/command.h"
+#include "tools/detector_flags.h"
 
 namespace {
 
@@ -44,16 +45,9 @@ std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const ds::WindowS
 std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (vm.count("model")) {
     const std::string file = vm["model"].as<std::string>();
-    const std::string name = vm["weighted-score"].as<std::string>();
-    lookout::cascade::WeightedScore score;
-    try {
-      score = lookout::cascade::ParseWeightedScore(name);
-    } catch (const std::invalid_argument& e) {
-      throw lookout::tools::UsageError(std::string("--weighted-score: ") + e.what());
-    }
-    auto scorer = lookout::train::LoadCascadeScorer(file, score);
+    auto scorer = lookout::train::LoadCascadeScorer(file, lookout::tools::ParseWeightedScoreFlag(vm));
     if (!vm["weighted-score"].defaulted() && !WeightedScoreOf(*scorer))
-      throw lookout::tools::UsageError("--weighted-score " + name + ": " + file +
+      throw lookout::tools::UsageError("--weighted-score " + vm["weighted-score"].as<std::string>() + ": " + file +
                                        " holds a classical cascade, which has one score");
     return scorer;
   }

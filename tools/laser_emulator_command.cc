@@ -7,21 +7,13 @@
 // for as long as it runs. The served ranges are the simulator's (its 1081 beams over
 // 270 deg match the UTM-30LX's steps 0..1080 one to one); the poses are not sent, as a
 // real laser knows none.
-#include <csignal>
-#include <chrono>
 #include <iostream>
 #include <memory>
-#include <thread>
 
-#include "common/atomic_file.h"
 #include "datasets/simulator.h"
 #include "detect/pointing/hokuyo_emulator.h"
 #include "tools/command.h"
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-}  // namespace
+#include "tools/emulator_serve.h"
 
 LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
                 "emulate a Hokuyo UTM-30LX (SCIP 2.0) serving simulated scans on a pseudo-terminal") {
@@ -79,14 +71,7 @@ LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
   emu.SetSilent(silent);
   emu.SetCorruptEvery(corrupt_every);
   emu.Start();
-  std::cout << emu.slave_path() << std::endl;
-  if (!path_file.empty()) lookout::WriteFileAtomically(path_file, emu.slave_path() + "\n");
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!g_stop && (duration == 0 || std::chrono::steady_clock::now() - t0 <
-                                          std::chrono::duration<double>(duration)))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  lookout::tools::AnnounceAndServe(emu.slave_path(), path_file, duration);
   emu.Stop();
   std::cerr << "laser-emulator: " << emu.commands() << " commands, " << emu.scans_sent()
             << " scans, " << emu.scans_dropped() << " dropped, " << *laps << " scenario restarts\n";

@@ -1,18 +1,10 @@
 // `lookout ptu-emulator`: an emulated PTU-D46 on a pseudo-terminal, for demos and for
 // driving the runtime without hardware.
-#include <csignal>
-#include <chrono>
 #include <iostream>
-#include <thread>
 
-#include "common/atomic_file.h"
 #include "detect/pointing/ptu_emulator.h"
 #include "tools/command.h"
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-}  // namespace
+#include "tools/emulator_serve.h"
 
 LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-terminal") {
   namespace po = lookout::tools::po;
@@ -40,14 +32,7 @@ LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-term
   if (duration < 0) throw lookout::tools::UsageError("--duration must be >= 0");
   lp::PtuEmulator emu(o);
   emu.Start();
-  std::cout << emu.slave_path() << std::endl;
-  if (!path_file.empty()) lookout::WriteFileAtomically(path_file, emu.slave_path() + "\n");
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!g_stop && (duration == 0 || std::chrono::steady_clock::now() - t0 <
-                                          std::chrono::duration<double>(duration)))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  lookout::tools::AnnounceAndServe(emu.slave_path(), path_file, duration);
   emu.Stop();
   std::cerr << "ptu-emulator: " << emu.commands() << " commands\n";
   return 0;

@@ -1,8 +1,6 @@
 #include "detect/pointing/hokuyo_emulator.h"
 
-#include <fcntl.h>
 #include <poll.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,11 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <numbers>
 #include <stdexcept>
 
-#include "detect/pointing/pseudo_terminal.h"
 #include "detect/pointing/scip_protocol.h"
 
 namespace lookout::pointing {
@@ -75,7 +71,7 @@ double HokuyoEmulator::Now() const {
 
 std::string HokuyoEmulator::slave_path() const {
   std::lock_guard lock(mu_);
-  return slave_path_;
+  return pty_.slave_path;
 }
 bool HokuyoEmulator::laser_on() const {
   std::lock_guard lock(mu_);
@@ -311,9 +307,7 @@ void HokuyoEmulator::Start() {
   PseudoTerminal pty = OpenPseudoTerminal("Hokuyo emulator", options_.link_path);
   {
     std::lock_guard lock(mu_);
-    master_fd_ = pty.master_fd;
-    slave_fd_ = pty.slave_fd;
-    slave_path_ = pty.slave_path;
+    pty_ = std::move(pty);
     ResetLocked();  // a power cycle
     exhausted_ = false;
     t0_ = Now();
@@ -329,19 +323,17 @@ void HokuyoEmulator::Stop() {
   if (thread_.joinable()) thread_.join();
   running_ = false;
   std::lock_guard lock(mu_);
-  PseudoTerminal pty{master_fd_, slave_fd_, slave_path_};
-  ClosePseudoTerminal(&pty, options_.link_path);
-  master_fd_ = slave_fd_ = -1;
+  ClosePseudoTerminal(&pty_, options_.link_path);
 }
 
 void HokuyoEmulator::Run() {
   char buf[512];
   std::string queued;  // bytes not yet accepted by the terminal
   while (!stop_) {
-    pollfd p{master_fd_, static_cast<short>(POLLIN | (queued.empty() ? 0 : POLLOUT)), 0};
+    pollfd p{pty_.master_fd, static_cast<short>(POLLIN | (queued.empty() ? 0 : POLLOUT)), 0};
     const int r = poll(&p, 1, 2);
     if (r > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = read(master_fd_, buf, sizeof buf);
+      const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
       if (n > 0) queued += Feed(std::string_view(buf, static_cast<size_t>(n)));
     }
     std::string scan = Poll();
@@ -355,7 +347,7 @@ void HokuyoEmulator::Run() {
     }
     if (silent_) queued.clear();
     if (!queued.empty()) {
-      const ssize_t w = write(master_fd_, queued.data(), queued.size());
+      const ssize_t w = write(pty_.master_fd, queued.data(), queued.size());
       if (w > 0) queued.erase(0, static_cast<size_t>(w));
     }
   }

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "detect/grid/laser_scan.h"
+#include "detect/pointing/pseudo_terminal.h"
 
 namespace lookout::pointing {
 
@@ -135,9 +136,7 @@ class HokuyoEmulator {
   std::atomic<int> corrupt_every_{0};
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_{false};
-  int master_fd_ = -1;
-  int slave_fd_ = -1;  // kept open so the master never sees a hang-up between clients
-  std::string slave_path_;
+  PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
   std::thread thread_;
 };
 

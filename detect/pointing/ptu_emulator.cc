@@ -1,8 +1,6 @@
 #include "detect/pointing/ptu_emulator.h"
 
-#include <fcntl.h>
 #include <poll.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,11 +8,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
-#include "detect/pointing/pseudo_terminal.h"
 
 namespace lookout::pointing {
 namespace {
@@ -68,7 +64,7 @@ void PtuEmulator::AdvanceLocked(double now) {
 
 std::string PtuEmulator::slave_path() const {
   std::lock_guard lock(mu_);
-  return slave_path_;
+  return pty_.slave_path;
 }
 double PtuEmulator::pan_steps() const {
   std::lock_guard lock(mu_);
@@ -246,9 +242,7 @@ void PtuEmulator::Start() {
   PseudoTerminal pty = OpenPseudoTerminal("PTU emulator", options_.link_path);
   {
     std::lock_guard lock(mu_);
-    master_fd_ = pty.master_fd;
-    slave_fd_ = pty.slave_fd;
-    slave_path_ = pty.slave_path;
+    pty_ = std::move(pty);
     last_time_ = -1;
   }
   stop_ = false;
@@ -262,25 +256,23 @@ void PtuEmulator::Stop() {
   if (thread_.joinable()) thread_.join();
   running_ = false;
   std::lock_guard lock(mu_);
-  PseudoTerminal pty{master_fd_, slave_fd_, slave_path_};
-  ClosePseudoTerminal(&pty, options_.link_path);
-  master_fd_ = slave_fd_ = -1;
+  ClosePseudoTerminal(&pty_, options_.link_path);
 }
 
 void PtuEmulator::Run() {
   char buf[512];
   while (!stop_) {
-    pollfd p{master_fd_, POLLIN, 0};
+    pollfd p{pty_.master_fd, POLLIN, 0};
     const int r = poll(&p, 1, 2);
     std::string out;
     if (r > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = read(master_fd_, buf, sizeof buf);
+      const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
       if (n > 0) out = Feed(std::string_view(buf, static_cast<size_t>(n)));
     }
     out += Poll();
     if (!out.empty()) {
       // Non-blocking: with no reader the output is dropped, as a real unit's would be lost.
-      const ssize_t w = write(master_fd_, out.data(), out.size());
+      const ssize_t w = write(pty_.master_fd, out.data(), out.size());
       (void)w;
     }
   }

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "detect/pointing/ptu_motion_model.h"
+#include "detect/pointing/pseudo_terminal.h"
 
 namespace lookout::pointing {
 
@@ -89,9 +90,7 @@ class PtuEmulator {
   std::atomic<bool> silent_{false};
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_{false};
-  int master_fd_ = -1;
-  int slave_fd_ = -1;  // kept open so the master never sees a hang-up between clients
-  std::string slave_path_;
+  PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
   std::thread thread_;
 };
 

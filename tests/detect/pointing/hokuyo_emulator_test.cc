@@ -12,24 +12,10 @@
 #include <sstream>
 
 #include "detect/pointing/scip_protocol.h"
+#include "tests/detect/pointing/emulator_test_support.h"
 
 namespace lookout::pointing {
 namespace {
-
-struct ManualClock {
-  std::shared_ptr<double> now = std::make_shared<double>(0);
-  std::function<double()> fn() const {
-    auto n = now;
-    return [n] { return *n; };
-  }
-};
-
-std::vector<std::string> Lines(const std::string& block) {
-  std::vector<std::string> out;
-  std::istringstream in(block);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
 
 // A UTM-30LX-shaped scan: beam i at 2 m + i mm, with a few special beams.
 bool TestScan(double, grid::LaserScan* s) {

@@ -6,19 +6,12 @@
 #include <memory>
 
 #include "detect/pointing/ptu_protocol.h"
+#include "tests/detect/pointing/emulator_test_support.h"
 
 namespace lookout::pointing {
 namespace {
 
-// An emulator on a manual clock, driven through Feed() without a terminal.
-struct ManualClock {
-  std::shared_ptr<double> now = std::make_shared<double>(0);
-  std::function<double()> fn() const {
-    auto n = now;
-    return [n] { return *n; };
-  }
-};
-
+// Emulators on a ManualClock, driven through Feed() without a terminal.
 TEST(PtuEmulatorTest, EchoesAndRepliesVerboseByDefault) {
   ManualClock clock;
   PtuEmulatorOptions o;

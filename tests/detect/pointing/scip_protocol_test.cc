@@ -2,18 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <sstream>
+#include "tests/detect/pointing/emulator_test_support.h"
 
 namespace lookout::pointing {
 namespace {
-
-// The lines of a reply block as a reader sees them: split at LF, no terminators.
-std::vector<std::string> Lines(const std::string& block) {
-  std::vector<std::string> out;
-  std::istringstream in(block);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
 
 TEST(ScipProtocolTest, ChecksumOfKnownStrings) {
   // By the rule ((sum) & 0x3F) + 0x30: "00" = 0x60 -> 'P', "99" = 0x72 -> 'b',
