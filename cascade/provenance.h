@@ -15,7 +15,9 @@ struct Provenance {
 
   bool operator==(const Provenance&) const = default;
 
-  // The current UTC time as "2024-05-01T12:34:56Z".
+  // The current UTC time as "2024-05-01T12:34:56Z"; when SOURCE_DATE_EPOCH is set (the
+  // reproducible-builds convention: seconds since 1970), that time instead, so that the
+  // same training gives the same model file byte for byte. A malformed value is ignored.
   static std::string NowUtc();
 };
 

@@ -25,6 +25,17 @@ void SyncFile(const std::filesystem::path& path) {
   if (rc != 0) throw FileError(path, "fsync failed");
 }
 
+// fsync of the folder after the rename: the rename lives in the folder's entry, and until
+// the folder is on disk a power cut can bring back the old entry or, on some file systems,
+// neither the old file nor the new one (the temporary is then all that is left).
+void SyncFolder(const std::filesystem::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) throw FileError(folder, "cannot open folder to sync");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw FileError(folder, "fsync of the folder failed");
+}
+
 }  // namespace
 
 void WriteFileAtomically(const std::filesystem::path& path,
@@ -50,6 +61,8 @@ void WriteFileAtomically(const std::filesystem::path& path,
     std::filesystem::remove(tmp, ec);
     throw;
   }
+  // After the rename the new file is in place; only its durability is left.
+  SyncFolder(parent);
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {

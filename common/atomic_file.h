@@ -9,9 +9,12 @@
 
 namespace lookout {
 
-// Writes `bytes` to `path` through a temporary file in the same folder, flushed to disk
-// and renamed over `path`. Creates missing parent folders. Throws std::runtime_error
-// naming the file on any failure; `path` is then untouched.
+// Writes `bytes` to `path` through a temporary file in the same folder: the temporary is
+// written and fsync'ed, renamed over `path`, and the folder is fsync'ed, so after a return
+// the new file survives a power cut, and a process killed at any point leaves `path`
+// either old or new, whole (a killed writer may leave its hidden temporary
+// ".<name>.tmp<N>" behind; it is never read). Creates missing parent folders. Throws
+// std::runtime_error naming the file on any failure; `path` is then untouched.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 // Same, with the content produced by `write` into a binary stream. If `write` throws,

@@ -1,8 +1,14 @@
 #include "tests/test_support.h"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
-#include <sys/wait.h>
+#include <ostream>
+
+#include "common/atomic_file.h"
 
 namespace lookout::testing {
 
@@ -17,6 +23,36 @@ CommandResult RunLookout(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+bool KillWhileWriting(const std::filesystem::path& path, const std::string& bytes) {
+  int ready[2];
+  if (pipe(ready) != 0) return false;
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    // Child: only async-signal-safe exits from here on (no gtest, no destructors).
+    close(ready[0]);
+    try {
+      WriteFileAtomically(path, [&](std::ostream& out) {
+        out.write(bytes.data(), std::streamsize(bytes.size() / 2));
+        out.flush();
+        const char c = 'w';
+        if (write(ready[1], &c, 1) != 1) _exit(3);
+        for (;;) pause();  // killed here, halfway through the file
+      });
+    } catch (...) {
+    }
+    _exit(4);
+  }
+  close(ready[1]);
+  char c = 0;
+  const bool started = read(ready[0], &c, 1) == 1;
+  close(ready[0]);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return started && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
 }  // namespace lookout::testing

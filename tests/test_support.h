@@ -51,6 +51,13 @@ struct CommandResult {
 // Runs the built `lookout` program with the given argument string (shell syntax).
 CommandResult RunLookout(const std::string& args);
 
+// A writer killed in the middle of a write: a child process starts
+// WriteFileAtomically(path, ...), writes the first half of `bytes` (flushed, so they are
+// in the temporary file), tells the parent, and is killed with SIGKILL while the write is
+// still open. Returns true when the child was killed that way (false: it could not be
+// set up, or the child died otherwise).
+bool KillWhileWriting(const std::filesystem::path& path, const std::string& bytes);
+
 }  // namespace lookout::testing
 
 // Skips the test, in one line naming the data that is missing.

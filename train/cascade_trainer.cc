@@ -83,15 +83,19 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
       throw std::runtime_error("--resume " + o.output_dir.string() +
                                ": the training data differ from the checkpoint's (content "
                                "hash changed); restore the data or start a new output folder");
-    const cascade::Model m = cascade::LoadModel(model_path);
-    if (m.classical.num_stages() < static_cast<size_t>(stored.stages_done))
-      throw std::runtime_error(model_path.string() + " holds " +
-                               std::to_string(m.classical.num_stages()) +
-                               " stages but the checkpoint counts " +
-                               std::to_string(stored.stages_done));
-    // A kill between the model and the checkpoint writes leaves one stage more in the
-    // model: it is dropped and retrained (training is deterministic).
-    cascade = m.classical.Prefix(stored.stages_done);
+    // A checkpoint of zero stages (written at the start) needs no model: the run starts
+    // over from nothing, as it would have.
+    if (stored.stages_done > 0) {
+      const cascade::Model m = cascade::LoadModel(model_path);
+      if (m.classical.num_stages() < static_cast<size_t>(stored.stages_done))
+        throw std::runtime_error(model_path.string() + " holds " +
+                                 std::to_string(m.classical.num_stages()) +
+                                 " stages but the checkpoint counts " +
+                                 std::to_string(stored.stages_done));
+      // A kill between the model and the checkpoint writes leaves one stage more in the
+      // model: it is dropped and retrained (training is deterministic).
+      cascade = m.classical.Prefix(stored.stages_done);
+    }
     ck = stored;
     result.resumed_stages = stored.stages_done;
     if (stored.finished) {
@@ -105,6 +109,11 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
                              " already holds a training run (checkpoint.json); continue it "
                              "with --resume " + o.output_dir.string() +
                              " or choose another output folder");
+  }
+  if (!resume) {
+    // A checkpoint of zero stages at once: from here on the folder is a run in progress,
+    // so a run killed before its first stage is ended is resumed, not refused or lost.
+    ck.Save(o.output_dir);
   }
 
   const int D = data.descriptor_size;

@@ -133,6 +133,17 @@ TEST(ModelFileTest, SaveIsAtomicAndLeavesNoTemporaryFile) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(ModelFileTest, AKillDuringAModelWriteLeavesThePreviousModelLoadable) {
+  const auto dir = lookout::testing::ScratchDir("kill");
+  const auto p = dir / "cascade.lkm";
+  SaveModel(p, Sample().Prefix(2));
+  SaveModel(dir / "next.lkm", Sample());
+  ASSERT_TRUE(lookout::testing::KillWhileWriting(p, ReadFile(dir / "next.lkm")));
+  const Model m = LoadModel(p);
+  EXPECT_EQ(m.classical.num_stages(), 2u);
+  EXPECT_TRUE(m.classical.SameClassifier(Sample().Prefix(2)));
+}
+
 TEST(ModelFileTest, MissingFileIsReported) {
   try {
     LoadModel("/nonexistent/x.lkm");

@@ -39,6 +39,26 @@ TEST(AtomicFileTest, AFailedWriteLeavesTheOldFileAndNoTemporary) {
   EXPECT_EQ(FilesIn(dir), 1u);
 }
 
+TEST(AtomicFileTest, AWriterKilledHalfwayLeavesTheOldFileWhole) {
+  const auto dir = testing::ScratchDir("kill");
+  const auto p = dir / "checkpoint.json";
+  WriteFileAtomically(p, std::string_view("the previous content"));
+  const std::string next(1 << 20, 'n');
+  ASSERT_TRUE(testing::KillWhileWriting(p, next));
+  EXPECT_EQ(ReadFile(p), "the previous content");
+  // The killed writer's temporary is left (hidden, never read); it holds the half that was
+  // written and does not stop the next write.
+  size_t temporaries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().starts_with(".checkpoint.json.tmp")) {
+      ++temporaries;
+      EXPECT_EQ(std::filesystem::file_size(e.path()), next.size() / 2);
+    }
+  EXPECT_EQ(temporaries, 1u);
+  WriteFileAtomically(p, std::string_view(next));
+  EXPECT_EQ(ReadFile(p), next);
+}
+
 TEST(AtomicFileTest, ErrorsNameTheFile) {
   try {
     ReadFile("/no/such/file.txt");

@@ -8,11 +8,13 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <random>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "cascade/model_file.h"
+#include "common/atomic_file.h"
 #include "tests/test_support.h"
 #include "tests/train/synthetic_data.h"
 #include "train/checkpoint.h"
@@ -28,19 +30,10 @@ std::string TrainArgs(const testing::SyntheticSet& set, int stages = 4, int min_
          std::to_string(min_positives) + " --max-weak 8 --negatives 100 --neg-scale-max 1.5 --quiet";
 }
 
-TEST(TrainCommandTest, KillAndResumeGivesTheIdenticalModel) {
-  const auto dir = lookout::testing::ScratchDir("k");
-  const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 11);
-  const std::string args = TrainArgs(set);
-
-  const auto whole = lookout::testing::RunLookout(args + " --out " + (dir / "whole").string());
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
-
-  // The interrupted run pauses 3 s after each checkpoint so the kill lands between stages
-  // 1 and 4; it is killed with SIGKILL (no chance to clean up) once checkpoint 1 exists.
-  const auto out = dir / "killed";
+// Spawns `lookout <args>` with its output to /dev/null; returns the child's pid (0 on failure).
+pid_t SpawnLookout(const std::string& args) {
   std::vector<std::string> argv = {LOOKOUT_BINARY};
-  std::istringstream in(args + " --checkpoint-pause-ms 3000 --out " + out.string());
+  std::istringstream in(args);
   for (std::string w; in >> w;) argv.push_back(w);
   std::vector<char*> cargv;
   for (auto& a : argv) cargv.push_back(a.data());
@@ -50,12 +43,36 @@ TEST(TrainCommandTest, KillAndResumeGivesTheIdenticalModel) {
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ), 0);
+  const int rc = posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : 0;
+}
+
+TEST(TrainCommandTest, KillAndResumeGivesTheIdenticalModel) {
+  const auto dir = lookout::testing::ScratchDir("k");
+  const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 11);
+  const std::string args = TrainArgs(set);
+
+  const auto whole = lookout::testing::RunLookout(args + " --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+  // The interrupted run pauses 3 s after each checkpoint so the kill lands between stages
+  // 1 and 4; it is killed with SIGKILL (no chance to clean up) once the checkpoint counts a stage.
+  const auto out = dir / "killed";
+  const pid_t pid = SpawnLookout(args + " --checkpoint-pause-ms 3000 --out " + out.string());
+  ASSERT_GT(pid, 0);
+  // The run writes a checkpoint of zero stages at its start; wait for the first stage's.
+  auto stages_done = [&] {
+    try {
+      return Checkpoint::Load(out).stages_done;
+    } catch (const std::exception&) {
+      return -1;  // not written yet
+    }
+  };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!std::filesystem::exists(Checkpoint::PathIn(out)) && std::chrono::steady_clock::now() < deadline)
+  while (stages_done() < 1 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(std::filesystem::exists(Checkpoint::PathIn(out)));
+  ASSERT_GE(stages_done(), 1);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -83,6 +100,52 @@ TEST(TrainCommandTest, KillAndResumeGivesTheIdenticalModel) {
   const auto other = lookout::testing::RunLookout(args + " --max-false-alarm 0.4 --resume " + out.string());
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.output.find("options differ"), std::string::npos) << other.output;
+}
+
+// SIGKILL at 20 random moments of a small real training run (stage boundaries, the middle
+// of mining or boosting, model and checkpoint writes, start-up), each followed by a resume
+// to the end: every resumed model is the uninterrupted run's file, byte for byte
+// (SOURCE_DATE_EPOCH fixes the one time stamp in it).
+TEST(TrainCommandTest, KilledAtTwentyRandomPointsAndResumedGivesTheSameModelFile) {
+  const auto dir = lookout::testing::ScratchDir("k20");
+  const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 13);
+  const std::string args = TrainArgs(set, 5) + " --threads 1";
+  ASSERT_EQ(setenv("SOURCE_DATE_EPOCH", "1700000000", 1), 0);
+  struct Unset {
+    ~Unset() { unsetenv("SOURCE_DATE_EPOCH"); }
+  } unset;
+
+  // Every run uses the same folder: the model's notes name it.
+  const auto out = dir / "run";
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto whole = lookout::testing::RunLookout(args + " --out " + out.string());
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const std::string expected = ReadFile(out / "cascade.lkm");
+  ASSERT_GE(cascade::LoadModel(out / "cascade.lkm").classical.num_stages(), 3u);
+
+  std::mt19937 rng(20);
+  std::uniform_real_distribution<double> when(0.0, run_s);
+  int killed_running = 0;
+  for (int i = 0; i < 20; ++i) {
+    std::filesystem::remove_all(out);
+    const double at_s = when(rng);
+    const pid_t pid = SpawnLookout(args + " --out " + out.string());
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(at_s));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status)) ++killed_running;
+    // What a user does next: resume the folder if it holds a run, else start it again.
+    const bool has_run = std::filesystem::exists(Checkpoint::PathIn(out));
+    const auto next = lookout::testing::RunLookout(args + (has_run ? " --resume " : " --out ") +
+                                                   out.string());
+    ASSERT_EQ(next.exit_code, 0) << "kill " << i << " at " << at_s << " s: " << next.output;
+    EXPECT_EQ(ReadFile(out / "cascade.lkm"), expected) << "kill " << i << " at " << at_s << " s";
+  }
+  // Most kills must land while the run is working, not after it ended.
+  EXPECT_GE(killed_running, 15) << "the run took " << run_s << " s";
 }
 
 TEST(TrainCommandTest, ListsUnreadableImagesAndRefusesTooFewPositives) {
