@@ -7,7 +7,7 @@
 namespace lookout::cascade {
 
 struct Provenance {
-  std::string tool;     // e.g. "lookout 0.1.0 train"
+  std::string tool;     // e.g. "lookout 0.1.0 train" (common/version.h)
   std::string created;  // UTC date and time, ISO 8601
   std::string data;     // the training data: lists, roots, counts, content hash
   std::string options;  // the training options, "key=value ..."

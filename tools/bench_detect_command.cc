@@ -71,15 +71,16 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
   po::options_description opts("options");
   opts.add_options()
       ("video", po::value(&video)->default_value("/usr/share/doc/opencv-doc/examples/data/vtest.avi"),
-       "input video")
-      ("frames", po::value(&nframes)->default_value(60), "frames to time (every 5th of the video)")
-      ("size", po::value(&size)->default_value("572x434"), "frame size WxH")
+       "FILE: input video")
+      ("frames", po::value(&nframes)->default_value(60), "frames to time (every 5th of the video) [frames]")
+      ("size", po::value(&size)->default_value("572x434"), "WxH: frame size [px]")
       ("thread-counts", po::value(&thread_list)->default_value("1,2"),
-       "comma-separated thread counts to run")
+       "comma-separated thread counts to run (the documented comparison: 1,2; these, not --threads, apply)")
       ("detectors", po::value(&detectors)->default_value("opencv,weighted,classical"),
        "comma-separated subset of opencv, weighted, classical (ratios need opencv)")
-      ("phases", po::bool_switch(&phases),
-       "also print lookout's thread CPU ms per frame: pyramid + HOG, evaluation, NMS");
+      ;
+  lookout::tools::AddSwitch(opts, "phases",
+                            "also print lookout's thread CPU ms per frame: pyramid + HOG, evaluation, NMS", &phases);
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "bench detect [--model FILE] [--frames N] [detector options]",

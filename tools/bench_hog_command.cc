@@ -34,7 +34,7 @@ LOOKOUT_COMMAND(BenchHog, "bench hog",
   po::options_description opts("options");
   opts.add_options()
       ("video", po::value(&video)->default_value("/usr/share/doc/opencv-doc/examples/data/vtest.avi"),
-       "video whose frame 10 is resized to each size")
+       "FILE: video whose frame 10 is resized to each size")
       ("runs", po::value(&runs)->default_value(15), "timed runs per case (median reported)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "bench hog [--video FILE] [--runs N]", opts, vm))

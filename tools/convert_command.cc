@@ -10,6 +10,7 @@
 
 #include "cascade/model_file.h"
 #include "common/progress.h"
+#include "common/version.h"
 #include "datasets/list_file.h"
 #include "tools/command.h"
 #include "train/beta_calibration.h"
@@ -24,25 +25,26 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
   bool mirror = false;
   po::options_description opts("options");
   opts.add_options()
-      ("model", po::value(&model)->required(), "classical cascade (.lkm)")
-      ("out", po::value(&out)->required(), "weighted cascade to write (.lkm)")
-      ("pos-list", po::value(&pos_list)->required(), "positive crops for the calibration")
-      ("pos-root", po::value(&pos_root), "folder the list is relative to (default: the list's folder)")
-      ("mirror-positives", po::bool_switch(&mirror), "add left-right mirrors of the positives")
+      ("model", po::value(&model)->required(), "FILE: classical cascade (.lkm)")
+      ("output", po::value(&out)->required(), "FILE: weighted cascade to write (.lkm)")
+      ("pos-list", po::value(&pos_list)->required(), "FILE: list of positive crops for the calibration")
+      ("pos-root", po::value(&pos_root), "DIR: folder the list is relative to (default: the list's folder)")
       ("target-hit-rate", po::value(&target)->default_value(0),
        "hit rate the weighted cascade keeps on the positives (0: the classical cascade's)")
       ("calib-neg-list", po::value(&cal_neg_list),
        "negative images (never the split you report on) to pick the target hit rate: the largest "
        "whose weighted cascade accepts at most --target-fppw of their windows")
-      ("calib-neg-root", po::value(&cal_neg_root), "folder the calibration negative list is relative to")
+      ("calib-neg-root", po::value(&cal_neg_root), "DIR: folder the calibration negative list is relative to")
       ("target-fppw", po::value(&target_fppw)->default_value(0),
        "with --calib-neg-list: share of their windows the weighted cascade may accept (0: the "
        "classical cascade's share)")
-      ("neg-list", po::value(&neg_list), "negative images: report where each rule rejects their windows")
-      ("neg-root", po::value(&neg_root), "folder the negative list is relative to");
+      ("neg-list", po::value(&neg_list), "FILE: list of negative images: report where each rule rejects their windows")
+      ("neg-root", po::value(&neg_root), "DIR: folder the negative list is relative to");
+  lookout::tools::AddSwitch(opts, "mirror-positives", "add left-right mirrors of the positives", &mirror);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv,
-        "convert --model IN.lkm --out OUT.lkm --pos-list LIST [options]", opts, vm))
+        "convert --model IN.lkm --output OUT.lkm --pos-list LIST [options]", opts, vm,
+        nullptr, {{"out", "output", "a file", nullptr}}))
     return 0;
   if (target < 0 || target > 1) throw lookout::tools::UsageError("--target-hit-rate must be in [0, 1]");
   if (target_fppw < 0 || target_fppw >= 1) throw lookout::tools::UsageError("--target-fppw must be in [0, 1)");
@@ -95,7 +97,7 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
   }
   const cs::WeightedCascade& w = *calibrated;
   cs::Provenance p = m.classical.provenance();
-  p.tool = "lookout 0.1.0 convert (" + p.tool + ")";
+  p.tool = std::string(lookout::kProgramVersion) + " convert (" + p.tool + ")";
   p.notes = (p.notes.empty() ? "" : p.notes + "\n") + cal.Summary() + " on " + cal_source;
   p.created = cs::Provenance::NowUtc();
   cs::SaveModel(out, w.WithProvenance(p));

@@ -125,11 +125,11 @@ LOOKOUT_COMMAND(Demo, "demo", "the main job on built-in defaults (what the READM
   po::options_description opts("options");
   opts.add_options()
       ("video", po::value(&video)->default_value("/usr/share/doc/opencv-doc/examples/data/vtest.avi"),
-       "camera video (Debian's opencv-doc sample)")
-      ("out", po::value(&out)->default_value("demo-out"), "folder for pictures and summaries")
-      ("frames", po::value<int>()->default_value(200), "video frames to run the detector on")
+       "FILE: camera video (Debian's opencv-doc sample)")
+      ("out", po::value(&out)->default_value("demo-out"), "DIR: folder for pictures and summaries")
+      ("frames", po::value<int>()->default_value(200), "video frames to run the detector on [frames]")
       ("people-crops", po::value<std::string>()->default_value(""),
-       "person crop list for the simulated camera (default: the shared val crops if present)");
+       "FILE: person crop list for the simulated camera (default: the shared val crops if present)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "demo [--out DIR] [--frames N] [--people-crops LIST]", opts, vm)) return 0;
   if (vm["frames"].as<int>() < 1) throw lookout::tools::UsageError("--frames must be >= 1");

@@ -113,18 +113,18 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
   int max_frames = 0;
   po::options_description opts("options");
   opts.add_options()
-      ("input", po::value(&input)->required(), "image, folder of images, video file or camera index")
-      ("max-frames", po::value(&max_frames)->default_value(0), "stop after N frames (0: all)")
-      ("size", po::value(&size), "resize frames to WxH first (572x434: the paper's size)")
-      ("json", po::value(&json_path), "write JSON lines of detections, one line per frame")
-      ("out", po::value(&out_dir), "write annotated images (or detections.avi for a video) here");
+      ("input", po::value(&input)->required(), "PATH: image, folder of images, video file or camera index")
+      ("max-frames", po::value(&max_frames)->default_value(0), "stop after N frames [frames] (0: all)")
+      ("size", po::value(&size), "WxH: resize frames first [px] (572x434: the paper's size)")
+      ("jsonl", po::value(&json_path), "FILE: write JSON lines of detections, one line per frame")
+      ("out", po::value(&out_dir), "DIR: folder for annotated images (or detections.avi for a video)");
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
           argc, argv,
           "detect --model FILE --input PATH [--threads N] [--max-frames N] [--size WxH] "
-          "[--json FILE] [--out DIR]",
-          opts, vm))
+          "[--jsonl FILE] [--out DIR]",
+          opts, vm, nullptr, {{"json", "jsonl", "JSON lines of detections", nullptr}}))
     return 0;
   if (max_frames < 0) throw UsageError("--max-frames must be >= 0");
   int w = 0, h = 0;

@@ -1,5 +1,8 @@
 #include "tools/detector_flags.h"
 
+#include <algorithm>
+#include <thread>
+
 #include "datasets/scorer_factory.h"
 
 namespace lookout::tools {
@@ -8,23 +11,23 @@ void AddDetectorFlags(po::options_description& options) {
   po::options_description d("detector options");
   d.add_options()
       ("model", po::value<std::string>(),
-       (std::string("cascade model file (.lkm); default: the shipped models/") + kDefaultModelFile)
+       (std::string("FILE: cascade model file (.lkm); default: the shipped models/") + kDefaultModelFile)
            .c_str())
       ("rule", po::value<std::string>()->default_value("auto"),
        "classical | weighted | auto (the model's own kind)")
       ("weighted-score", po::value<std::string>()->default_value("signed"),
        "weighted rule: how accepted windows are ranked: signed (sum of every stage's "
        "response, the default) | paper (the final confidence C_L, Eq. 6)")
-      ("scale-step", po::value<double>()->default_value(1.05), "pyramid scale step")
-      ("stride", po::value<int>()->default_value(8), "window stride, pixels (multiple of 8)")
-      ("min-size", po::value<int>()->default_value(0),
-       "smallest person height, pixels (0: the window height; smaller upsamples)")
-      ("max-size", po::value<int>()->default_value(0), "largest person height, pixels (0: any)")
+      ("scale-step", po::value<double>()->default_value(vision::DetectorOptions{}.scale_step), "pyramid scale step")
+      ("stride", po::value<int>()->default_value(vision::DetectorOptions{}.stride), "window stride [px] (multiple of 8)")
+      ("min-size", po::value<int>()->default_value(vision::DetectorOptions{}.min_object_height),
+       "smallest person height [px] (0: the window height; smaller upsamples)")
+      ("max-size", po::value<int>()->default_value(vision::DetectorOptions{}.max_object_height), "largest person height [px] (0: any)")
       ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")
-      ("nms-iou", po::value<double>()->default_value(0.5), "greedy NMS: suppress above this IoU")
-      ("group-threshold", po::value<int>()->default_value(1),
+      ("nms-iou", po::value<double>()->default_value(vision::NmsOptions{}.iou_threshold), "greedy NMS: suppress above this IoU")
+      ("group-threshold", po::value<int>()->default_value(vision::NmsOptions{}.group_threshold),
        "opencv NMS: minimum neighbours of a group")
-      ("threads", po::value<int>()->default_value(1), "threads (pyramid levels in parallel)");
+      ("threads", po::value<int>()->default_value(0), "threads, pyramid levels in parallel (0: all cores)");
   options.add(d);
 }
 
@@ -39,7 +42,9 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   o.stride = vm["stride"].as<int>();
   o.min_object_height = vm["min-size"].as<int>();
   o.max_object_height = vm["max-size"].as<int>();
-  o.threads = vm["threads"].as<int>();
+  const int threads = vm["threads"].as<int>();
+  if (threads < 0) throw UsageError("--threads must be >= 0 (0: all cores)");
+  o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::string nms = vm["nms"].as<std::string>();
   if (nms == "greedy") o.nms.method = vision::NmsMethod::kGreedyIoU;
   else if (nms == "opencv") o.nms.method = vision::NmsMethod::kOpenCvGrouping;

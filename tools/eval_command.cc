@@ -109,7 +109,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("split", po::value<std::string>()->default_value("Test"), "INRIA split for --inria")
     ("annotations", po::value<std::string>(), "image level: annotation file (.csv or .json)")
     ("image-root", po::value<std::string>(), "folder the annotation file's images are relative to")
-    ("json", po::value<std::string>(), "write the results as JSON")
+    ("json", po::value<std::string>(), "FILE: write the results as one JSON document")
     ("plot", po::value<std::string>(), "write the DET plot (PNG)")
     ("csv", po::value<std::string>(), "write the DET points (CSV; default: the plot's name with .csv)")
     ("plot-with", po::value<std::vector<std::string>>()->composing(),
@@ -117,11 +117,11 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("title", po::value<std::string>()->default_value(""), "plot title")
     ("scale-step", po::value<double>(), "pyramid scale step (default 1.2 window level, 1.1 image level)")
     ("max-upscale", po::value<double>(), "largest pyramid factor (default 2 window level, 1 image level)")
-    ("mirror-positives", po::bool_switch(), "window level: also score each crop's mirror")
     ("nms-iou", po::value<double>()->default_value(0.5), "image level: NMS overlap")
     ("min-score", po::value<float>(), "image level: drop windows scoring below this")
-    ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)")
-    ("quiet", po::bool_switch(), "no progress line");
+    ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)");
+  lookout::tools::AddSwitch(opts, "mirror-positives", "window level: also score each crop's mirror (default: off)");
+  lookout::tools::AddSwitch(opts, "quiet", "no progress line (default: off)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv,
           "eval (--model FILE | --peer NAME) (--pos-list F --pos-root D --neg-list F --neg-root D"

@@ -87,28 +87,28 @@ LOOKOUT_COMMAND(Hog, "hog", "HOG features of crops or of every window of an imag
   std::string list, root, image, out, at, offset, picture, rows_file;
   po::options_description opts("options");
   opts.add_options()
-      ("list", po::value(&list), "list file of crops, one path per line")
-      ("root", po::value(&root)->default_value("."), "folder the list's paths are relative to")
+      ("list", po::value(&list), "FILE: list file of crops, one path per line")
+      ("root", po::value(&root)->default_value("."), "DIR: folder the list's paths are relative to")
       ("offset", po::value(&offset)->default_value("16,16"),
-       "window offset X,Y in each crop (INRIA H96 crops: 16,16)")
-      ("rows", po::value(&rows_file), "with --list: write the path of each output row here")
-      ("image", po::value(&image), "one image: every window of the dense grid")
-      ("at", po::value(&at), "with --image: only the window whose top-left pixel is X,Y")
-      ("out", po::value(&out), "output .npy file (float32, rows = samples)")
-      ("picture", po::value(&picture), "with --image: write the cell histograms as a PNG");
+       "X,Y: window offset in each crop [px] (INRIA H96 crops: 16,16)")
+      ("rows", po::value(&rows_file), "FILE: with --list, write the path of each output row here")
+      ("image", po::value(&image), "FILE: one image, every window of the dense grid")
+      ("at", po::value(&at), "X,Y: with --image, only the window whose top-left pixel is there [px]")
+      ("output", po::value(&out), "FILE: the .npy to write (float32, rows = samples)")
+      ("picture", po::value(&picture), "FILE: with --image, write the cell histograms as a PNG");
   lookout::tools::AddHogFlags(opts);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
           argc, argv,
-          "hog (--list FILE --root DIR | --image FILE) [--out FILE.npy] [--picture FILE.png]",
-          opts, vm))
+          "hog (--list FILE --root DIR | --image FILE) [--output FILE.npy] [--picture FILE.png]",
+          opts, vm, nullptr, {{"out", "output", "a file", nullptr}}))
     return 0;
   lookout::tools::RequireOneOf(vm, {"list", "image"});
   if (vm.count("list") && (vm.count("at") || vm.count("picture")))
     throw UsageError("--at and --picture go with --image, not --list");
-  if (vm.count("list") && out.empty()) throw UsageError("--list needs --out FILE.npy");
+  if (vm.count("list") && out.empty()) throw UsageError("--list needs --output FILE.npy");
   if (vm.count("image") && out.empty() && picture.empty())
-    throw UsageError("--image needs --out FILE.npy and/or --picture FILE.png");
+    throw UsageError("--image needs --output FILE.npy and/or --picture FILE.png");
   const lookout::hog::HogExtractor hog(lookout::tools::HogOptionsFromFlags(vm));
   if (vm.count("list")) return RunList(hog, list, root, ParsePoint(offset, "offset"), out, rows_file);
 

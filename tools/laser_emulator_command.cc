@@ -28,14 +28,14 @@ LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
   int corrupt_every = 0;
   po::options_description opts("options");
   opts.add_options()
-      ("scenario", po::value(&scenario)->default_value("moving"), "static | moving | crowded | loop")
-      ("seed", po::value(&sim.seed)->default_value(1), "simulator seed")
-      ("link", po::value(&o.link_path), "create this symlink to the pseudo-terminal")
-      ("path-file", po::value(&path_file), "write the pseudo-terminal's path to this file")
-      ("duration", po::value(&duration)->default_value(0), "seconds to run (0: until SIGINT/SIGTERM)")
-      ("silent", po::bool_switch(&silent), "answer nothing (a dead sensor, to test timeouts)")
+      ("scenario", po::value(&scenario)->default_value("moving"), "simulated scenario: static | moving | crowded | loop")
+      ("seed", po::value(&sim.seed)->default_value(sim.seed), "simulator seed")
+      ("link", po::value(&o.link_path), "PATH: create this symlink to the pseudo-terminal")
+      ("path-file", po::value(&path_file), "FILE: write the pseudo-terminal's path to this file")
+      ("duration", po::value(&duration)->default_value(0), "how long to run [s] (0: until SIGINT/SIGTERM)")
       ("corrupt-every", po::value(&corrupt_every)->default_value(0),
        "give every N-th scan data line a wrong sum (0: never)");
+  lookout::tools::AddSwitch(opts, "silent", "answer nothing (a dead sensor, to test timeouts)", &silent);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
           argc, argv,

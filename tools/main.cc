@@ -8,6 +8,7 @@
 #include <exception>
 #include <iostream>
 
+#include "common/version.h"
 #include "tools/command.h"
 #include "train/cascade_model_loader.h"
 
@@ -37,9 +38,16 @@ int main(int argc, char** argv) {
   // Two-word commands ("bench hog"): argv[2] names the member of the group.
   const bool group = name == "bench";
   if (group) {
+    // `bench --help` lists the commands; no target, or any other option in its place
+    // (`bench --anything`), is a usage error.
+    if (argc >= 3 && (std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0)) {
+      PrintUsage(std::cout);
+      return 0;
+    }
     if (argc < 3 || argv[2][0] == '-') {
-      PrintUsage(argc < 3 ? std::cerr : std::cout);
-      return argc < 3 ? 2 : 0;
+      if (argc >= 3) std::cerr << "lookout bench: '" << argv[2] << "' is not a bench target\n\n";
+      PrintUsage(std::cerr);
+      return 2;
     }
     name += std::string(" ") + argv[2];
     ++argv;
@@ -50,7 +58,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (name == "--version") {
-    std::cout << "lookout 0.1.0\n";
+    std::cout << lookout::kProgramVersion << "\n";
     return 0;
   }
   for (const auto& c : Commands()) {

@@ -14,14 +14,14 @@ LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-term
   double duration = 0;
   po::options_description opts("options");
   opts.add_options()
-      ("link", po::value(&o.link_path), "create this symlink to the pseudo-terminal")
-      ("path-file", po::value(&path_file), "write the pseudo-terminal's path to this file")
-      ("resolution", po::value(&o.resolution_arcsec)->default_value(185.1428), "arc-seconds per step")
-      ("speed", po::value(&o.pan.speed)->default_value(1800), "pan speed, steps/s")
-      ("acceleration", po::value(&o.pan.acceleration)->default_value(4000), "pan acceleration, steps/s^2")
-      ("pan-min", po::value(&o.pan.min_steps)->default_value(-3090), "pan limit, steps")
-      ("pan-max", po::value(&o.pan.max_steps)->default_value(3090), "pan limit, steps")
-      ("duration", po::value(&duration)->default_value(0), "seconds to run (0: until SIGINT/SIGTERM)");
+      ("link", po::value(&o.link_path), "PATH: create this symlink to the pseudo-terminal")
+      ("path-file", po::value(&path_file), "FILE: write the pseudo-terminal's path to this file")
+      ("resolution", po::value(&o.resolution_arcsec)->default_value(o.resolution_arcsec), "angle of one step [arcsec] (PR)")
+      ("speed", po::value(&o.pan.speed)->default_value(o.pan.speed), "pan speed [steps/s] (PS)")
+      ("acceleration", po::value(&o.pan.acceleration)->default_value(o.pan.acceleration), "pan acceleration [steps/s^2] (PA)")
+      ("pan-min", po::value(&o.pan.min_steps)->default_value(o.pan.min_steps), "pan limit [steps] (PN)")
+      ("pan-max", po::value(&o.pan.max_steps)->default_value(o.pan.max_steps), "pan limit [steps] (PX)")
+      ("duration", po::value(&duration)->default_value(0), "how long to run [s] (0: until SIGINT/SIGTERM)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "ptu-emulator [options]", opts, vm)) return 0;
   try {

@@ -16,38 +16,41 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   unsigned long seed = 1;
   double duration = 0, max_coast = 0, min_speed = 0, margin = 0, resolution = 0, ptu_speed = 0,
          ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0, heir_gate = 0;
-  bool leave = true;
   opts.add_options()
-      ("config", po::value(&config_file), "robot configuration (YAML)")
+      ("config", po::value(&config_file), "FILE: robot configuration (YAML)")
       ("scenario", po::value(&scenario), "static|moving|crowded|loop: simulator, its camera, emulated PTU")
-      ("people-crops", po::value(&crops), "crop list (as in ../shared/datasets) for the simulated camera")
-      ("json", po::value(&json), "per-cycle JSON lines")
-      ("summary", po::value(&summary), "summary JSON")
-      ("render", po::value(&render), "folder for side-by-side PNG renders")
+      ("people-crops", po::value(&crops), "FILE: crop list (as in ../shared/datasets) for the simulated camera")
+      ("jsonl", po::value(&json), "FILE: per-cycle JSON lines")
+      ("summary", po::value(&summary), "FILE: the summary, one JSON document")
+      ("render", po::value(&render), "DIR: folder for side-by-side PNG renders")
       ("rule", po::value(&rule), "pointing rule: paper|predictive (overrides the config)")
       ("column-model", po::value(&column_model), "linear|pinhole (overrides the config)")
       ("seed", po::value(&seed), "simulator seed (with --scenario)")
-      ("duration", po::value(&duration), "seconds to simulate (0: the scenario's)")
+      ("duration", po::value(&duration), "laser time to run [s] (0: the scenario's)")
       ("ptu", po::value(&ptu), "PTU device, or 'emulator'")
       ("model", po::value<std::string>(), "pedestrian cascade model (.lkm; --scenario default: the shipped one)")
       ("peer", po::value<std::string>(), "use a peer detector instead: opencv-default | dt-svm")
-      ("target-max-coast", po::value(&max_coast), "s: a track unmeasured longer is no target (overrides the config)")
-      ("target-min-speed", po::value(&min_speed), "m/s: slower tracks are no target (overrides the config)")
-      ("target-min-span", po::value(&min_span), "s: a new track must have moved this long to be a target (overrides the config)")
-      ("target-switch-margin", po::value(&margin), "m: keep the target unless another is nearer by more (overrides the config)")
-      ("target-heir-gate", po::value(&heir_gate), "m: a new track this close to where a lost candidate was last measured is that walker, 0 off (overrides the config)")
-      ("ptu-speed", po::value(&ptu_speed), "pan speed, steps/s (PS; overrides the config)")
-      ("ptu-acceleration", po::value(&ptu_accel), "pan acceleration, steps/s^2 (PA; overrides the config)")
-      ("anticipation", po::value(&anticipation), "predictive rule: s ahead to anticipate a switch of target, 0 off (overrides the config)")
-      ("walker-memory", po::value(&walker_memory), "s to remember a walker the laser lost at its view's edge, 0 off (overrides the config)")
-      ("leave-for-next", po::value(&leave), "predictive rule: true|false, leave the target for a firm coming one (overrides the config)")
-      ("deadband", po::value(&deadband), "predictive rule: re-aim beyond this part of FOV/2 (overrides the config)")
-      ("resolution", po::value(&resolution), "grid cell side, m (overrides the config; runtime default 0.03)")
-      ("no-roi", "search whole frames instead of the laser-guided strip")
-      ("quiet", "no progress line");
+      ("target-max-coast", po::value(&max_coast), "a track unmeasured longer is no target [s] (overrides the config)")
+      ("target-min-speed", po::value(&min_speed), "slower tracks are no target [m/s] (overrides the config)")
+      ("target-min-span", po::value(&min_span), "a new track must have moved this long to be a target [s] (overrides the config)")
+      ("target-switch-margin", po::value(&margin), "keep the target unless another is nearer by more [m] (overrides the config)")
+      ("target-heir-gate", po::value(&heir_gate), "a new track this close to where a lost candidate was last measured is that walker [m] (0: off; overrides the config)")
+      ("ptu-speed", po::value(&ptu_speed), "pan speed [steps/s] (PS; overrides the config)")
+      ("ptu-acceleration", po::value(&ptu_accel), "pan acceleration [steps/s^2] (PA; overrides the config)")
+      ("anticipation", po::value(&anticipation), "predictive rule: how far ahead to anticipate a switch of target [s] (0: off; overrides the config)")
+      ("walker-memory", po::value(&walker_memory), "how long to remember a walker the laser lost at its view's edge [s] (0: off; overrides the config)")
+      ("deadband", po::value(&deadband), "predictive rule: re-aim beyond this fraction of FOV/2 (overrides the config)")
+      ("resolution", po::value(&resolution), "grid cell side [m] (overrides the config; runtime default 0.03)")
+      ;
+  lookout::tools::AddSwitch(opts, "leave-for-next", "predictive rule: leave the target for a firm coming one (default: the config's)");
+  lookout::tools::AddSwitch(opts, "roi", "search only the laser-guided strip, not whole frames (default: the config's)");
+  lookout::tools::AddSwitch(opts, "quiet", "no progress line");
+  const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
+      {"json", "jsonl", "per-cycle JSON lines", nullptr}};
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
-          argc, argv, "run (--config FILE | --scenario static|moving|crowded|loop) [options]", opts, vm))
+          argc, argv, "run (--config FILE | --scenario static|moving|crowded|loop) [options]", opts, vm,
+          nullptr, deprecated))
     return 0;
   lookout::tools::RequireOneOf(vm, {"config", "scenario"});
 
@@ -71,20 +74,22 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     if (vm.count("seed")) c.seed = seed;
     if (vm.count("duration")) c.duration_s = duration;
     if (vm.count("people-crops")) c.people_crops = crops;
-    if (vm.count("json")) c.json = json;
+    if (vm.count("jsonl")) c.json = json;
     if (vm.count("summary")) c.summary = summary;
     if (vm.count("render")) c.render = render;
     if (vm.count("rule")) c.rule = lp::ParsePointingRule(rule);
     if (vm.count("column-model")) c.column_model = lp::ParseColumnModel(column_model);
     if (vm.count("ptu")) c.ptu_device = ptu;
-    if (vm.count("no-roi")) c.roi_detection = false;
+    if (vm["roi"].as<bool>()) c.roi_detection = true;
+    if (vm["no-roi"].as<bool>()) c.roi_detection = false;
     if (vm.count("resolution")) c.grid_resolution_m = resolution;
     if (vm.count("ptu-speed")) c.speed_steps = ptu_speed;
     if (vm.count("ptu-acceleration")) c.acceleration_steps = ptu_accel;
     if (vm.count("anticipation")) c.anticipation_s = anticipation;
     if (vm.count("deadband")) c.deadband_fraction = deadband;
     if (vm.count("walker-memory")) c.walker_memory_s = walker_memory;
-    if (vm.count("leave-for-next")) c.leave_for_next = leave;
+    if (vm["leave-for-next"].as<bool>()) c.leave_for_next = true;
+    if (vm["no-leave-for-next"].as<bool>()) c.leave_for_next = false;
     if (vm.count("target-max-coast")) c.target_max_coast_s = max_coast;
     if (vm.count("target-min-speed")) c.target_min_speed_mps = min_speed;
     if (vm.count("target-min-span")) c.target_min_span_s = min_span;
@@ -95,7 +100,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     throw lookout::tools::UsageError(e.what());
   }
 
-  lookout::ConsoleProgress console(!vm.count("quiet"));
+  lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
   const lp::SessionResult r = lp::RunRobotSession(c, console.Callback());
   console.Finish();
   for (const auto& n : r.notes) std::cerr << "note: " << n << "\n";

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -63,59 +64,70 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
-      ("log", po::value(&log_path)->required(), "laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag of sensor_msgs/LaserScan)")
+      ("log", po::value(&log_path)->required(), "FILE: laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag of sensor_msgs/LaserScan)")
       ("topic", po::value(&read.ros_topic), "ROS bag: the LaserScan topic (default: the bag's only one)")
-      ("gt", po::value(&gt_path), "ground-truth CSV (scan_index, x_odom,y_odom or x_laser,y_laser)")
-      ("json", po::value(&json_path), "write metrics JSON here")
-      ("objects", po::value(&objects_path), "write per-scan moving objects as JSON lines ('-': stdout)")
-      ("render", po::value(&render_dir), "write PNG frames of the grid into this folder")
-      ("video", po::value(&video_path), "write the rendered frames as an MJPG .avi")
-      ("render-every", po::value(&render_every)->default_value(render_every), "render every Nth scan")
-      ("render-size", po::value(&render_size)->default_value(render_size), "rendered window side, m (centred on the robot)")
-      ("render-mpp", po::value(&render_mpp)->default_value(render_mpp), "rendered metres per pixel")
-      ("match-radius", po::value(&score.match_radius_m)->default_value(score.match_radius_m), "match radius, m")
-      ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame)")
-      ("max-range", po::value(&score.max_range_m)->default_value(0.0), "score only within this range of the laser, m (0: all)")
-      ("static-radius", po::value(&static_radius)->default_value(static_radius), "an object this close to static structure counts as false, m")
-      ("mount", po::value(&mount_text), "x,y,theta laser mount for FLASER logs and ROS bags")
-      ("origin", po::value(&origin_text), "x0,y0 grid corner (default: the first laser pose minus half the size)")
-      ("width", po::value(&g.width_m)->default_value(g.width_m), "grid width, m")
-      ("height", po::value(&g.height_m)->default_value(g.height_m), "grid height, m")
-      ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side, m")
+      ("gt", po::value(&gt_path), "FILE: ground-truth CSV (scan_index, x_odom,y_odom or x_laser,y_laser)")
+      ("json", po::value(&json_path), "FILE: write the metrics as one JSON document")
+      ("jsonl", po::value(&objects_path), "FILE: write per-scan moving objects as JSON lines ('-': stdout)")
+      ("render", po::value(&render_dir), "DIR: write PNG frames of the grid into this folder")
+      ("video", po::value(&video_path), "FILE: write the rendered frames as an MJPG .avi")
+      ("render-every", po::value(&render_every)->default_value(render_every), "render every Nth scan [scans]")
+      ("render-size", po::value(&render_size)->default_value(render_size), "rendered window side [m] (centred on the robot)")
+      ("render-mpp", po::value(&render_mpp)->default_value(render_mpp), "rendered scale [m/px]")
+      ("match-radius", po::value(&score.match_radius_m)->default_value(score.match_radius_m), "match radius [m]")
+      ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
+      ("max-range", po::value(&score.max_range_m)->default_value(score.max_range_m), "score only within this range of the laser [m] (0: all)")
+      ("static-radius", po::value(&static_radius)->default_value(static_radius), "an object this close to static structure counts as false [m]")
+      ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags [m, m, deg]")
+      ("origin", po::value(&origin_text), "x0,y0: grid corner [m] (default: the first laser pose minus half the size)")
+      ("width", po::value(&g.width_m)->default_value(g.width_m), "grid width [m]")
+      ("height", po::value(&g.height_m)->default_value(g.height_m), "grid height [m]")
+      ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side [m]")
       ("p-occ", po::value(&g.p_occ)->default_value(g.p_occ), "inverse sensor model, hit")
       ("p-free", po::value(&g.p_free)->default_value(g.p_free), "inverse sensor model, miss")
       ("p-min", po::value(&g.p_min)->default_value(g.p_min), "lower clamp (probability)")
       ("p-max", po::value(&g.p_max)->default_value(g.p_max), "upper clamp (probability)")
-      ("clearing", po::value(&g.no_return_clearing_m)->default_value(g.no_return_clearing_m), "free ray length of no-return beams, m")
-      ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J: scans the counters remember (1-16)")
+      ("clearing", po::value(&g.no_return_clearing_m)->default_value(g.no_return_clearing_m), "free ray length of no-return beams [m]")
+      ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J: scans the counters remember (1-16) [scans]")
       ("ratio", po::value(&m.ratio_n)->default_value(m.ratio_n), "N of Eq. 3")
       ("candidates", po::value(&candidates)->default_value(candidates), "hit | all: candidate cells for Eq. 3")
-      ("neighbour-radius", po::value(&m.static_neighbour_radius)->default_value(m.static_neighbour_radius), "static-neighbour filter radius, cells (0: off)")
+      ("neighbour-radius", po::value(&m.static_neighbour_radius)->default_value(m.static_neighbour_radius), "static-neighbour filter radius [cells] (0: off)")
       ("static-min-p", po::value(&m.static_min_probability)->default_value(m.static_min_probability), "OG a neighbour needs to count as static (0.5: SPEC literal)")
       ("static-rule", po::value(&static_rule)->default_value(static_rule), "either | persistent | confident: what counts as a static neighbour (confident + --static-min-p 0.5: SPEC literal)")
-      ("static-min-occupied", po::value(&m.static_min_occupied)->default_value(m.static_min_occupied), "persistent rule: scans (of J) a static neighbour was hit in")
-      ("static-max-free", po::value(&m.static_max_free)->default_value(m.static_max_free), "free observations (of J) a static neighbour may have (-1: any, SPEC literal)")
-      ("cluster-distance", po::value(&m.cluster_distance_m)->default_value(m.cluster_distance_m), "clustering distance, m")
-      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object, cells")
-      ("track-gate", po::value(&m.track_gate_m)->default_value(m.track_gate_m), "hysteresis: keep smaller objects this close to one of the previous scan, m (0: off)")
-      ("track-min-cells", po::value(&m.track_min_cells)->default_value(m.track_min_cells), "hysteresis: smallest object kept by the gate, cells")
-      ("continue-gate", po::value(&m.continue_gate_m)->default_value(m.continue_gate_m), "continuation: hit, non-static cells this close to an object's predicted position continue it, m (0: off)")
-      ("continue-max-scans", po::value(&m.continue_max_scans)->default_value(m.continue_max_scans), "continuation: most consecutive scans an object is continued without Eq. 3")
-      ("continue-min-free", po::value(&m.continue_min_free)->default_value(m.continue_min_free), "continuation: free observations (of J) a continued cell needs (0: any)")
-      ("continue-min-step", po::value(&m.continue_min_step_m)->default_value(m.continue_min_step_m), "continuation: smallest per-scan displacement of an object that is continued, m (0: any)")
-      ("gate-needs-step", po::value(&m.gate_needs_step)->default_value(m.gate_needs_step), "hysteresis gate keeps only objects moving by --continue-min-step per scan (1/0)")
-      ("still-min-age", po::value(&m.still_min_age)->default_value(m.still_min_age), "scans an object must be tracked before the step rule applies (0: at once)")
-      ("gate-counts", po::value(&m.gate_counts_as_continued)->default_value(m.gate_counts_as_continued), "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans (1/0)")
-      ("predict", po::value(&m.predict_velocity)->default_value(m.predict_velocity), "constant-velocity prediction for the gates (1/0)")
-      ("max-step", po::value(&m.max_step_m)->default_value(m.max_step_m), "largest predicted displacement per scan, m")
-      ("max-depth", po::value(&m.max_depth_m)->default_value(m.max_depth_m), "line-of-sight test: a cluster deeper than this along the line of sight is a grazing surface, m (0: off)")
+      ("static-min-occupied", po::value(&m.static_min_occupied)->default_value(m.static_min_occupied), "persistent rule: scans (of J) a static neighbour was hit in [scans]")
+      ("static-max-free", po::value(&m.static_max_free)->default_value(m.static_max_free), "free observations (of J) a static neighbour may have [scans] (-1: any, SPEC literal)")
+      ("cluster-distance", po::value(&m.cluster_distance_m)->default_value(m.cluster_distance_m), "clustering distance [m]")
+      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object [cells]")
+      ("track-gate", po::value(&m.track_gate_m)->default_value(m.track_gate_m), "hysteresis: keep smaller objects this close to one of the previous scan [m] (0: off)")
+      ("track-min-cells", po::value(&m.track_min_cells)->default_value(m.track_min_cells), "hysteresis: smallest object kept by the gate [cells]")
+      ("continue-gate", po::value(&m.continue_gate_m)->default_value(m.continue_gate_m), "continuation: hit, non-static cells this close to an object's predicted position continue it [m] (0: off)")
+      ("continue-max-scans", po::value(&m.continue_max_scans)->default_value(m.continue_max_scans), "continuation: most consecutive scans an object is continued without Eq. 3 [scans]")
+      ("continue-min-free", po::value(&m.continue_min_free)->default_value(m.continue_min_free), "continuation: free observations (of J) a continued cell needs [scans] (0: any)")
+      ("continue-min-step", po::value(&m.continue_min_step_m)->default_value(m.continue_min_step_m), "continuation: smallest per-scan displacement of an object that is continued [m] (0: any)")
+      ("still-min-age", po::value(&m.still_min_age)->default_value(m.still_min_age), "an object must be tracked this long before the step rule applies [scans] (0: at once)")
+      ("max-step", po::value(&m.max_step_m)->default_value(m.max_step_m), "largest predicted displacement per scan [m]")
+      ("max-depth", po::value(&m.max_depth_m)->default_value(m.max_depth_m), "line-of-sight test: a cluster deeper than this along the line of sight is a grazing surface [m] (0: off)")
       ("depth-ratio", po::value(&m.depth_ratio)->default_value(m.depth_ratio), "line-of-sight test: ... and deeper than this times its width across it")
-      ("lost-max-scans", po::value(&m.lost_max_scans)->default_value(m.lost_max_scans), "scans a moving object that nothing continues is remembered, unreported (0: off)")
-      ("lost-gate-growth", po::value(&m.lost_gate_growth_m)->default_value(m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost, m")
-      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported (0: off)")
-      ("split-separation", po::value(&m.split_min_separation_m)->default_value(m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart, m (0: off)");
+      ("lost-max-scans", po::value(&m.lost_max_scans)->default_value(m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
+      ("lost-gate-growth", po::value(&m.lost_gate_growth_m)->default_value(m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
+      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
+      ("split-separation", po::value(&m.split_min_separation_m)->default_value(m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
+  lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
+  lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
+  lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
+  // The old --mount took radians for theta; the dialect's angles are degrees.
+  const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
+      {"mount", "mount-deg", "x,y,theta with theta in radians",
+       [](const std::string& v) {
+         auto x = ParseList("mount", v, 3);
+         char text[96];
+         std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g", x[0], x[1], x[2] * 180 / std::numbers::pi);
+         return std::string(text);
+       }},
+      {"objects", "jsonl", "per-scan objects as JSON lines", nullptr}};
   po::variables_map vm;
-  if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--render DIR]", opts, vm))
+  if (!lookout::tools::ParseCommandLine(argc, argv, "track --log FILE [--gt FILE] [--json FILE] [--jsonl FILE] [--render DIR]",
+                                        opts, vm, nullptr, deprecated))
     return 0;
   if (candidates == "hit") m.candidates = lg::CandidateCells::kHitOnly;
   else if (candidates == "all") m.candidates = lg::CandidateCells::kAllObserved;
@@ -133,8 +145,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     score.roi = Eigen::Vector4d(v[0], v[1], v[2], v[3]);
   }
   if (!mount_text.empty()) {
-    const auto v = ParseList("mount", mount_text, 3);
-    read.mount = {v[0], v[1], v[2]};
+    const auto v = ParseList("mount-deg", mount_text, 3);
+    read.mount = {v[0], v[1], v[2] * std::numbers::pi / 180};
   }
   if (render_every < 1) throw lookout::tools::UsageError("--render-every must be >= 1");
   lg::GridRenderOptions ro;

@@ -25,37 +25,36 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
   namespace po = lookout::tools::po;
   lookout::train::TrainOptions o;
   std::string out, resume, pos_list, pos_root, neg_list, neg_root;
-  bool quiet = false, no_mirror_neg = false;
+  bool quiet = false;
   po::options_description opts("options");
   opts.add_options()
-      ("pos-list", po::value(&pos_list)->required(), "positive crops list (window centred in each crop)")
-      ("pos-root", po::value(&pos_root), "folder the positive list is relative to (default: the list's folder)")
-      ("neg-list", po::value(&neg_list)->required(), "negative images list (no people)")
-      ("neg-root", po::value(&neg_root), "folder the negative list is relative to (default: the list's folder)")
-      ("out", po::value(&out), "output folder (cascade.lkm, stages.csv, checkpoint.json)")
-      ("resume", po::value(&resume), "continue the run in this folder (same options and data required)")
+      ("pos-list", po::value(&pos_list)->required(), "FILE: positive crops list (window centred in each crop)")
+      ("pos-root", po::value(&pos_root), "DIR: folder the positive list is relative to (default: the list's folder)")
+      ("neg-list", po::value(&neg_list)->required(), "FILE: negative images list (no people)")
+      ("neg-root", po::value(&neg_root), "DIR: folder the negative list is relative to (default: the list's folder)")
+      ("out", po::value(&out), "DIR: output folder (cascade.lkm, stages.csv, checkpoint.json)")
+      ("resume", po::value(&resume), "DIR: continue the run in this folder (same options and data required)")
       ("stages", po::value(&o.num_stages)->default_value(o.num_stages), "number of stages")
       ("min-hit-rate", po::value(&o.min_hit_rate)->default_value(o.min_hit_rate), "d: per-stage hit rate on its positives")
       ("max-false-alarm", po::value(&o.max_false_alarm)->default_value(o.max_false_alarm), "f: per-stage false-alarm rate on its negatives")
       ("max-weak", po::value(&o.max_weak_per_stage)->default_value(o.max_weak_per_stage), "max weak classifiers per stage")
-      ("positives", po::value(&o.num_positives)->default_value(o.num_positives), "use the first N positive files (0: all)")
-      ("negatives", po::value(&o.num_negatives)->default_value(o.num_negatives), "negative windows per stage")
-      ("mirror-positives", po::bool_switch(&o.mirror_positives), "add left-right mirrors of the positives")
-      ("no-mirror-negatives", po::bool_switch(&no_mirror_neg), "do not mine the mirrored negative images")
+      ("positives", po::value(&o.num_positives)->default_value(o.num_positives), "use the first N positive files [files] (0: all)")
+      ("negatives", po::value(&o.num_negatives)->default_value(o.num_negatives), "negative windows per stage [windows]")
       ("neg-scale-max", po::value(&o.neg_scale_max)->default_value(o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")
       ("neg-scale-step", po::value(&o.neg_scale_step)->default_value(o.neg_scale_step), "negative pyramid scale step")
       ("min-acceptance", po::value(&o.min_acceptance_ratio)->default_value(o.min_acceptance_ratio), "stop when the cascade accepts a smaller share of negative windows")
       ("min-positives", po::value(&o.min_positives)->default_value(o.min_positives), "refuse to train on fewer usable positives")
       ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (negative sampling)")
-      ("threads", po::value(&o.threads)->default_value(0), "threads (0: all cores)")
-      ("checkpoint-pause-ms", po::value(&o.checkpoint_pause_ms)->default_value(0), "sleep after each checkpoint (for interruption tests)")
-      ("quiet", po::bool_switch(&quiet), "no progress bar");
+      ("threads", po::value(&o.threads)->default_value(o.threads), "threads (0: all cores)")
+      ("checkpoint-pause-ms", po::value(&o.checkpoint_pause_ms)->default_value(o.checkpoint_pause_ms), "sleep after each checkpoint (for interruption tests) [ms]");
+  lookout::tools::AddSwitch(opts, "mirror-positives", "add left-right mirrors of the positives", &o.mirror_positives);
+  lookout::tools::AddSwitch(opts, "mirror-negatives", "mine the mirrored negative images too", &o.mirror_negatives);
+  lookout::tools::AddSwitch(opts, "quiet", "no progress bar", &quiet);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv,
         "train --pos-list LIST --neg-list LIST (--out DIR | --resume DIR) [options]", opts, vm))
     return 0;
   lookout::tools::RequireOneOf(vm, {"out", "resume"});
-  o.mirror_negatives = !no_mirror_neg;
   o.pos_list = pos_list;
   o.neg_list = neg_list;
   o.pos_root = pos_root.empty() ? o.pos_list.parent_path() : std::filesystem::path(pos_root);

@@ -15,27 +15,29 @@ LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM 
   lookout::train::DalalTriggsOptions o;
   po::options_description opts("options");
   opts.add_options()
-    ("pos-list", po::value<std::string>()->required(), "list of positive crops (H96 convention)")
-    ("pos-root", po::value<std::string>()->required(), "folder the positive list is relative to")
-    ("neg-list", po::value<std::string>()->required(), "list of person-free images")
-    ("neg-root", po::value<std::string>()->required(), "folder the negative list is relative to")
-    ("out", po::value<std::string>()->required(), "weights file to write (.lsvm)")
-    ("name", po::value<std::string>(&o.name)->default_value("dt-svm"), "scorer name")
-    ("seed", po::value<uint64_t>(&o.negatives.seed)->default_value(1), "random seed (negatives, solver)")
-    ("c", po::value<double>(&o.svm.c)->default_value(0.01), "SVM C")
-    ("negatives-per-image", po::value<int>(&o.negatives.windows_per_image)->default_value(10),
+    ("pos-list", po::value<std::string>()->required(), "FILE: list of positive crops (H96 convention)")
+    ("pos-root", po::value<std::string>()->required(), "DIR: folder the positive list is relative to")
+    ("neg-list", po::value<std::string>()->required(), "FILE: list of person-free images")
+    ("neg-root", po::value<std::string>()->required(), "DIR: folder the negative list is relative to")
+    ("output", po::value<std::string>()->required(), "FILE: weights file to write (.lsvm)")
+    ("name", po::value<std::string>(&o.name)->default_value(o.name), "scorer name")
+    ("seed", po::value<uint64_t>(&o.negatives.seed)->default_value(o.negatives.seed), "random seed (negatives, solver)")
+    ("c", po::value<double>(&o.svm.c)->default_value(o.svm.c), "SVM C")
+    ("negatives-per-image", po::value<int>(&o.negatives.windows_per_image)->default_value(o.negatives.windows_per_image),
      "random negative windows per image")
-    ("hard-per-image", po::value<int>(&o.hard_per_image)->default_value(20), "hard negatives kept per image")
-    ("max-hard", po::value<int>(&o.max_hard)->default_value(20000), "hard negatives in all")
-    ("hard-threshold", po::value<float>(&o.hard_threshold)->default_value(-1.f),
+    ("hard-per-image", po::value<int>(&o.hard_per_image)->default_value(o.hard_per_image), "hard negatives kept per image")
+    ("max-hard", po::value<int>(&o.max_hard)->default_value(o.max_hard), "hard negatives in all")
+    ("hard-threshold", po::value<float>(&o.hard_threshold)->default_value(o.hard_threshold),
      "windows scoring above this are hard")
-    ("scale-step", po::value<double>(&o.negatives.pyramid.scale_step)->default_value(1.2), "pyramid scale step")
-    ("max-upscale", po::value<double>(&o.negatives.pyramid.max_upscale)->default_value(2.0),
+    ("scale-step", po::value<double>(&o.negatives.pyramid.scale_step)->default_value(o.negatives.pyramid.scale_step), "pyramid scale step")
+    ("max-upscale", po::value<double>(&o.negatives.pyramid.max_upscale)->default_value(o.negatives.pyramid.max_upscale),
      "largest pyramid factor")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)")
-    ("quiet", po::bool_switch(), "no progress line");
+    ;
+  lookout::tools::AddSwitch(opts, "quiet", "no progress line");
   po::variables_map vm;
-  if (!lookout::tools::ParseCommandLine(argc, argv, "train-svm --pos-list F --pos-root D --neg-list F --neg-root D --out FILE", opts, vm))
+  if (!lookout::tools::ParseCommandLine(argc, argv, "train-svm --pos-list F --pos-root D --neg-list F --neg-root D --output FILE", opts, vm,
+                                        nullptr, {{"out", "output", "a file", nullptr}}))
     return 0;
   o.svm.seed = o.negatives.seed;
   try {
@@ -52,14 +54,14 @@ LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM 
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
   const auto r = lookout::train::TrainDalalTriggs(pos, neg, o, console.Callback());
   console.Finish();
-  r.scorer.Save(vm["out"].as<std::string>());
+  r.scorer.Save(vm["output"].as<std::string>());
   std::cout << "positives " << r.positives << ", random negatives " << r.random_negatives
             << ", hard negatives " << r.hard_negatives << " (of " << r.hard_candidates
             << " windows above " << o.hard_threshold << " among " << r.negative_windows_scanned
             << " scanned)\nSVM 1: " << r.first.epochs << " epochs"
             << (r.first.converged ? "" : " (not converged)") << "; SVM 2: " << r.second.epochs
             << " epochs" << (r.second.converged ? "" : " (not converged)") << "\n"
-            << "wrote " << vm["out"].as<std::string>() << " in " << r.seconds << " s\n";
+            << "wrote " << vm["output"].as<std::string>() << " in " << r.seconds << " s\n";
   if (!r.skipped.empty()) {
     std::cerr << "skipped " << r.skipped.size() << " image(s):\n";
     for (size_t i = 0; i < r.skipped.size() && i < 20; ++i) std::cerr << "  " << r.skipped[i] << "\n";

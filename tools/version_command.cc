@@ -4,6 +4,7 @@
 #include <boost/version.hpp>
 #include <iostream>
 
+#include "common/version.h"
 #include "tools/command.h"
 
 LOOKOUT_COMMAND(Version, "version", "print the program's and its libraries' versions") {
@@ -11,6 +12,6 @@ LOOKOUT_COMMAND(Version, "version", "print the program's and its libraries' vers
   po::options_description opts("options");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "version", opts, vm)) return 0;
-  std::cout << "lookout 0.1.0\nOpenCV " << CV_VERSION << "\nBoost " << BOOST_LIB_VERSION << "\n";
+  std::cout << lookout::kProgramVersion << "\nOpenCV " << CV_VERSION << "\nBoost " << BOOST_LIB_VERSION << "\n";
   return 0;
 }

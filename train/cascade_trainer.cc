@@ -13,6 +13,7 @@
 
 #include "cascade/model_file.h"
 #include "common/atomic_file.h"
+#include "common/version.h"
 #include "train/checkpoint.h"
 #include "train/negative_miner.h"
 #include "train/stage_booster.h"
@@ -42,7 +43,7 @@ std::string Differences(const std::string& stored, const std::string& given) {
 
 cascade::Provenance MakeProvenance(const TrainOptions& o, const TrainingData& data,
                                    const std::string& notes) {
-  return {"lookout 0.1.0 train", cascade::Provenance::NowUtc(), data.Describe(o), o.Canonical(),
+  return {std::string(kProgramVersion) + " train", cascade::Provenance::NowUtc(), data.Describe(o), o.Canonical(),
           notes};
 }
 

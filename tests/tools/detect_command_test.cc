@@ -47,7 +47,7 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
   for (int run = 0; run < 3; ++run) {
     const auto j = out / ("d" + std::to_string(run) + ".jsonl");
     const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
-                                       frames.string() + "' --json '" + j.string() +
+                                       frames.string() + "' --jsonl '" + j.string() +
                                        "' --min-size 100 --threads " + (run == 1 ? "2" : "1"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     // The broken file is reported and skipped; the last line is the rate.
@@ -85,7 +85,7 @@ TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
   for (int i = 0; i < 2; ++i) {
     const auto j = out / (std::string(scores[i]) + ".jsonl");
     const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
-                                       frames.string() + "' --json '" + j.string() +
+                                       frames.string() + "' --jsonl '" + j.string() +
                                        "' --min-size 100 --nms none --weighted-score " + scores[i]);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find(std::string("weighted score: ") + scores[i]), std::string::npos) << r.output;

@@ -30,7 +30,7 @@ TEST(HogCommandTest, ListWritesOneRowPerUsableCropAndCountsTheRest) {
   list << "corrupt.png\nmissing.png\nsmall.png\n";
   list.close();
   const auto r = testing::RunLookout("hog --list '" + (dir / "crops.lst").string() + "' --root '" +
-                                     dir.string() + "' --out '" + (dir / "f.npy").string() + "'");
+                                     dir.string() + "' --output '" + (dir / "f.npy").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("3 images, 3 skipped"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("crops.lst:4: skipped"), std::string::npos) << r.output;
@@ -52,7 +52,7 @@ TEST(HogCommandTest, NumpyLoadsTheSharedCrops) {
   const auto root = testing::DataRoot() / "inria-person";
   const auto out = dir / "val.npy";
   const auto r = testing::RunLookout("hog --list '" + (root / "pos_val.lst").string() +
-                                     "' --root '" + root.string() + "' --out '" + out.string() + "'");
+                                     "' --root '" + root.string() + "' --output '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string py = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" + out.string() +
                          "'); assert a.shape == (250, 3780) and a.dtype == np.float32, a.shape; "
@@ -65,7 +65,7 @@ TEST(HogCommandTest, ImageWritesEveryWindowOfTheDenseGrid) {
   cv::Mat img(200, 150, CV_8UC1);
   cv::RNG(5).fill(img, cv::RNG::UNIFORM, 0, 256);
   cv::imwrite((dir / "img.png").string(), img);
-  const auto r = testing::RunLookout("hog --image '" + (dir / "img.png").string() + "' --out '" +
+  const auto r = testing::RunLookout("hog --image '" + (dir / "img.png").string() + "' --output '" +
                                      (dir / "all.npy").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const NpyArray a = ReadNpyFloat32(dir / "all.npy");
@@ -80,20 +80,20 @@ TEST(HogCommandTest, BadInputNamesTheFileOrOptionAndFails) {
   const auto dir = testing::ScratchDir("bad");
   std::ofstream(dir / "corrupt.jpg") << "garbage";
   cv::imwrite((dir / "small.png").string(), cv::Mat(100, 50, CV_8UC1, cv::Scalar(3)));
-  auto r = testing::RunLookout("hog --image '" + (dir / "corrupt.jpg").string() + "' --out x.npy");
+  auto r = testing::RunLookout("hog --image '" + (dir / "corrupt.jpg").string() + "' --output x.npy");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("corrupt.jpg"), std::string::npos) << r.output;
-  r = testing::RunLookout("hog --image '" + (dir / "small.png").string() + "' --out x.npy");
+  r = testing::RunLookout("hog --image '" + (dir / "small.png").string() + "' --output x.npy");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("small.png"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("smaller than"), std::string::npos) << r.output;
   r = testing::RunLookout("hog --imagez foo.png");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--imagez"), std::string::npos) << r.output;
-  r = testing::RunLookout("hog --image a.png --bins nine --out x.npy");
+  r = testing::RunLookout("hog --image a.png --bins nine --output x.npy");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("bins"), std::string::npos) << r.output;
-  r = testing::RunLookout("hog --image a.png --list b.lst --out x.npy");
+  r = testing::RunLookout("hog --image a.png --list b.lst --output x.npy");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists("x.npy"));
 }

@@ -116,7 +116,7 @@ TEST(ConvertCommandTest, WritesACalibratedWeightedCascade) {
   const auto set = testing::WriteSyntheticSet(dir / "data", 60, 16, 13);
   ASSERT_EQ(lookout::testing::RunLookout(TrainArgs(set) + " --out " + (dir / "t").string()).exit_code, 0);
   const auto r = lookout::testing::RunLookout(
-      "convert --model " + (dir / "t" / "cascade.lkm").string() + " --out " +
+      "convert --model " + (dir / "t" / "cascade.lkm").string() + " --output " +
       (dir / "w.lkm").string() + " --pos-list " + set.pos_list.string() + " --neg-list " +
       set.neg_list.string() + " --target-hit-rate 0.95");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -127,7 +127,7 @@ TEST(ConvertCommandTest, WritesACalibratedWeightedCascade) {
   EXPECT_NE(m.weighted->provenance().notes.find("target hit rate 0.95"), std::string::npos);
   // Converting a file that is not a model fails naming the file.
   const auto bad = lookout::testing::RunLookout("convert --model " + set.pos_list.string() +
-                                                " --out " + (dir / "x.lkm").string() +
+                                                " --output " + (dir / "x.lkm").string() +
                                                 " --pos-list " + set.pos_list.string());
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("not a lookout model"), std::string::npos) << bad.output;

@@ -120,7 +120,7 @@ TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   const auto dir = testing::ScratchDir("run");
   const auto r = testing::RunLookout(
       "run --scenario static --duration 2 --quiet --summary '" + (dir / "s.json").string() +
-      "' --json '" + (dir / "c.jsonl").string() + "' --ptu emulator");
+      "' --jsonl '" + (dir / "c.jsonl").string() + "' --ptu emulator");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string summary = ReadFile(dir / "s.json");
   for (const char* key : {"target_correct_fraction", "target_in_view_fraction",
@@ -145,7 +145,7 @@ TEST(RunCommandTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
   WriteFileAtomically(dir / "robot.yml", "laser: {source: log, log: '" + (dir / "epoch.robotlaser1.log").string() +
                                              "', rate_hz: 10}\ncamera: {source: none}\ndetector: {peer: none}\n");
   const auto r = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --quiet --summary '" +
-                                     (dir / "s.json").string() + "' --json '" + (dir / "c.jsonl").string() + "'");
+                                     (dir / "s.json").string() + "' --jsonl '" + (dir / "c.jsonl").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(ReadFile(dir / "s.json").find("\"cycles\": 30"), std::string::npos) << ReadFile(dir / "s.json");
   const std::string lines = ReadFile(dir / "c.jsonl");
