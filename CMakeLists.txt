@@ -24,6 +24,23 @@ if(LOOKOUT_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Sanitizers (docs/RELIABILITY.md): LOOKOUT_SANITIZE=ON builds everything, tests included,
+# with AddressSanitizer + UndefinedBehaviorSanitizer (any report fails: no recovery);
+# LOOKOUT_FUZZ=ON (clang only) adds the libFuzzer targets of fuzz/, instrumented too.
+option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LOOKOUT_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+if(LOOKOUT_SANITIZE OR LOOKOUT_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(LOOKOUT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LOOKOUT_FUZZ needs clang (CXX=clang++-14); libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(cmake/LookoutModule.cmake)
 
@@ -47,6 +64,10 @@ add_subdirectory(datasets)
 add_subdirectory(train)
 add_subdirectory(detect)
 add_subdirectory(tools)
+
+if(LOOKOUT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(LOOKOUT_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,15 @@
+// .lsvm linear-SVM models (the dt-svm peer's weights file).
+#include <exception>
+
+#include "datasets/linear_window_scorer.h"
+#include "fuzz/fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    const auto s = lookout::datasets::LinearWindowScorer::Load(
+        lookout::fuzz::WriteInput(data, size, "model.lsvm"));
+    (void)s;
+  } catch (const std::exception&) {
+  }
+  return 0;
+}

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The libFuzzer campaign (docs/RELIABILITY.md): builds fuzz/ with clang + ASan + UBSan in
+# build-fuzz/ and runs every target (or the ones named), each from its committed seeds in
+# fuzz/corpus/<name>/, for a number of executions or seconds, whichever ends first.
+#   bash scripts/fuzz.sh                      # 1e6 executions per target, at most 30 min each
+#   bash scripts/fuzz.sh --runs 20000 --seconds 10     # CI's short run
+#   bash scripts/fuzz.sh --runs 1000000 ros_bag laser_log
+# Prints one line per target: executions, seconds, findings. Findings (crash-*, leak-*,
+# timeout-*, oom-* inputs) are kept in build-fuzz/findings/<name>/; exit status 1 when any.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=1000000
+seconds=1800
+targets=()
+while (($#)); do
+  case "$1" in
+    --runs) runs="$2"; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
+    -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+
+need=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+missing=()
+for p in "${need[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""; [ "$(id -u)" != 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build="${LOOKOUT_FUZZ_BUILD_DIR:-build-fuzz}"
+CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DLOOKOUT_FUZZ=ON -DLOOKOUT_BUILD_TESTS=OFF -DLOOKOUT_NATIVE=OFF >/dev/null
+if ((${#targets[@]} == 0)); then
+  for f in fuzz/*_fuzzer.cc; do n=$(basename "$f" _fuzzer.cc); targets+=("$n"); done
+fi
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]/%/_fuzzer}"
+
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+status=0
+printf '%-16s %12s %8s %9s\n' target executions seconds findings
+for t in "${targets[@]}"; do
+  work="$build/corpus/$t"; found="$build/findings/$t"
+  mkdir -p "$work" "$found"
+  seeds="fuzz/corpus/$t"; [ -d "$seeds" ] || seeds=""
+  log="$build/findings/$t.log"
+  start=$(date +%s)
+  set +e
+  "$build/fuzz/${t}_fuzzer" -runs="$runs" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$found/" -print_final_stats=1 \
+    "$work" $seeds >"$log" 2>&1
+  rc=$?
+  set -e
+  secs=$(( $(date +%s) - start ))
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  n=$(find "$found" -maxdepth 1 -type f | wc -l)
+  printf '%-16s %12s %8s %9s\n' "$t" "${execs:-?}" "$secs" "$n"
+  if ((rc != 0 || n > 0)); then status=1; echo "  see $log" >&2; fi
+done
+exit $status
