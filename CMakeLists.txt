@@ -38,6 +38,13 @@ find_package(Threads REQUIRED)
 find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
 
+# The layers' arrows (cmake/check_layers.cmake, docs/ARCHITECTURE.md): a module that
+# includes a header its arrows do not allow fails the build, before any library compiles.
+add_custom_target(check_layers ALL
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking the modules' includes against the allowed arrows"
+  VERBATIM)
+
 # Modules, lowest first. Each folder's CMakeLists.txt declares one library with
 # lookout_module(); sources are found by file name (foo.cc, never *_test.cc).
 add_subdirectory(common)

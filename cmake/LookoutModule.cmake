@@ -16,6 +16,8 @@ function(lookout_module)
     set(_scope INTERFACE)
   endif()
   add_library(lookout::${M_NAME} ALIAS ${_t})
+  # No library builds while a module includes what its arrows forbid (check_layers.cmake).
+  add_dependencies(${_t} check_layers)
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${M_NAME})
   target_include_directories(${_t} ${_scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

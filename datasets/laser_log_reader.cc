@@ -83,7 +83,7 @@ class LineParser {
     *n = static_cast<int64_t>(v);
     return true;
   }
-  bool Pose(size_t i, grid::Pose2D* p, double scale = 1.0) {
+  bool Pose(size_t i, Pose2D* p, double scale = 1.0) {
     double x, y, th;
     if (!NumOrFail(i, &x, "pose x") || !NumOrFail(i + 1, &y, "pose y") ||
         !NumOrFail(i + 2, &th, "pose theta"))
@@ -95,7 +95,7 @@ class LineParser {
   }
   // Reads n ranges from token `first`; `no_return(r)` decides "no return".
   template <class NoReturn>
-  bool Ranges(size_t first, int64_t n, double scale, NoReturn no_return, grid::LaserScan* s) {
+  bool Ranges(size_t first, int64_t n, double scale, NoReturn no_return, LaserScan* s) {
     s->ranges.resize(n);
     for (int64_t i = 0; i < n; ++i) {
       double v = 0;
@@ -112,7 +112,7 @@ class LineParser {
     }
     return true;
   }
-  void Emit(grid::LaserScan&& s) {
+  void Emit(LaserScan&& s) {
     ++r_.scans;
     log_->scans.push_back(std::move(s));
   }
@@ -124,11 +124,11 @@ class LineParser {
       return Fail(&r_.beam_count_mismatch, "FLASER announces " + std::to_string(n) +
                                                " readings but the line has " +
                                                std::to_string(tokens_.size() - 2) + " values");
-    grid::LaserScan s;
+    LaserScan s;
     if (!Ranges(2, n, 1.0,
                 [](double v) { return v >= 80.0 || v == 50.0 || (v >= 32.767 && v <= 32.768); }, &s))
       return false;
-    grid::Pose2D robot;
+    Pose2D robot;
     if (!Pose(2 + n, &robot)) return false;
     const double fov = M_PI;
     s.start_angle = -M_PI / 2;
@@ -163,9 +163,9 @@ class LineParser {
                                                std::to_string(nrem) + " remissions)");
     if (!std::isfinite(start) || !std::isfinite(fov) || !(maxr > 0))
       return Fail(&r_.bad_number, "bad angles or maximum_range");
-    grid::LaserScan s;
+    LaserScan s;
     if (!Ranges(9, n, 1.0, [maxr](double v) { return v >= maxr; }, &s)) return false;
-    grid::Pose2D laser, robot;
+    Pose2D laser, robot;
     if (!Pose(pose_at, &laser) || !Pose(pose_at + 3, &robot)) return false;
     s.start_angle = start;
     // The field of view spans n readings; the resolution field agrees in good files.
@@ -185,8 +185,8 @@ class LineParser {
     if (tokens_.size() != 188)
       return Fail(&r_.beam_count_mismatch, "CMU L record with " + std::to_string(tokens_.size() > 8 ? tokens_.size() - 8 : 0) +
                                                " readings, expected 180");
-    grid::LaserScan s;
-    grid::Pose2D robot, laser;
+    LaserScan s;
+    Pose2D robot, laser;
     if (!Pose(1, &robot, 0.01) || !Pose(4, &laser, 0.01)) return false;
     if (!Ranges(7, 180, 0.01, [](double v) { return v >= 8000.0; }, &s)) return false;
     s.start_angle = -M_PI / 2;

@@ -3,7 +3,7 @@
 // datasets/ros_bag_reader.h). The format is detected from the content and gzip files
 // (magic 1f 8b) are decompressed on the fly (Boost.Iostreams).
 //
-// Output: grid::LaserScan values (detect/grid/laser_scan.h) with no-return readings as
+// Output: LaserScan values (common/laser_scan.h) with no-return readings as
 // +inf and invalid readings as NaN, so downstream code need not know the log's
 // conventions. Per format:
 //   FLASER n r1..rn x y theta odom_x odom_y odom_theta ...: 180 deg from -90 deg; n =
@@ -28,14 +28,14 @@
 #include <string>
 #include <vector>
 
-#include "detect/grid/laser_scan.h"
+#include "common/laser_scan.h"
 
 namespace lookout::datasets {
 
 enum class LaserLogFormat { kUnknown, kCarmen, kCmu, kRosBag };
 
 struct LaserLogReadOptions {
-  grid::Pose2D mount;                      // laser pose in the robot frame
+  Pose2D mount;                      // laser pose in the robot frame
   bool apply_mount_to_robotlaser = false;  // see the header comment
   std::string ros_topic;                   // ROS bags: the LaserScan topic (empty: the only one)
   int max_problems_kept = 20;
@@ -59,7 +59,7 @@ struct LaserLogReport {
 };
 
 struct LaserLog {
-  std::vector<grid::LaserScan> scans;  // in file order; scan_index = position here
+  std::vector<LaserScan> scans;  // in file order; scan_index = position here
   LaserLogReport report;
 };
 

@@ -11,7 +11,7 @@
 
 namespace lookout::datasets {
 
-std::string FormatRobotLaser1(const grid::LaserScan& s, const std::string& host) {
+std::string FormatRobotLaser1(const LaserScan& s, const std::string& host) {
   std::string out;
   out.reserve(s.ranges.size() * 7 + 256);
   char buf[256];
@@ -20,9 +20,9 @@ std::string FormatRobotLaser1(const grid::LaserScan& s, const std::string& host)
                 s.angle_increment, static_cast<double>(s.max_range), s.ranges.size());
   out += buf;
   for (size_t i = 0; i < s.ranges.size(); ++i) {
-    const grid::BeamKind k = s.Kind(i);
-    const double r = k == grid::BeamKind::kHit ? s.ranges[i]
-                     : k == grid::BeamKind::kNoReturn ? s.max_range : 0.0;
+    const BeamKind k = s.Kind(i);
+    const double r = k == BeamKind::kHit ? s.ranges[i]
+                     : k == BeamKind::kNoReturn ? s.max_range : 0.0;
     std::snprintf(buf, sizeof buf, " %.3f", r);
     out += buf;
   }
@@ -34,7 +34,7 @@ std::string FormatRobotLaser1(const grid::LaserScan& s, const std::string& host)
   return out;
 }
 
-void WriteRobotLaser1Log(const std::filesystem::path& path, const std::vector<grid::LaserScan>& scans,
+void WriteRobotLaser1Log(const std::filesystem::path& path, const std::vector<LaserScan>& scans,
                          bool gzip, const std::string& comment) {
   std::string text =
       "# ROBOTLASER1 laser_type start_angle field_of_view angular_resolution maximum_range "

@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "detect/grid/laser_scan.h"
+#include "common/laser_scan.h"
 
 namespace lookout::datasets {
 
 // Throws std::runtime_error naming the file when it cannot be written.
-void WriteRobotLaser1Log(const std::filesystem::path& path, const std::vector<grid::LaserScan>& scans,
+void WriteRobotLaser1Log(const std::filesystem::path& path, const std::vector<LaserScan>& scans,
                          bool gzip, const std::string& comment = "");
 
 // One ROBOTLASER1 line (no newline).
-std::string FormatRobotLaser1(const grid::LaserScan& scan, const std::string& host = "lookout_sim");
+std::string FormatRobotLaser1(const LaserScan& scan, const std::string& host = "lookout_sim");
 
 }  // namespace lookout::datasets

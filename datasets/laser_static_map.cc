@@ -5,7 +5,7 @@
 
 namespace lookout::datasets {
 
-LaserStaticMap LaserStaticMap::Build(const std::vector<grid::LaserScan>& scans, double bin_m,
+LaserStaticMap LaserStaticMap::Build(const std::vector<LaserScan>& scans, double bin_m,
                                      double min_fraction) {
   if (!(bin_m > 0)) throw std::invalid_argument("LaserStaticMap: bin_m must be > 0");
   if (!(min_fraction > 0 && min_fraction <= 1))
@@ -17,7 +17,7 @@ LaserStaticMap LaserStaticMap::Build(const std::vector<grid::LaserScan>& scans, 
   for (int k = 0; k < static_cast<int>(scans.size()); ++k) {
     const auto& s = scans[k];
     for (size_t i = 0; i < s.ranges.size(); ++i) {
-      if (s.Kind(i) != grid::BeamKind::kHit) continue;
+      if (s.Kind(i) != BeamKind::kHit) continue;
       const double a = s.laser_pose.theta + s.Angle(i);
       const double x = s.laser_pose.x + s.ranges[i] * std::cos(a);
       const double y = s.laser_pose.y + s.ranges[i] * std::sin(a);

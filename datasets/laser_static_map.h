@@ -9,14 +9,14 @@
 #include <unordered_map>
 #include <vector>
 
-#include "detect/grid/laser_scan.h"
+#include "common/laser_scan.h"
 
 namespace lookout::datasets {
 
 class LaserStaticMap {
  public:
   // Requires bin_m > 0 and 0 < min_fraction <= 1 (throws std::invalid_argument).
-  static LaserStaticMap Build(const std::vector<grid::LaserScan>& scans, double bin_m = 0.05,
+  static LaserStaticMap Build(const std::vector<LaserScan>& scans, double bin_m = 0.05,
                               double min_fraction = 0.5);
 
   // True when a static bin lies within radius_m of p (global frame).

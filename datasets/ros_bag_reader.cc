@@ -325,7 +325,7 @@ class BagParser {
     double record_time = 0;
     if (const auto t = fields.find("time"); t != fields.end() && t->second.size() == 8)
       record_time = U32(t->second.data()) + 1e-9 * U32(t->second.data() + 4);
-    grid::LaserScan s;
+    lookout::LaserScan s;
     if (!LaserScan(data, record_time, &s)) {
       ++log_.report.skipped;
       Problem(at, "message on " + conn->second.topic + " does not parse as a sensor_msgs/LaserScan (" +
@@ -336,7 +336,7 @@ class BagParser {
     scans_[conn->second.topic].push_back(std::move(s));
   }
 
-  bool LaserScan(std::string_view data, double record_time, grid::LaserScan* s) const {
+  bool LaserScan(std::string_view data, double record_time, lookout::LaserScan* s) const {
     Cursor cur(data.data(), data.size());
     uint32_t seq, sec, nsec, frame_len, n, m;
     float angle_min, angle_max, increment, time_increment, scan_time, range_min, range_max;
@@ -371,7 +371,7 @@ class BagParser {
   uint64_t index_pos_ = 0;
   std::map<uint32_t, Conn> conns_;
   std::vector<RosBagTopic> topics_;
-  std::map<std::string, std::vector<grid::LaserScan>> scans_;
+  std::map<std::string, std::vector<lookout::LaserScan>> scans_;
 };
 
 }  // namespace

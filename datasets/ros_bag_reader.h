@@ -10,9 +10,9 @@
 // the chunks hold everything, in recording order. Reading stops at index_pos, or at the
 // end of the file for a bag that was never indexed (a recording that was cut off).
 //
-// LaserScan -> grid::LaserScan: start_angle = angle_min, angle_increment, min/max_range
+// LaserScan -> LaserScan: start_angle = angle_min, angle_increment, min/max_range
 // = range_min/range_max, ranges as recorded (REP 117: +inf no return, -inf and NaN
-// invalid; grid::LaserScan::Kind applies the same rules and treats readings >= range_max
+// invalid; LaserScan::Kind applies the same rules and treats readings >= range_max
 // as no return), timestamp = header.stamp (the record's time when the stamp is 0). A bag
 // has no odometry here: the robot is at the origin and the laser pose is the mount.
 //

@@ -224,7 +224,7 @@ std::vector<PersonState> Scenario::PeopleAt(double t) const {
   return out;
 }
 
-grid::Pose2D Scenario::RobotPoseAt(double t) const {
+Pose2D Scenario::RobotPoseAt(double t) const {
   V p, v;
   robot_path_.At(t, &p, &v);
   const double heading = v.squaredNorm() > 0 ? std::atan2(v.y(), v.x()) : parked_heading_;

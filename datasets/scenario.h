@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "detect/grid/pose2d.h"
+#include "common/pose2d.h"
 
 namespace lookout::datasets {
 
@@ -88,9 +88,9 @@ class Scenario {
   std::vector<PersonState> PeopleAt(double t) const;
   // The robot base's true pose; heading along its path (fixed when parked), i.e. the
   // direction of its velocity, which turns at most kRobotYawRateRadS on the corners.
-  grid::Pose2D RobotPoseAt(double t) const;
+  Pose2D RobotPoseAt(double t) const;
   // The laser's pose in the robot frame (mount offset).
-  const grid::Pose2D& laser_mount() const { return laser_mount_; }
+  const Pose2D& laser_mount() const { return laser_mount_; }
   const std::vector<WaypointLoop>& walkers() const { return walkers_; }
   const WaypointLoop& robot_path() const { return robot_path_; }
 
@@ -102,7 +102,7 @@ class Scenario {
   std::vector<double> radii_;
   WaypointLoop robot_path_;
   double parked_heading_ = 0.0;
-  grid::Pose2D laser_mount_{0.2, 0.0, 0.0};
+  Pose2D laser_mount_{0.2, 0.0, 0.0};
 };
 
 }  // namespace lookout::datasets

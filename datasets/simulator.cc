@@ -82,12 +82,12 @@ bool Simulator::Next(SimulatedScan* out) {
   if (next_ >= scan_count_) return false;
   const auto& L = options_.laser;
   const double t = next_ / L.rate_hz;
-  const grid::Pose2D truth = scenario_.RobotPoseAt(t);
+  const Pose2D truth = scenario_.RobotPoseAt(t);
   // Odometry: integrate the true step with multiplicative noise (relative motion model).
   {
-    const grid::Pose2D step = last_true_.Inverse().Compose(truth);
+    const Pose2D step = last_true_.Inverse().Compose(truth);
     const double dist = std::hypot(step.x, step.y), turn = std::abs(step.theta);
-    grid::Pose2D noisy = step;
+    Pose2D noisy = step;
     if (options_.odometry_noise_translation > 0 && dist > 0) {
       std::normal_distribution<double> n(0.0, options_.odometry_noise_translation * dist);
       noisy.x += n(rng_);
@@ -100,8 +100,8 @@ bool Simulator::Next(SimulatedScan* out) {
     odom_ = next_ == 0 ? truth : odom_.Compose(noisy);
     last_true_ = truth;
   }
-  const grid::Pose2D laser_true = truth.Compose(scenario_.laser_mount());
-  const grid::Pose2D laser_odom = odom_.Compose(scenario_.laser_mount());
+  const Pose2D laser_true = truth.Compose(scenario_.laser_mount());
+  const Pose2D laser_odom = odom_.Compose(scenario_.laser_mount());
   const std::vector<PersonState> people = scenario_.PeopleAt(t);
 
   SimulatedScan s;

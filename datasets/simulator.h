@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "datasets/scenario.h"
-#include "detect/grid/laser_scan.h"
+#include "common/laser_scan.h"
 
 namespace lookout::datasets {
 
@@ -54,7 +54,7 @@ struct GroundTruthPerson {
 
 struct SimulatedScan {
   int index = 0;
-  grid::LaserScan scan;                 // poses are the (possibly noisy) odometry
+  LaserScan scan;                 // poses are the (possibly noisy) odometry
   std::vector<GroundTruthPerson> people;  // those hit by >= min_visible_beams beams
 };
 
@@ -77,7 +77,7 @@ class Simulator {
   int next_ = 0;
   std::mt19937_64 rng_;
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges_;
-  grid::Pose2D last_true_, odom_;
+  Pose2D last_true_, odom_;
 };
 
 // Runs a whole simulation; scans in order.

@@ -8,9 +8,19 @@ lookout_tests(NAME datasets DIR ${CMAKE_CURRENT_SOURCE_DIR}/datasets DEPS lookou
 lookout_tests(NAME train    DIR ${CMAKE_CURRENT_SOURCE_DIR}/train    DEPS lookout::train)
 lookout_tests(NAME grid     DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/grid     DEPS lookout::grid lookout::datasets)
 lookout_tests(NAME vision   DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/vision   DEPS lookout::vision lookout::datasets)
-lookout_tests(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/pointing DEPS lookout::pointing lookout::datasets)
-lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common lookout::hogcore ${OpenCV_LIBS}
-  nlohmann_json::nlohmann_json)
+lookout_tests(NAME devices  DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/devices  DEPS lookout::devices lookout::emulation)
+lookout_tests(NAME emulation DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/devices/emulation
+  DEPS lookout::emulation lookout::devices)
+lookout_tests(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/detect/pointing DEPS lookout::pointing
+  lookout::emulation lookout::devices)
+lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookout::common lookout::hogcore
+  lookout::devices ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+lookout_tests(NAME run      DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools/run DEPS lookout::run lookout::emulation
+  lookout::datasets)
+
+# The layer check fails on a forbidden include, naming file and line.
+add_test(NAME CheckLayersTest.ForbiddenIncludeFailsNamingFileAndLine
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 
 # The installed package works for another project.
 add_test(NAME InstallTest.FindPackageAndLinkHogcore

@@ -13,7 +13,7 @@
 #include <iostream>
 
 #include "datasets/simulator.h"
-#include "detect/grid/bare_log_odds_grid.h"
+#include "tools/bench/bare_log_odds_grid.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
 #include "tools/command.h"
@@ -73,7 +73,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
-  std::vector<lg::LaserScan> scans;
+  std::vector<lookout::LaserScan> scans;
   for (auto& s : ds::Simulate(sim)) scans.push_back(std::move(s.scan));
   const double rss_before = PeakRssMiB();
 

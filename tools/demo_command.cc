@@ -16,8 +16,8 @@
 #include "common/atomic_file.h"
 #include "common/image_file.h"
 #include "datasets/scorer_factory.h"
-#include "detect/pointing/robot_config.h"
-#include "detect/pointing/robot_session.h"
+#include "tools/run/robot_config.h"
+#include "tools/run/robot_session.h"
 #include "detect/vision/pedestrian_detector.h"
 #include "tools/detector_flags.h"
 #include "hogcore/hog_extractor.h"
@@ -95,7 +95,7 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
 // Stage 3: the robot loop on the simulated paper scenarios, emulated PTU, shipped model.
 nlohmann::json RunStage(const std::string& scenario, const std::filesystem::path& out,
                         const std::string& crops) {
-  lookout::pointing::RobotConfig c;
+  lookout::run::RobotConfig c;
   c.laser_source = "simulator";
   c.scenario = scenario;
   c.camera_source = "simulated";
@@ -107,7 +107,7 @@ nlohmann::json RunStage(const std::string& scenario, const std::filesystem::path
   c.summary = (out / ("run_" + scenario + ".summary.json")).string();
   c.json = (out / ("run_" + scenario + ".jsonl")).string();
   c.Validate();
-  const auto r = lookout::pointing::RunRobotSession(c);
+  const auto r = lookout::run::RunRobotSession(c);
   std::printf("run %s: %d cycles, target correct %.3f, in view %.3f, realtime x%.2f -> %s\n",
               scenario.c_str(), r.summary_json.value("cycles", 0),
               r.summary_json.value("target_correct_fraction", 0.0),

@@ -11,14 +11,14 @@
 #include <memory>
 
 #include "datasets/simulator.h"
-#include "detect/pointing/hokuyo_emulator.h"
+#include "detect/devices/emulation/hokuyo_emulator.h"
 #include "tools/command.h"
 #include "tools/emulator_serve.h"
 
 LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
                 "emulate a Hokuyo UTM-30LX (SCIP 2.0) serving simulated scans on a pseudo-terminal") {
   namespace po = lookout::tools::po;
-  namespace lp = lookout::pointing;
+  namespace lp = lookout::devices;
   namespace ds = lookout::datasets;
   lp::HokuyoEmulatorOptions o;
   ds::SimulatorOptions sim;
@@ -57,7 +57,7 @@ LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
   // Called from the emulator's thread only (under its lock), so no locking here.
   auto simulator = std::make_shared<ds::Simulator>(sim);
   auto laps = std::make_shared<long>(0);
-  o.source = [simulator, sim, laps](double, lookout::grid::LaserScan* out) mutable {
+  o.source = [simulator, sim, laps](double, lookout::LaserScan* out) mutable {
     ds::SimulatedScan s;
     if (!simulator->Next(&s)) {
       *simulator = ds::Simulator(sim);  // the scenario ended: start over

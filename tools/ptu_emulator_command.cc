@@ -2,13 +2,13 @@
 // driving the runtime without hardware.
 #include <iostream>
 
-#include "detect/pointing/ptu_emulator.h"
+#include "detect/devices/emulation/ptu_emulator.h"
 #include "tools/command.h"
 #include "tools/emulator_serve.h"
 
 LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-terminal") {
   namespace po = lookout::tools::po;
-  namespace lp = lookout::pointing;
+  namespace lp = lookout::devices;
   lp::PtuEmulatorOptions o;
   std::string path_file;
   double duration = 0;

@@ -2,8 +2,8 @@
 #include <iostream>
 
 #include "common/progress.h"
-#include "detect/pointing/robot_config.h"
-#include "detect/pointing/robot_session.h"
+#include "tools/run/robot_config.h"
+#include "tools/run/robot_session.h"
 #include "datasets/scorer_factory.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
@@ -11,6 +11,7 @@
 LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, camera fusion") {
   namespace po = lookout::tools::po;
   namespace lp = lookout::pointing;
+  namespace lr = lookout::run;
   po::options_description opts("options");
   std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu;
   unsigned long seed = 1;
@@ -51,9 +52,9 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     return 0;
   lookout::tools::RequireOneOf(vm, {"config", "scenario"});
 
-  lp::RobotConfig c;
+  lr::RobotConfig c;
   if (vm.count("config")) {
-    c = lp::ReadRobotConfig(config_file);
+    c = lr::ReadRobotConfig(config_file);
   } else {
     c.laser_source = "simulator";
     c.scenario = scenario;
@@ -96,7 +97,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   }
 
   lookout::ConsoleProgress console(!vm.count("quiet"));
-  const lp::SessionResult r = lp::RunRobotSession(c, console.Callback());
+  const lr::SessionResult r = lr::RunRobotSession(c, console.Callback());
   console.Finish();
   for (const auto& n : r.notes) std::cerr << "note: " << n << "\n";
   std::cout << r.summary_json.dump(2) << "\n";

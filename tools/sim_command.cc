@@ -35,7 +35,7 @@ LOOKOUT_COMMAND(Sim, "sim", "simulate a laser scenario: CARMEN log + ground-trut
     throw lookout::tools::UsageError(e.what());
   }
   const auto scans = ds::Simulate(o);
-  std::vector<lookout::grid::LaserScan> laser;
+  std::vector<lookout::LaserScan> laser;
   laser.reserve(scans.size());
   size_t rows = 0;
   for (const auto& s : scans) {

@@ -45,7 +45,7 @@
 
 #include "detect/grid/cell_index.h"
 #include "detect/grid/hit_history.h"
-#include "detect/grid/laser_scan.h"
+#include "common/laser_scan.h"
 #include "detect/grid/scan_footprint.h"
 #include "detect/grid/tile_arena.h"
 

@@ -18,14 +18,12 @@
 
 #include <string>
 
+#include "common/pose2d.h"
+
 namespace lookout::pointing {
 
-// A 2D pose: robot in the global frame, or a sensor mount in the robot frame.
-struct Pose2D {
-  double x = 0;
-  double y = 0;
-  double theta = 0;  // radians, counter-clockwise
-};
+// Poses (the robot in the global frame, a sensor mount in the robot frame) are the one
+// lookout::Pose2D of common/pose2d.h.
 
 // Wraps an angle into (-pi, pi].
 double WrapAngle(double a);

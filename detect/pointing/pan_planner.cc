@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "detect/pointing/ptu_motion_model.h"
+#include "detect/devices/ptu_motion_model.h"
 
 namespace lookout::pointing {
 
@@ -41,7 +41,7 @@ namespace {
 
 // Travel time of a rest-to-rest move (the motion model's trapezoid, in radians).
 double TravelTime(double distance, const PanUnitDynamics& u) {
-  return PtuMotionModel::TravelTime(distance, u.speed_rad_s, u.acceleration_rad_s2,
+  return devices::PtuMotionModel::TravelTime(distance, u.speed_rad_s, u.acceleration_rad_s2,
                                     u.base_speed_rad_s);
 }
 
@@ -104,7 +104,7 @@ PanDecision PanPlanner::Plan(const CameraGeometry& camera, const Pose2D& robot,
         const double to_next = camera.PanToward(next_aim) - current_pan;
         const double to_mid = camera.PanToward(WrapAngle(target_aim + toward / 2)) - current_pan;
         const double t_mid = to_mid * to_next > 0
-            ? PtuMotionModel::TimeToPass(to_next, to_mid, unit.speed_rad_s,
+            ? devices::PtuMotionModel::TimeToPass(to_next, to_mid, unit.speed_rad_s,
                                          unit.acceleration_rad_s2, unit.base_speed_rad_s)
             : 0.0;
         d.left_for_next = context.leaving || context.next_in_s <= options_.latency_s + t_mid;

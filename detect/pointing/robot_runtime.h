@@ -5,13 +5,9 @@
 // boxes with it (|Pu - Tu| < Th_u).
 //
 // The loop sees its inputs through small interfaces so that each side can be the
-// simulator, a log, a camera or a fake in tests:
-//  - LaserSource: one LaserFrame per scan (time, robot pose, moving-object centroids in
-//    the global frame, and ground truth when known);
-//  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
-//    known, for scoring);
-//  - PedestrianDetector: boxes in an image;
-//  - PanUnit: the PTU.
+// simulator, a log, a camera or a fake in tests: LaserSource, CameraSource and
+// PedestrianDetector (detect/pointing/sources.h), and the PTU as a devices::PanUnit
+// (detect/devices/pan_unit.h).
 // The loop never stops because the PTU does not answer: the cycle goes on with the last
 // known pan and records ptu_ok = false.
 //
@@ -27,60 +23,14 @@
 #include <vector>
 
 #include "common/progress.h"
+#include "detect/devices/pan_unit.h"
 #include "detect/grid/object_tracker.h"
 #include "detect/pointing/camera_geometry.h"
 #include "detect/pointing/pan_planner.h"
-#include "detect/pointing/pan_unit.h"
+#include "detect/pointing/sources.h"
 #include "detect/pointing/walker_memory.h"
 
 namespace lookout::pointing {
-
-struct TruthPerson {
-  int id = 0;
-  Eigen::Vector2d position{0, 0};  // global frame
-};
-
-struct LaserFrame {
-  double t = 0;                             // seconds
-  Pose2D robot;                             // global frame
-  std::vector<Eigen::Vector2d> objects;     // moving-object centroids, global frame
-  bool has_truth = false;
-  std::vector<TruthPerson> truth;           // people the laser sees (simulation)
-};
-
-class LaserSource {
- public:
-  virtual ~LaserSource() = default;
-  // The next scan's frame; false at the end.
-  virtual bool Next(LaserFrame* frame) = 0;
-  // A top view of the latest state for renders (BGR), marking `target` when given; may be
-  // empty when the source cannot draw.
-  virtual cv::Mat RenderView(const Pose2D& robot, const std::optional<Eigen::Vector2d>& target) {
-    return {};
-  }
-};
-
-struct VisiblePerson {
-  int id = 0;
-  cv::Rect box;             // the person's extent in the image (clipped)
-  bool unoccluded = false;  // fully in the image and not hidden by a wall or a nearer person
-};
-
-struct CameraFrame {
-  cv::Mat image;                    // BGR
-  bool has_people_truth = false;    // people were rendered and `people` lists them
-  std::vector<VisiblePerson> people;
-};
-
-class CameraSource {
- public:
-  virtual ~CameraSource() = default;
-  // The frame at time t with the robot at `robot` and the camera at pan `pan` (mount
-  // frame). False when no frame is available (end of a video, camera error).
-  virtual bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* frame) = 0;
-};
-
-using PedestrianDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
 
 struct RuntimeOptions {
   CameraGeometryOptions camera;
@@ -213,7 +163,7 @@ class RobotRuntime {
   // given, is called with each scan's time before the PTU is talked to (an emulated unit
   // on a simulated clock). The sources must outlive the runtime.
   RobotRuntime(const RuntimeOptions& options, LaserSource& laser, CameraSource* camera,
-               PedestrianDetector detector, PanUnit& ptu,
+               PedestrianDetector detector, devices::PanUnit& ptu,
                std::function<void(double)> set_time = {});
 
   RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
@@ -256,7 +206,7 @@ class RobotRuntime {
   LaserSource& laser_;
   CameraSource* camera_;
   PedestrianDetector detector_;
-  PanUnit& ptu_;
+  devices::PanUnit& ptu_;
   std::function<void(double)> set_time_;
 };
 

@@ -13,8 +13,8 @@
 namespace lookout::datasets {
 namespace {
 
-grid::LaserScan ThreeBeams() {
-  grid::LaserScan s;
+LaserScan ThreeBeams() {
+  LaserScan s;
   s.start_angle = -0.5;
   s.angle_increment = 0.5;
   s.max_range = 30;
@@ -43,8 +43,8 @@ TEST(LaserLogReaderTest, RobotLaser1RoundTripsThroughTheWriterPlainAndGzip) {
     const auto& s = log.scans[0];
     ASSERT_EQ(s.ranges.size(), 3u);
     EXPECT_NEAR(s.ranges[0], 1.5, 1e-3);
-    EXPECT_EQ(s.Kind(1), grid::BeamKind::kNoReturn);
-    EXPECT_EQ(s.Kind(2), grid::BeamKind::kInvalid);
+    EXPECT_EQ(s.Kind(1), BeamKind::kNoReturn);
+    EXPECT_EQ(s.Kind(2), BeamKind::kInvalid);
     EXPECT_NEAR(s.Angle(2), 0.5, 1e-6);
     EXPECT_NEAR(s.laser_pose.x, 1.2, 1e-4);
     EXPECT_NEAR(s.robot_pose.x, 1.0, 1e-4);
@@ -62,7 +62,7 @@ TEST(LaserLogReaderTest, ReadsFlaserWithMountAndNoReturnValues) {
   const auto& s = log.scans[0];
   EXPECT_NEAR(s.start_angle, -M_PI / 2, 1e-12);
   EXPECT_NEAR(s.angle_increment, M_PI / 2, 1e-12);  // 3 readings over 180 deg
-  EXPECT_EQ(s.Kind(1), grid::BeamKind::kNoReturn);
+  EXPECT_EQ(s.Kind(1), BeamKind::kNoReturn);
   EXPECT_NEAR(s.laser_pose.x, 1.0, 1e-6);  // mount 0.5 m forward, robot facing +y
   EXPECT_NEAR(s.laser_pose.y, 2.5, 1e-6);
 }
@@ -75,7 +75,7 @@ TEST(LaserLogReaderTest, ReadsCmuInCentimetres) {
   EXPECT_EQ(log.report.format, LaserLogFormat::kCmu);
   ASSERT_EQ(log.scans.size(), 1u);
   EXPECT_EQ(log.report.odometry, 1);
-  EXPECT_EQ(log.scans[0].Kind(0), grid::BeamKind::kNoReturn);
+  EXPECT_EQ(log.scans[0].Kind(0), BeamKind::kNoReturn);
   EXPECT_NEAR(log.scans[0].ranges[1], 2.5, 1e-6);
   EXPECT_NEAR(log.scans[0].laser_pose.x, 1.1, 1e-9);
   EXPECT_NEAR(log.scans[0].angle_increment, M_PI / 180, 1e-12);
@@ -104,14 +104,14 @@ TEST(LaserLogReaderTest, NanInfAndNegativeRangesBecomeInvalidOrNoReturn) {
   const LaserLog log =
       ParseText("ROBOTLASER1 0 -0.5 1.0 0.5 30 0.01 0 3 nan inf -2 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1\n");
   ASSERT_EQ(log.scans.size(), 1u);
-  EXPECT_EQ(log.scans[0].Kind(0), grid::BeamKind::kInvalid);
-  EXPECT_EQ(log.scans[0].Kind(1), grid::BeamKind::kNoReturn);
-  EXPECT_EQ(log.scans[0].Kind(2), grid::BeamKind::kInvalid);
+  EXPECT_EQ(log.scans[0].Kind(0), BeamKind::kInvalid);
+  EXPECT_EQ(log.scans[0].Kind(1), BeamKind::kNoReturn);
+  EXPECT_EQ(log.scans[0].Kind(2), BeamKind::kInvalid);
 }
 
 TEST(LaserLogReaderTest, TruncatedGzipIsReportedNotFatal) {
   const auto dir = testing::ScratchDir("trunc");
-  std::vector<grid::LaserScan> scans(3000, ThreeBeams());
+  std::vector<LaserScan> scans(3000, ThreeBeams());
   for (size_t k = 0; k < scans.size(); ++k) scans[k].ranges[0] = 1.0f + 0.001f * static_cast<float>(k * 7919 % 1000);
   WriteRobotLaser1Log(dir / "full.log.gz", scans, true);
   const std::string bytes = ReadFile(dir / "full.log.gz");

@@ -164,7 +164,7 @@ TEST(RosBagReaderTest, ReadsTheOnlyLaserScanTopicWithRep117Ranges) {
   EXPECT_EQ(log.report.skipped, 0);
   EXPECT_FALSE(log.report.truncated);
   ASSERT_EQ(log.scans.size(), 4u);
-  const grid::LaserScan& s = log.scans[1];
+  const LaserScan& s = log.scans[1];
   EXPECT_DOUBLE_EQ(s.timestamp, 101.25);
   EXPECT_DOUBLE_EQ(log.scans[2].timestamp, 202.5);  // stamp 0: the record's time
   EXPECT_FLOAT_EQ(s.start_angle, -1.5f);
@@ -176,9 +176,9 @@ TEST(RosBagReaderTest, ReadsTheOnlyLaserScanTopicWithRep117Ranges) {
   EXPECT_FLOAT_EQ(s.ranges[0], 2.0f);
   // REP 117: +inf no return, NaN and -inf invalid; beyond range_max no return, below
   // range_min invalid.
-  const grid::BeamKind expect[] = {grid::BeamKind::kHit,      grid::BeamKind::kNoReturn, grid::BeamKind::kInvalid,
-                                   grid::BeamKind::kNoReturn, grid::BeamKind::kInvalid,  grid::BeamKind::kInvalid,
-                                   grid::BeamKind::kHit};
+  const BeamKind expect[] = {BeamKind::kHit,      BeamKind::kNoReturn, BeamKind::kInvalid,
+                                   BeamKind::kNoReturn, BeamKind::kInvalid,  BeamKind::kInvalid,
+                                   BeamKind::kHit};
   for (size_t i = 0; i < 7; ++i) EXPECT_EQ(s.Kind(i), expect[i]) << "beam " << i;
   EXPECT_EQ(log.report.invalid_ranges, 4 * 3);  // inf, NaN, -inf per scan
   // No odometry in the bag: the robot stays at the origin, the laser at its mount.
@@ -337,7 +337,7 @@ TEST(RosBagReaderTest, SharedBagMatchesItsCarmenExport) {
     EXPECT_NEAR(a.angle_increment, b.angle_increment, 1e-6);
     for (size_t i = 0; i < a.ranges.size(); ++i) {
       ASSERT_EQ(a.Kind(i), b.Kind(i)) << "scan " << k << " beam " << i << ": " << a.ranges[i] << " vs " << b.ranges[i];
-      if (a.Kind(i) != grid::BeamKind::kHit) continue;
+      if (a.Kind(i) != BeamKind::kHit) continue;
       ASSERT_NEAR(a.ranges[i], b.ranges[i], 1e-3) << "scan " << k << " beam " << i;
       ++hits;
     }

@@ -13,7 +13,7 @@ using V = Eigen::Vector2d;
 
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
-V Position(const grid::Pose2D& p) { return V(p.x, p.y); }
+V Position(const Pose2D& p) { return V(p.x, p.y); }
 
 }  // namespace
 
@@ -24,7 +24,7 @@ TEST(ScenarioTest, LoopRobotTurnsItsCornersAtTheBoundedYawRate) {
   double max_step = 0, total_turn = 0;
   // One whole loop (60 s at 0.6 m/s), longer than the scenario.
   for (double t = 0; t < 61; t += dt) {
-    const grid::Pose2D a = sc.RobotPoseAt(t), b = sc.RobotPoseAt(t + dt);
+    const Pose2D a = sc.RobotPoseAt(t), b = sc.RobotPoseAt(t + dt);
     const double turn = Wrap(b.theta - a.theta);
     max_step = std::max(max_step, std::abs(turn));
     total_turn += turn;
@@ -60,7 +60,7 @@ TEST(ScenarioTest, LoopRobotPathStillVisitsItsWaypoints) {
     EXPECT_LT(nearest, 0.35);
   }
   // Along the legs the robot is on the straight line between the waypoints.
-  const grid::Pose2D mid = sc.RobotPoseAt(5.0);
+  const Pose2D mid = sc.RobotPoseAt(5.0);
   EXPECT_NEAR(mid.y, 0.0, 1e-12);
   EXPECT_NEAR(mid.theta, 0.0, 1e-12);
   // Deterministic: the same pose from a second scenario value.
@@ -78,12 +78,12 @@ TEST(ScenarioTest, LoopRobotPathStillVisitsItsWaypoints) {
 TEST(ScenarioTest, MovingScenarioIsExperimentOneWithTheRobotDriving) {
   const Scenario sc = Scenario::Make(ScenarioKind::kMoving, 1);
   ASSERT_EQ(sc.PeopleAt(0).size(), 2u);
-  const grid::Pose2D start = sc.RobotPoseAt(0), end = sc.RobotPoseAt(sc.duration_s());
+  const Pose2D start = sc.RobotPoseAt(0), end = sc.RobotPoseAt(sc.duration_s());
   EXPECT_GT(std::hypot(end.x - start.x, end.y - start.y), 8.0);  // it drives 9 m
   int swaps = 0;
   bool previous = false;
   for (double t = 0; t <= sc.duration_s(); t += 1.0 / 40) {
-    const grid::Pose2D r = sc.RobotPoseAt(t);
+    const Pose2D r = sc.RobotPoseAt(t);
     const auto people = sc.PeopleAt(t);
     double range[2];
     for (int i = 0; i < 2; ++i) {
@@ -142,7 +142,7 @@ TEST(ScenarioTest, SimulatedOdometryTurnsAtTheYawRate) {
     max_turn = std::max(max_turn, std::abs(Wrap(scans[k].scan.robot_pose.theta - scans[k - 1].scan.robot_pose.theta)));
   EXPECT_LE(max_turn, kRobotYawRateRadS / 40 + 1e-9);
   EXPECT_NEAR(Wrap(scans.back().scan.robot_pose.theta), -M_PI / 2, 1e-9);  // past corner 1
-  const grid::Pose2D truth = Scenario::Make(ScenarioKind::kLoop, 1).RobotPoseAt(scans.back().scan.timestamp);
+  const Pose2D truth = Scenario::Make(ScenarioKind::kLoop, 1).RobotPoseAt(scans.back().scan.timestamp);
   EXPECT_NEAR(scans.back().scan.robot_pose.x, truth.x, 1e-9);  // no odometry noise
   EXPECT_NEAR(scans.back().scan.robot_pose.y, truth.y, 1e-9);
 }

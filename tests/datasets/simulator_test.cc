@@ -37,7 +37,7 @@ TEST(SimulatorTest, GroundTruthAgreesWithTheScanGeometry) {
     double best = 1e9;
     const auto& s = scans[1].scan;
     for (size_t i = 0; i < s.ranges.size(); ++i) {
-      if (s.Kind(i) != grid::BeamKind::kHit) continue;
+      if (s.Kind(i) != BeamKind::kHit) continue;
       const double a = s.laser_pose.theta + s.Angle(i);
       const Eigen::Vector2d e(s.laser_pose.x + s.ranges[i] * std::cos(a), s.laser_pose.y + s.ranges[i] * std::sin(a));
       best = std::min(best, (e - truth).norm());
@@ -64,7 +64,7 @@ TEST(SimulatorTest, StaticScenarioSwapsTheOrderOfDistance) {
   EXPECT_EQ(sc.RobotPoseAt(3.0).x, 0.0);
   for (ScenarioKind kind : {ScenarioKind::kMoving, ScenarioKind::kLoop}) {
     const Scenario mv = Scenario::Make(kind, 1);
-    const grid::Pose2D a = mv.RobotPoseAt(0), b = mv.RobotPoseAt(5);
+    const Pose2D a = mv.RobotPoseAt(0), b = mv.RobotPoseAt(5);
     EXPECT_GT(std::hypot(b.x - a.x, b.y - a.y), 1.0) << ScenarioName(kind);
   }
 }

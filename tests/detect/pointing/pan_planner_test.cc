@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "detect/pointing/ptu_motion_model.h"
+#include "detect/devices/ptu_motion_model.h"
 
 namespace lookout::pointing {
 namespace {
@@ -121,7 +121,7 @@ TEST(PanPlannerTest, LeavesTheTargetForAFirmSwitchOnlyWhenItComesBeforeTheMidpoi
   c.next = &next;
   c.may_leave = true;
   // The unit needs TimeToPass(120 deg, 60 deg) (plus the latency) to reach the midpoint.
-  const double t_mid = PtuMotionModel::TimeToPass(120 * kDeg, 60 * kDeg, kUnit.speed_rad_s,
+  const double t_mid = devices::PtuMotionModel::TimeToPass(120 * kDeg, 60 * kDeg, kUnit.speed_rad_s,
                                                   kUnit.acceleration_rad_s2, kUnit.base_speed_rad_s);
   c.next_in_s = planner.options().latency_s + t_mid + 0.1;  // later: keep the target in view
   PanDecision d = planner.Plan(cam, {}, target, 0, 0, 0, kUnit, 2.0, c);

@@ -6,9 +6,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "detect/pointing/ptu_driver.h"
-#include "detect/pointing/ptu_emulator.h"
-#include "detect/pointing/ptu_motion_model.h"
+#include "detect/devices/ptu_driver.h"
+#include "detect/devices/emulation/ptu_emulator.h"
+#include "detect/devices/ptu_motion_model.h"
 
 namespace lookout::pointing {
 namespace {
@@ -34,7 +34,7 @@ class CircleLaser : public LaserSource {
 };
 
 // A pan unit that follows the motion model on the loop's clock.
-class ModelUnit : public PanUnit {
+class ModelUnit : public devices::PanUnit {
  public:
   bool CommandPan(double p) override {
     model_.SetTarget(p * 1000);
@@ -55,7 +55,7 @@ class ModelUnit : public PanUnit {
   int commands = 0;
 
  private:
-  PtuMotionModel model_{{-3000, 3000, 1500, 3000}};  // milliradians
+  devices::PtuMotionModel model_{{-3000, 3000, 1500, 3000}};  // milliradians
   double t_ = 0;
 };
 
@@ -253,13 +253,13 @@ TEST(RobotRuntimeTest, LoopKeepsRunningWhenThePanUnitIsSilent) {
 }
 
 TEST(RobotRuntimeTest, LoopKeepsRunningWithASilentEmulatedPtu) {
-  PtuEmulator emu;
+  devices::PtuEmulator emu;
   emu.Start();
-  PtuDriverOptions d;
+  devices::PtuDriverOptions d;
   d.device = emu.slave_path();
   d.timeout_ms = 50;
   d.reconnect_interval_ms = 200;
-  PtuDriver ptu(d);
+  devices::PtuDriver ptu(d);
   ptu.Connect();
   emu.SetSilent(true);
   CircleLaser laser(80);

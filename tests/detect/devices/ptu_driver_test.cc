@@ -1,0 +1,123 @@
+#include "detect/devices/ptu_driver.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "detect/devices/emulation/ptu_emulator.h"
+
+namespace lookout::devices {
+namespace {
+
+PtuDriverOptions DriverFor(const std::string& device) {
+  PtuDriverOptions o;
+  o.device = device;
+  o.timeout_ms = 150;
+  o.reconnect_interval_ms = 50;
+  return o;
+}
+
+TEST(PtuDriverTest, ConnectsReadsLimitsAndMoves) {
+  PtuEmulatorOptions eo;
+  eo.pan = {-2000, 2500, 3000, 20000};  // fast, so the test is short
+  PtuEmulator emu(eo);
+  emu.Start();
+  PtuDriverOptions o = DriverFor(emu.slave_path());
+  o.pan_speed_steps = 2900;
+  o.pan_acceleration_steps = 20000;
+  PtuDriver ptu(o);
+  ptu.Connect();
+  EXPECT_EQ(ptu.pan_min_steps(), -2000);
+  EXPECT_EQ(ptu.pan_max_steps(), 2500);
+  EXPECT_EQ(ptu.PanSpeed(), 2900);  // written on connect
+  ptu.SetPanSteps(700);
+  ptu.Await(2000);
+  EXPECT_EQ(ptu.PanSteps(), 700);
+  EXPECT_NEAR(emu.pan_steps(), 700, 1e-9);
+  // Radians through the PanUnit interface, clamped to the limits read from the unit.
+  EXPECT_TRUE(ptu.CommandPan(-0.5));
+  ptu.Await(2000);
+  const auto pan = ptu.ReadPan();
+  ASSERT_TRUE(pan);
+  EXPECT_NEAR(*pan, -0.5, ptu.StepsToRadians(1));
+  EXPECT_TRUE(ptu.CommandPan(-3.0));
+  EXPECT_EQ(emu.pan_target_steps(), -2000);
+}
+
+TEST(PtuDriverTest, ErrorReplyIsPtuErrorAndConnectionStays) {
+  PtuEmulator emu;
+  emu.Start();
+  PtuDriver ptu(DriverFor(emu.slave_path()));
+  ptu.Connect();
+  try {
+    ptu.SetPanSteps(5000);  // beyond PX: the driver sends it, the unit refuses
+    FAIL() << "no error";
+  } catch (const PtuError& e) {
+    EXPECT_NE(std::string(e.what()).find("Maximum allowable Pan position exceeded"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ptu.Exchange("QQ"), PtuError);
+  EXPECT_TRUE(ptu.connected());
+  EXPECT_EQ(ptu.PanSteps(), 0);
+}
+
+TEST(PtuDriverTest, SilentUnitTimesOutAndFailsFastUntilRetry) {
+  PtuEmulator emu;
+  emu.Start();
+  PtuDriver ptu(DriverFor(emu.slave_path()));
+  ptu.Connect();
+  emu.SetSilent(true);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(ptu.PanSteps(), PtuTimeout);
+  EXPECT_EQ(ptu.timeouts(), 1);
+  EXPECT_FALSE(ptu.connected());
+  EXPECT_FALSE(ptu.ReadPan());      // within the reconnect interval: no I/O
+  EXPECT_FALSE(ptu.CommandPan(0.1));
+  EXPECT_EQ(ptu.timeouts(), 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  // Unit back: after the interval the driver reconnects by itself.
+  emu.SetSilent(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_TRUE(ptu.ReadPan());
+  EXPECT_EQ(ptu.reconnects(), 1);
+}
+
+TEST(PtuDriverTest, ReconnectsAfterEmulatorRestart) {
+  const std::string link =
+      (std::filesystem::temp_directory_path() / "lookout-ptu-driver-test-link").string();
+  PtuEmulatorOptions eo;
+  eo.link_path = link;
+  auto emu = std::make_unique<PtuEmulator>(eo);
+  emu->Start();
+  PtuDriver ptu(DriverFor(link));
+  ptu.Connect();
+  ptu.SetPanSteps(100);
+  emu.reset();  // the unit goes away (its terminal closes)
+  EXPECT_FALSE(ptu.ReadPan());
+  emu = std::make_unique<PtuEmulator>(eo);  // a new terminal behind the same link
+  emu->Start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  const auto pan = ptu.ReadPan();
+  ASSERT_TRUE(pan);
+  EXPECT_EQ(*pan, 0);  // the fresh unit starts at home
+  EXPECT_TRUE(ptu.CommandPan(0.2));
+  EXPECT_GE(ptu.reconnects(), 1);
+}
+
+TEST(PtuDriverTest, MissingDeviceFailsWithItsName) {
+  PtuDriver ptu(DriverFor("/nonexistent/ptu"));
+  try {
+    ptu.Connect();
+    FAIL();
+  } catch (const PtuTimeout& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/ptu"), std::string::npos);
+  }
+  PtuDriverOptions bad = DriverFor("");
+  EXPECT_THROW(PtuDriver{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout::devices

@@ -1,0 +1,66 @@
+// The laser side of the runtime on the project's grid (SPEC §2-3): scans from a provider
+// (the scenario simulator or a log) go into the occupancy grid, moving objects are
+// extracted after each scan, and their centroids are the LaserFrame. Renders the grid view
+// of the paper's Fig. 8 for the side-by-side output.
+//
+// Thread safety: one thread.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "datasets/laser_log_reader.h"
+#include "datasets/simulator.h"
+#include "detect/grid/grid_renderer.h"
+#include "detect/grid/moving_object_detector.h"
+#include "detect/grid/occupancy_grid.h"
+#include "detect/pointing/robot_runtime.h"
+
+namespace lookout::run {
+
+// Produces the next scan (and the truth, when known); false at the end.
+using ScanProvider =
+    std::function<bool(LaserScan* scan, std::vector<pointing::TruthPerson>* truth, bool* has_truth)>;
+
+// Scans of a simulator run, with its ground truth. The simulator must outlive the provider.
+ScanProvider SimulatorScans(datasets::Simulator& simulator);
+// Scans of a log already read; timestamps of 0 or going backwards are replaced by
+// index / rate_hz (old logs carry garbage times).
+ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate_hz);
+
+// Scans of a live sensor: `read` waits (bounded) for the next one and returns false when
+// none came in time. The provider keeps asking until a scan comes, and ends the run after
+// max_silence_s of host time without one, or once duration_s (> 0) of laser time has
+// passed since the first scan. Laser time is the scans' own timestamps.
+struct LiveScanOptions {
+  double duration_s = 0;     // 0: no limit
+  double max_silence_s = 5;
+};
+ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options);
+
+struct GridLaserSourceOptions {
+  grid::OccupancyGridOptions grid;
+  grid::MovingObjectOptions objects;
+  double view_width_m = 20;       // render window around the robot
+  double view_metres_per_pixel = 0.04;
+};
+
+class GridLaserSource : public pointing::LaserSource {
+ public:
+  GridLaserSource(const GridLaserSourceOptions& options, ScanProvider provider);
+  bool Next(pointing::LaserFrame* frame) override;
+  cv::Mat RenderView(const Pose2D& robot, const std::optional<Eigen::Vector2d>& target) override;
+
+  const grid::OccupancyGrid& grid() const { return grid_; }
+
+ private:
+  GridLaserSourceOptions options_;
+  ScanProvider provider_;
+  grid::OccupancyGrid grid_;
+  grid::MovingObjectDetector detector_;
+  grid::MovingDetection detection_;
+  LaserScan scan_;
+};
+
+}  // namespace lookout::run
