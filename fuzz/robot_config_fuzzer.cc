@@ -2,12 +2,12 @@
 #include <exception>
 #include <string>
 
-#include "detect/pointing/robot_config.h"
+#include "tools/run/robot_config.h"
 #include "fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const auto c = lookout::pointing::ParseRobotConfig(
+    const auto c = lookout::run::ParseRobotConfig(
         std::string(lookout::fuzz::AsText(data, size)), "fuzz.yml");
     (void)c;
   } catch (const std::exception&) {

@@ -1,15 +1,15 @@
-// SCIP 2.0 frames from a Hokuyo (detect/pointing/scip_protocol.h): the status line, scan
+// SCIP 2.0 frames from a Hokuyo (detect/devices/scip_protocol.h): the status line, scan
 // data (GD/MD, 3- and 2-char encodings) and PP/VV/II info lines, split at LF as the driver
 // splits what the serial line delivers.
 #include <map>
 #include <string>
 #include <vector>
 
-#include "detect/pointing/scip_protocol.h"
+#include "detect/devices/scip_protocol.h"
 #include "fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace lookout::pointing;
+  using namespace lookout::devices;
   const std::string_view text = lookout::fuzz::AsText(data, size);
   std::vector<std::string> lines;
   for (size_t start = 0; start <= text.size();) {
