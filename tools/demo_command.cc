@@ -95,14 +95,9 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
 // Stage 3: the robot loop on the simulated paper scenarios, emulated PTU, shipped model.
 nlohmann::json RunStage(const std::string& scenario, const std::filesystem::path& out,
                         const std::string& crops) {
-  lookout::run::RobotConfig c;
-  c.laser_source = "simulator";
-  c.scenario = scenario;
-  c.camera_source = "simulated";
-  c.ptu_device = "emulator";
-  c.detector_model = lookout::datasets::FindShippedModel(lookout::tools::kRuntimeModelFile).string();
+  lookout::run::RobotConfig c = lookout::run::SimulatedRobot(scenario);
   c.people_crops = crops;
-  c.rule = lookout::pointing::PointingRule::kPredictive;
+  c.runtime.planner.rule = lookout::pointing::PointingRule::kPredictive;
   c.render = (out / ("run_" + scenario)).string();
   c.summary = (out / ("run_" + scenario + ".summary.json")).string();
   c.json = (out / ("run_" + scenario + ".jsonl")).string();

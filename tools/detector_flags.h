@@ -13,12 +13,7 @@ namespace lookout::tools {
 
 // The model shipped in models/ and used when --model is not given.
 inline constexpr const char* kDefaultModelFile = "inria_scene15_weighted.lkm";
-// The runtime's fusion model: the same cascade with beta calibrated to the classical hit
-// rate (SPEC §4's default), a higher-recall operating point than kDefaultModelFile's
-// (beta picked to match the classical FPPW): in `lookout run` the laser has already found
-// the object and the search is a small strip, so a miss costs more than a false alarm.
-// Measured: identified 1.00 against 0.59 on the static scenario (docs/POINTING.md).
-inline constexpr const char* kRuntimeModelFile = "inria_scene15_weighted_h992.lkm";
+// The runtime's fusion model is run::kRuntimeModelFile (tools/run/robot_config.h).
 
 // --model, --rule, --weighted-score, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,
 // --group-threshold, --threads.

@@ -2,17 +2,23 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <functional>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 
 #include "common/atomic_file.h"
 #include "datasets/scenario.h"
+#include "datasets/scorer_factory.h"
 
 namespace lookout::run {
 namespace {
+
+constexpr const char* kSections[] = {"laser", "camera", "detector", "ptu", "pointing", "output"};
 
 [[noreturn]] void Fail(const std::string& name, const YAML::Node& node, const std::string& what) {
   std::string where = name;
@@ -20,94 +26,278 @@ namespace {
   throw std::runtime_error(where + ": " + what);
 }
 
+// The shortest text that reads back as the same double.
+std::string Number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+// Degrees from radians for the file: 12 significant digits, so that 60 deg stored as
+// 60 * pi / 180 writes 60 again (and reads back to the same radians).
+std::string Degrees(double rad) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.12g", rad * 180 / std::numbers::pi);
+  return buf;
+}
+double Radians(double deg) { return deg * std::numbers::pi / 180; }
+
+// As YAML writes it: plain when that reads back as the same string, quoted otherwise.
+std::string Quoted(const std::string& s) {
+  YAML::Emitter e;
+  e << s;
+  return e.c_str();
+}
+
 template <typename T>
-T As(const std::string& name, const std::string& key, const YAML::Node& node) {
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    Fail(name, node, "'" + key + "' has a value of the wrong type");
-  }
+std::string Text(const T& v) {
+  if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
+  else if constexpr (std::is_same_v<T, std::string>) return Quoted(v);
+  else if constexpr (std::is_floating_point_v<T>) return Number(v);
+  else return std::to_string(v);
 }
 
-using Setter = std::function<void(const YAML::Node&)>;
-
-void Section(const std::string& name, const YAML::Node& root, const std::string& section,
-             const std::map<std::string, Setter>& keys) {
-  const YAML::Node node = root[section];
-  if (!node) return;
-  if (!node.IsMap()) Fail(name, node, "'" + section + "' must be a map");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    const auto it = keys.find(key);
-    if (it == keys.end()) Fail(name, kv.first, "unknown key '" + section + "." + key + "'");
-    try {
-      it->second(kv.second);
-    } catch (const std::invalid_argument& e) {
-      Fail(name, kv.second, "'" + section + "." + key + "': " + e.what());
-    }
-  }
+// A key whose field is `field(config)`, read and written as YAML's own type.
+template <typename F>
+RobotConfigKey Field(const char* section, const char* key, F field, const char* comment) {
+  using T = std::remove_cvref_t<decltype(field(std::declval<RobotConfig&>()))>;
+  return {section, key, comment,
+          [field](RobotConfig& c, const YAML::Node& n) { field(c) = n.as<T>(); },
+          [field](const RobotConfig& c) { return Text(field(c)); }};
 }
 
-// [x, y, theta_deg] -> a pose in the robot frame (radians).
-Pose2D MountOf(const std::string& file, const std::string& key, const YAML::Node& n) {
-  if (!n.IsSequence() || n.size() != 3) Fail(file, n, "'" + key + "' must be [x, y, theta_deg]");
-  return {As<double>(file, key, n[0]), As<double>(file, key, n[1]), As<double>(file, key, n[2]) * std::numbers::pi / 180};
+// An angle: degrees in the file, radians in the field.
+template <typename F>
+RobotConfigKey Angle(const char* section, const char* key, F field, const char* comment) {
+  return {section, key, comment,
+          [field](RobotConfig& c, const YAML::Node& n) { field(c) = Radians(n.as<double>()); },
+          [field](const RobotConfig& c) { return Degrees(field(c)); }};
+}
+
+// A pose in the robot frame: [x, y, theta_deg] in the file.
+template <typename F>
+RobotConfigKey Mount(const char* section, const char* key, F field, const char* comment) {
+  return {section, key, comment,
+          [field](RobotConfig& c, const YAML::Node& n) {
+            if (!n.IsSequence() || n.size() != 3) throw std::invalid_argument("must be [x, y, theta_deg]");
+            auto& p = field(c);
+            p.x = n[0].as<double>();
+            p.y = n[1].as<double>();
+            p.theta = Radians(n[2].as<double>());
+          },
+          [field](const RobotConfig& c) {
+            const auto& p = field(c);
+            return "[" + Number(p.x) + ", " + Number(p.y) + ", " + Degrees(p.theta) + "]";
+          }};
+}
+
+// A name from a closed list: parse throws std::invalid_argument for other names.
+template <typename F, typename Parse, typename Name>
+RobotConfigKey Choice(const char* section, const char* key, F field, Parse parse, Name name,
+                      const char* comment) {
+  return {section, key, comment,
+          [field, parse, section, key](RobotConfig& c, const YAML::Node& n) {
+            const std::string v = n.as<std::string>();
+            try {
+              field(c) = parse(v);
+            } catch (const std::invalid_argument& e) {
+              throw std::invalid_argument(std::string(section) + "." + key + " = " + v + " is not valid (" +
+                                          e.what() + ")");
+            }
+          },
+          [field, name](const RobotConfig& c) { return std::string(name(field(c))); }};
+}
+
+std::string RuleName(pointing::PointingRule r) { return pointing::ToString(r); }
+std::string ColumnModelName(pointing::ColumnModel m) { return pointing::ToString(m); }
+
+std::vector<RobotConfigKey> MakeKeys() {
+  using C = RobotConfig;
+  std::vector<RobotConfigKey> k;
+  // laser
+  k.push_back(Field("laser", "source", [](auto& c) -> auto& { return c.laser_source; },
+                    "simulator | log | hokuyo"));
+  k.push_back(Choice("laser", "scenario", [](auto& c) -> auto& { return c.simulator.scenario; },
+                     datasets::ParseScenarioKind, datasets::ScenarioName,
+                     "static | moving | crowded | loop (simulator)"));
+  k.push_back(Field("laser", "seed", [](auto& c) -> auto& { return c.simulator.seed; }, "simulator seed"));
+  k.push_back(Field("laser", "duration_s", [](auto& c) -> auto& { return c.simulator.duration_s; },
+                    "laser time to run [s]; 0: the scenario's own (hokuyo: no limit)"));
+  k.push_back(Field("laser", "log", [](auto& c) -> auto& { return c.log; },
+                    "source log: FLASER, ROBOTLASER1, CMU, gzip, ROS1 bag"));
+  k.push_back(Field("laser", "topic", [](auto& c) -> auto& { return c.log_read.ros_topic; },
+                    "a ROS bag's sensor_msgs/LaserScan topic (empty: its only one)"));
+  k.push_back(Field("laser", "device", [](auto& c) -> auto& { return c.hokuyo.device; },
+                    "source hokuyo: a UTM-30LX (SCIP 2.0), e.g. /dev/ttyACM0 or `lookout laser-emulator`"));
+  k.push_back(Mount("laser", "mount", [](auto& c) -> auto& { return c.log_read.mount; },
+                    "[x, y, theta] of the laser in the robot frame [m, m, deg] (hokuyo, bags, FLASER)"));
+  k.push_back(Field("laser", "timeout_ms", [](auto& c) -> auto& { return c.hokuyo.timeout_ms; },
+                    "hokuyo: longest wait for one scan [ms]"));
+  k.push_back(Field("laser", "max_silence_s", [](auto& c) -> auto& { return c.live.max_silence_s; },
+                    "hokuyo: the run ends after this long without a scan [s]"));
+  k.push_back(Field("laser", "rate_hz", [](auto& c) -> auto& { return c.simulator.laser.rate_hz; },
+                    "scan rate [Hz] (simulator; a log's replay)"));
+  k.push_back(Field("laser", "resolution_m", [](auto& c) -> auto& { return c.grid.grid.resolution_m; },
+                    "runtime grid cell [m] (the paper's 1 cm is lookout track's default)"));
+  k.push_back(Field("laser", "neighbour_radius", [](auto& c) -> auto& { return c.grid.objects.static_neighbour_radius; },
+                    "static-neighbour filter [cells]"));
+  k.push_back(Field("laser", "track_gate_m", [](auto& c) -> auto& { return c.grid.objects.track_gate_m; },
+                    "hysteresis gate of the moving objects [m]"));
+  // camera
+  k.push_back(Field("camera", "source", [](auto& c) -> auto& { return c.camera_source; },
+                    "simulated | video | index | none"));
+  k.push_back(Field("camera", "video", [](auto& c) -> auto& { return c.video; },
+                    "source video: a file, e.g. /usr/share/doc/opencv-doc/examples/data/vtest.avi"));
+  k.push_back(Field("camera", "index", [](auto& c) -> auto& { return c.camera_index; }, "source index: the camera's number"));
+  k.push_back(Field("camera", "people_crops", [](auto& c) -> auto& { return c.people_crops; },
+                    "simulated: person crop list, e.g. ../shared/datasets/inria-person/pos_val.lst"));
+  k.push_back(Field("camera", "width", [](auto& c) -> auto& { return c.camera.width; }, "image width [px]"));
+  k.push_back(Field("camera", "height", [](auto& c) -> auto& { return c.camera.height; }, "image height [px]"));
+  k.push_back(Angle("camera", "fov_deg", [](auto& c) -> auto& { return c.camera.fov_rad; },
+                    "horizontal field of view [deg]"));
+  // detector
+  k.push_back(Field("detector", "model", [](auto& c) -> auto& { return c.detector_model; },
+                    "cascade model (.lkm); empty: the shipped models/inria_scene15_weighted_h992.lkm"));
+  k.push_back(Field("detector", "peer", [](auto& c) -> auto& { return c.detector_peer; },
+                    "instead of the model: opencv-default | dt-svm | none (no detector)"));
+  k.push_back(Field("detector", "scale_step", [](auto& c) -> auto& { return c.scale_step; }, "pyramid scale step"));
+  // ptu
+  k.push_back(Field("ptu", "device", [](auto& c) -> auto& { return c.ptu.device; },
+                    "emulator, or a serial device, e.g. /dev/ttyUSB0"));
+  k.push_back(Field("ptu", "timeout_ms", [](auto& c) -> auto& { return c.ptu.timeout_ms; }, "per reply [ms]"));
+  k.push_back(Field("ptu", "reconnect_interval_ms", [](auto& c) -> auto& { return c.ptu.reconnect_interval_ms; },
+                    "between reconnection tries [ms]"));
+  k.push_back(Field("ptu", "resolution_arcsec", [](auto& c) -> auto& { return c.ptu.resolution_arcsec; },
+                    "angle of one step [arcsec] (PR)"));
+  k.push_back(Field("ptu", "speed_steps", [](auto& c) -> auto& { return c.ptu.pan_speed_steps; }, "pan speed [steps/s] (PS)"));
+  k.push_back(Field("ptu", "acceleration_steps", [](auto& c) -> auto& { return c.ptu.pan_acceleration_steps; },
+                    "pan acceleration [steps/s^2] (PA)"));
+  k.push_back(Field("ptu", "base_speed_steps", [](auto& c) -> auto& { return c.ptu.pan_base_speed_steps; },
+                    "pan base speed [steps/s] (PB, the D46's default; 0: leave the unit's)"));
+  // pointing
+  k.push_back(Choice("pointing", "rule", [](auto& c) -> auto& { return c.runtime.planner.rule; },
+                     pointing::ParsePointingRule, RuleName, "paper | predictive"));
+  k.push_back(Choice("pointing", "column_model", [](auto& c) -> auto& { return c.runtime.camera.column_model; },
+                     pointing::ParseColumnModel, ColumnModelName, "linear | pinhole"));
+  k.push_back(Field("pointing", "th_u_px", [](auto& c) -> auto& { return c.runtime.th_u_px; }, "fusion threshold Th_u [px]"));
+  k.push_back(Field("pointing", "roi_detection", [](auto& c) -> auto& { return c.runtime.roi_detection; },
+                    "search only the laser-guided strip (false: whole frames)"));
+  k.push_back(Mount("pointing", "mount", [](auto& c) -> auto& { return c.runtime.camera.mount; },
+                    "[x, y, theta] of the PTU in the robot frame [m, m, deg]"));
+  k.push_back(Field("pointing", "deadband_fraction", [](auto& c) -> auto& { return c.runtime.planner.deadband_fraction; },
+                    "predictive: re-aim beyond this fraction of FOV/2"));
+  k.push_back(Field("pointing", "target_max_coast_s", [](auto& c) -> auto& { return c.runtime.target_max_coast_s; },
+                    "a track unmeasured longer is no target [s]"));
+  k.push_back(Field("pointing", "target_min_speed_mps", [](auto& c) -> auto& { return c.runtime.target_min_speed_mps; },
+                    "slower tracks are no target [m/s]"));
+  k.push_back(Field("pointing", "target_min_span_s", [](auto& c) -> auto& { return c.runtime.target_speed_min_span_s; },
+                    "a new track must have moved this long to become the target [s]"));
+  k.push_back(Field("pointing", "target_switch_margin_m", [](auto& c) -> auto& { return c.runtime.target_switch_margin_m; },
+                    "keep the target unless another is nearer by more [m]"));
+  k.push_back(Field("pointing", "target_heir_gate_m", [](auto& c) -> auto& { return c.runtime.target_heir_gate_m; },
+                    "a new track this close to where a lost candidate was is that walker [m]; 0: off"));
+  k.push_back(Field("pointing", "anticipation_s", [](auto& c) -> auto& { return c.runtime.anticipation_s; },
+                    "predictive: frame the track predicted nearest this far ahead [s]; 0: off"));
+  k.push_back({"pointing", "walker_memory_s",
+               "remember walkers lost at the laser's view edge this long [s]; 0: off",
+               [](C& c, const YAML::Node& n) {
+                 const double s = n.as<double>();
+                 if (!(s >= 0)) throw std::invalid_argument(Number(s) + " is not valid (must be >= 0)");
+                 c.runtime.walker_memory = s > 0;
+                 if (s > 0) c.runtime.memory.hold_s = s;
+               },
+               [](const C& c) { return c.runtime.walker_memory ? Number(c.runtime.memory.hold_s) : std::string("0"); }});
+  k.push_back(Field("pointing", "leave_for_next", [](auto& c) -> auto& { return c.runtime.leave_for_next; },
+                    "predictive: leave the target for a firm coming one when both do not fit"));
+  // output
+  k.push_back(Field("output", "json", [](auto& c) -> auto& { return c.json; }, "per-cycle JSON lines (FILE)"));
+  k.push_back(Field("output", "summary", [](auto& c) -> auto& { return c.summary; }, "the summary, one JSON document (FILE)"));
+  k.push_back(Field("output", "render", [](auto& c) -> auto& { return c.render; }, "folder of side-by-side PNG renders (DIR)"));
+  k.push_back(Field("output", "render_every", [](auto& c) -> auto& { return c.render_every; },
+                    "render every Nth camera frame [frames]"));
+  return k;
 }
 
 }  // namespace
+
+GridLaserSourceOptions RuntimeGrid() {
+  GridLaserSourceOptions o;
+  o.grid.resolution_m = 0.03;
+  o.objects.static_neighbour_radius = 1;
+  o.objects.track_gate_m = 0.25;
+  return o;
+}
+
+devices::PtuDriverOptions EmulatedPtu() {
+  devices::PtuDriverOptions o;
+  o.device = "emulator";
+  return o;
+}
+
+std::filesystem::path ShippedRuntimeModel() { return datasets::FindShippedModel(kRuntimeModelFile); }
+
+RobotConfig SimulatedRobot(const std::string& scenario) {
+  RobotConfig c;
+  c.laser_source = "simulator";
+  c.simulator.scenario = datasets::ParseScenarioKind(scenario);
+  c.camera_source = "simulated";
+  c.ptu.device = "emulator";
+  return c;
+}
+
+const std::vector<RobotConfigKey>& RobotConfigKeys() {
+  static const std::vector<RobotConfigKey> keys = MakeKeys();
+  return keys;
+}
 
 void RobotConfig::Validate() const {
   auto bad = [](const std::string& f, const std::string& v) {
     throw std::invalid_argument("robot config: " + f + " = " + v + " is not valid");
   };
+  const auto num = [](double v) { return Number(v); };
   if (laser_source != "simulator" && laser_source != "log" && laser_source != "hokuyo")
     bad("laser.source", laser_source + " (expected simulator, log or hokuyo)");
   if (laser_source == "log" && log.empty()) bad("laser.log", "''");
-  if (laser_source == "hokuyo" && laser_device.empty()) bad("laser.device", "''");
-  if (laser_timeout_ms < 1) bad("laser.timeout_ms", std::to_string(laser_timeout_ms));
-  if (!(laser_max_silence_s > 0)) bad("laser.max_silence_s", std::to_string(laser_max_silence_s));
-  try {
-    datasets::ParseScenarioKind(scenario);  // the simulator's own list of names
-  } catch (const std::invalid_argument&) {
-    bad("laser.scenario", scenario + " (expected static, moving, crowded or loop)");
-  }
-  if (!(laser_rate_hz > 0)) bad("laser.rate_hz", std::to_string(laser_rate_hz));
-  if (!(duration_s >= 0)) bad("laser.duration_s", std::to_string(duration_s));
-  if (!(grid_resolution_m >= 0.005 && grid_resolution_m <= 0.2))
-    bad("laser.resolution_m", std::to_string(grid_resolution_m) + " (must be in [0.005, 0.2])");
-  if (neighbour_radius < 0) bad("laser.neighbour_radius", std::to_string(neighbour_radius));
-  if (!(track_gate_m >= 0)) bad("laser.track_gate_m", std::to_string(track_gate_m));
+  if (laser_source == "hokuyo" && hokuyo.device.empty()) bad("laser.device", "''");
+  if (hokuyo.timeout_ms < 1) bad("laser.timeout_ms", std::to_string(hokuyo.timeout_ms));
+  if (!(live.max_silence_s > 0)) bad("laser.max_silence_s", num(live.max_silence_s));
+  if (!(simulator.laser.rate_hz > 0)) bad("laser.rate_hz", num(simulator.laser.rate_hz));
+  if (!(simulator.duration_s >= 0)) bad("laser.duration_s", num(simulator.duration_s));
+  if (!(grid.grid.resolution_m >= 0.005 && grid.grid.resolution_m <= 0.2))
+    bad("laser.resolution_m", num(grid.grid.resolution_m) + " (must be in [0.005, 0.2])");
+  if (grid.objects.static_neighbour_radius < 0)
+    bad("laser.neighbour_radius", std::to_string(grid.objects.static_neighbour_radius));
+  if (!(grid.objects.track_gate_m >= 0)) bad("laser.track_gate_m", num(grid.objects.track_gate_m));
   if (camera_source != "simulated" && camera_source != "video" && camera_source != "index" &&
       camera_source != "none")
     bad("camera.source", camera_source);
   if (camera_source == "simulated" && laser_source != "simulator")
     bad("camera.source", "simulated (needs laser.source: simulator)");
   if (camera_source == "video" && video.empty()) bad("camera.video", "''");
-  if (width < 16) bad("camera.width", std::to_string(width));
-  if (height < 16) bad("camera.height", std::to_string(height));
-  if (!(fov_deg > 0 && fov_deg < 170)) bad("camera.fov_deg", std::to_string(fov_deg));
-  if (detector_peer != "opencv-default" && detector_peer != "dt-svm" && detector_peer != "none")
+  if (camera.width < 16) bad("camera.width", std::to_string(camera.width));
+  if (camera.height < 16) bad("camera.height", std::to_string(camera.height));
+  if (!(camera.fov_rad > 0 && camera.fov_rad < Radians(170))) bad("camera.fov_deg", Degrees(camera.fov_rad));
+  if (!detector_peer.empty() && detector_peer != "opencv-default" && detector_peer != "dt-svm" &&
+      detector_peer != "none")
     bad("detector.peer", detector_peer);
-  if (!(scale_step > 1)) bad("detector.scale_step", std::to_string(scale_step));
-  if (ptu_device.empty()) bad("ptu.device", "''");
-  if (ptu_timeout_ms < 1) bad("ptu.timeout_ms", std::to_string(ptu_timeout_ms));
-  if (!(resolution_arcsec > 0)) bad("ptu.resolution_arcsec", std::to_string(resolution_arcsec));
-  if (!(speed_steps > 0)) bad("ptu.speed_steps", std::to_string(speed_steps));
-  if (!(acceleration_steps > 0)) bad("ptu.acceleration_steps", std::to_string(acceleration_steps));
-  if (!(base_speed_steps >= 0 && base_speed_steps <= speed_steps))
-    bad("ptu.base_speed_steps", std::to_string(base_speed_steps) + " (must be in [0, speed_steps])");
-  if (!(th_u_px > 0)) bad("pointing.th_u_px", std::to_string(th_u_px));
-  if (!(deadband_fraction >= 0 && deadband_fraction < 1))
-    bad("pointing.deadband_fraction", std::to_string(deadband_fraction));
-  if (!(target_max_coast_s >= 0)) bad("pointing.target_max_coast_s", std::to_string(target_max_coast_s));
-  if (!(target_min_speed_mps >= 0))
-    bad("pointing.target_min_speed_mps", std::to_string(target_min_speed_mps));
-  if (!(anticipation_s >= 0)) bad("pointing.anticipation_s", std::to_string(anticipation_s));
-  if (!(target_min_span_s >= 0)) bad("pointing.target_min_span_s", std::to_string(target_min_span_s));
-  if (!(walker_memory_s >= 0)) bad("pointing.walker_memory_s", std::to_string(walker_memory_s));
-  if (!(target_switch_margin_m >= 0))
-    bad("pointing.target_switch_margin_m", std::to_string(target_switch_margin_m));
-  if (!(target_heir_gate_m >= 0)) bad("pointing.target_heir_gate_m", std::to_string(target_heir_gate_m));
+  if (!(scale_step > 1)) bad("detector.scale_step", num(scale_step));
+  if (ptu.device.empty()) bad("ptu.device", "''");
+  if (ptu.timeout_ms < 1) bad("ptu.timeout_ms", std::to_string(ptu.timeout_ms));
+  if (!(ptu.resolution_arcsec > 0)) bad("ptu.resolution_arcsec", num(ptu.resolution_arcsec));
+  if (!(ptu.pan_speed_steps > 0)) bad("ptu.speed_steps", num(ptu.pan_speed_steps));
+  if (!(ptu.pan_acceleration_steps > 0)) bad("ptu.acceleration_steps", num(ptu.pan_acceleration_steps));
+  if (!(ptu.pan_base_speed_steps >= 0 && ptu.pan_base_speed_steps <= ptu.pan_speed_steps))
+    bad("ptu.base_speed_steps", num(ptu.pan_base_speed_steps) + " (must be in [0, speed_steps])");
+  const auto& r = runtime;
+  if (!(r.th_u_px > 0)) bad("pointing.th_u_px", num(r.th_u_px));
+  if (!(r.planner.deadband_fraction >= 0 && r.planner.deadband_fraction < 1))
+    bad("pointing.deadband_fraction", num(r.planner.deadband_fraction));
+  if (!(r.target_max_coast_s >= 0)) bad("pointing.target_max_coast_s", num(r.target_max_coast_s));
+  if (!(r.target_min_speed_mps >= 0)) bad("pointing.target_min_speed_mps", num(r.target_min_speed_mps));
+  if (!(r.anticipation_s >= 0)) bad("pointing.anticipation_s", num(r.anticipation_s));
+  if (!(r.target_speed_min_span_s >= 0)) bad("pointing.target_min_span_s", num(r.target_speed_min_span_s));
+  if (r.walker_memory && !(r.memory.hold_s > 0)) bad("pointing.walker_memory_s", num(r.memory.hold_s));
+  if (!(r.target_switch_margin_m >= 0)) bad("pointing.target_switch_margin_m", num(r.target_switch_margin_m));
+  if (!(r.target_heir_gate_m >= 0)) bad("pointing.target_heir_gate_m", num(r.target_heir_gate_m));
   if (render_every < 1) bad("output.render_every", std::to_string(render_every));
 }
 
@@ -121,80 +311,28 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
   RobotConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw std::runtime_error(name + ": the configuration must be a YAML map");
-  static const char* kSections[] = {"laser", "camera", "detector", "ptu", "pointing", "output"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections))
-      Fail(name, kv.first, "unknown key '" + key + "'");
+  const auto& keys = RobotConfigKeys();
+  for (const auto& section : root) {
+    const std::string s = section.first.as<std::string>();
+    if (std::find(std::begin(kSections), std::end(kSections), s) == std::end(kSections))
+      Fail(name, section.first, "unknown key '" + s + "'");
+    if (section.second.IsNull()) continue;
+    if (!section.second.IsMap()) Fail(name, section.second, "'" + s + "' must be a map");
+    for (const auto& kv : section.second) {
+      const std::string k = kv.first.as<std::string>();
+      const auto it = std::find_if(keys.begin(), keys.end(),
+                                   [&](const RobotConfigKey& b) { return b.section == s && b.key == k; });
+      if (it == keys.end()) Fail(name, kv.first, "unknown key '" + s + "." + k + "'");
+      try {
+        it->read(c, kv.second);
+      } catch (const YAML::Exception&) {
+        Fail(name, kv.second, "'" + s + "." + k + "' has a value of the wrong type");
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        Fail(name, kv.second, what.rfind(s + "." + k + " ", 0) == 0 ? what : "'" + s + "." + k + "': " + what);
+      }
+    }
   }
-  auto str = [&](std::string* out, const std::string& k) {
-    return [&, out, k](const YAML::Node& n) { *out = As<std::string>(name, k, n); };
-  };
-  auto num = [&](double* out, const std::string& k) {
-    return [&, out, k](const YAML::Node& n) { *out = As<double>(name, k, n); };
-  };
-  auto integer = [&](int* out, const std::string& k) {
-    return [&, out, k](const YAML::Node& n) { *out = As<int>(name, k, n); };
-  };
-  Section(name, root, "laser",
-          {{"source", str(&c.laser_source, "laser.source")},
-           {"scenario", str(&c.scenario, "laser.scenario")},
-           {"seed", [&](const YAML::Node& n) { c.seed = As<unsigned long>(name, "laser.seed", n); }},
-           {"duration_s", num(&c.duration_s, "laser.duration_s")},
-           {"log", str(&c.log, "laser.log")},
-           {"topic", str(&c.log_topic, "laser.topic")},
-           {"device", str(&c.laser_device, "laser.device")},
-           {"mount", [&](const YAML::Node& n) { c.laser_mount = MountOf(name, "laser.mount", n); }},
-           {"timeout_ms", integer(&c.laser_timeout_ms, "laser.timeout_ms")},
-           {"max_silence_s", num(&c.laser_max_silence_s, "laser.max_silence_s")},
-           {"rate_hz", num(&c.laser_rate_hz, "laser.rate_hz")},
-           {"resolution_m", num(&c.grid_resolution_m, "laser.resolution_m")},
-           {"neighbour_radius", integer(&c.neighbour_radius, "laser.neighbour_radius")},
-           {"track_gate_m", num(&c.track_gate_m, "laser.track_gate_m")}});
-  Section(name, root, "camera",
-          {{"source", str(&c.camera_source, "camera.source")},
-           {"video", str(&c.video, "camera.video")},
-           {"index", integer(&c.camera_index, "camera.index")},
-           {"people_crops", str(&c.people_crops, "camera.people_crops")},
-           {"width", integer(&c.width, "camera.width")},
-           {"height", integer(&c.height, "camera.height")},
-           {"fov_deg", num(&c.fov_deg, "camera.fov_deg")}});
-  Section(name, root, "detector",
-          {{"peer", str(&c.detector_peer, "detector.peer")},
-           {"model", str(&c.detector_model, "detector.model")},
-           {"scale_step", num(&c.scale_step, "detector.scale_step")}});
-  Section(name, root, "ptu",
-          {{"device", str(&c.ptu_device, "ptu.device")},
-           {"timeout_ms", integer(&c.ptu_timeout_ms, "ptu.timeout_ms")},
-           {"reconnect_interval_ms", integer(&c.ptu_reconnect_interval_ms, "ptu.reconnect_interval_ms")},
-           {"resolution_arcsec", num(&c.resolution_arcsec, "ptu.resolution_arcsec")},
-           {"speed_steps", num(&c.speed_steps, "ptu.speed_steps")},
-           {"acceleration_steps", num(&c.acceleration_steps, "ptu.acceleration_steps")},
-           {"base_speed_steps", num(&c.base_speed_steps, "ptu.base_speed_steps")}});
-  Section(name, root, "pointing",
-          {{"rule", [&](const YAML::Node& n) {
-              c.rule = pointing::ParsePointingRule(As<std::string>(name, "pointing.rule", n)); }},
-           {"column_model", [&](const YAML::Node& n) {
-              c.column_model = pointing::ParseColumnModel(As<std::string>(name, "pointing.column_model", n)); }},
-           {"th_u_px", num(&c.th_u_px, "pointing.th_u_px")},
-           {"roi_detection", [&](const YAML::Node& n) {
-              c.roi_detection = As<bool>(name, "pointing.roi_detection", n); }},
-           {"mount", [&](const YAML::Node& n) { c.mount = MountOf(name, "pointing.mount", n); }},
-           {"deadband_fraction", num(&c.deadband_fraction, "pointing.deadband_fraction")},
-           {"target_max_coast_s", num(&c.target_max_coast_s, "pointing.target_max_coast_s")},
-           {"target_min_speed_mps", num(&c.target_min_speed_mps, "pointing.target_min_speed_mps")},
-           {"target_min_span_s", num(&c.target_min_span_s, "pointing.target_min_span_s")},
-           {"target_switch_margin_m", num(&c.target_switch_margin_m, "pointing.target_switch_margin_m")},
-           {"target_heir_gate_m", num(&c.target_heir_gate_m, "pointing.target_heir_gate_m")},
-           {"anticipation_s", num(&c.anticipation_s, "pointing.anticipation_s")},
-           {"walker_memory_s", num(&c.walker_memory_s, "pointing.walker_memory_s")},
-           {"leave_for_next", [&](const YAML::Node& n) {
-              c.leave_for_next = As<bool>(name, "pointing.leave_for_next", n); }}});
-  Section(name, root, "output",
-          {{"json", str(&c.json, "output.json")},
-           {"summary", str(&c.summary, "output.summary")},
-           {"render", str(&c.render, "output.render")},
-           {"render_every", integer(&c.render_every, "output.render_every")}});
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {
@@ -205,6 +343,26 @@ RobotConfig ParseRobotConfig(const std::string& yaml, const std::string& name) {
 
 RobotConfig ReadRobotConfig(const std::filesystem::path& path) {
   return ParseRobotConfig(ReadFile(path), path.string());
+}
+
+std::string DumpRobotConfig(const RobotConfig& config) {
+  std::string out =
+      "# lookout run --config FILE: the robot's configuration (detail: tools/run/robot_config.h,\n"
+      "# docs/POINTING.md). Every key is optional; an unknown key is an error naming it and its\n"
+      "# line. Angles in degrees. This file is `lookout run --print-config`: the defaults, which\n"
+      "# live in the components' options structs (a test keeps the two equal).\n";
+  std::string section;
+  for (const auto& k : RobotConfigKeys()) {
+    if (k.section != section) {
+      section = k.section;
+      out += section + ":\n";
+    }
+    std::string line = "  " + k.key + ": " + k.write(config);
+    if (line.size() < 34) line.resize(34, ' ');
+    else line += " ";
+    out += line + "# " + k.comment + "\n";
+  }
+  return out;
 }
 
 }  // namespace lookout::run

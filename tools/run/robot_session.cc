@@ -122,25 +122,16 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   std::unique_ptr<HokuyoDriver> hokuyo;
   ScanProvider provider;
   if (config.laser_source == "simulator") {
-    datasets::SimulatorOptions so;
-    so.scenario = datasets::ParseScenarioKind(config.scenario);
-    so.seed = config.seed;
-    so.duration_s = config.duration_s;
-    so.laser.rate_hz = config.laser_rate_hz;
-    simulator = std::make_unique<datasets::Simulator>(so);
+    simulator = std::make_unique<datasets::Simulator>(config.simulator);
     provider = SimulatorScans(*simulator);
   } else if (config.laser_source == "hokuyo") {
     // A live UTM-30LX: the driver connects on its first read and reconnects on its own;
     // scans carry the host's steady clock, which is then the run's (and the emulated
     // PTU's) clock. No odometry input yet: the robot stands at the origin.
-    HokuyoDriverOptions ho;
-    ho.device = config.laser_device;
-    ho.timeout_ms = config.laser_timeout_ms;
-    hokuyo = std::make_unique<HokuyoDriver>(ho);
-    LiveScanOptions lo;
-    lo.duration_s = config.duration_s;
-    lo.max_silence_s = config.laser_max_silence_s;
-    const Pose2D mount = config.laser_mount;
+    hokuyo = std::make_unique<HokuyoDriver>(config.hokuyo);
+    LiveScanOptions lo = config.live;
+    lo.duration_s = config.simulator.duration_s;  // laser.duration_s: one key for every source
+    const Pose2D mount = config.log_read.mount;
     provider = LiveScans(
         [driver = hokuyo.get(), mount](LaserScan* s) {
           if (!driver->ReadScan(s)) return false;
@@ -148,27 +139,17 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           return true;
         },
         lo);
-    result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.laser_device);
+    result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.hokuyo.device);
   } else {
-    datasets::LaserLogReadOptions read;
-    read.ros_topic = config.log_topic;
-    read.mount = config.laser_mount;
-    log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, read));
+    log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, config.log_read));
     result.notes.push_back("log: " + log->report.Summary());
-    provider = LogScans(log, config.laser_rate_hz);
+    provider = LogScans(log, config.simulator.laser.rate_hz);
   }
-  GridLaserSourceOptions lo;
-  lo.grid.resolution_m = config.grid_resolution_m;
-  lo.objects.static_neighbour_radius = config.neighbour_radius;
-  lo.objects.track_gate_m = config.track_gate_m;
-  GridLaserSource laser(lo, provider);
+  GridLaserSource laser(config.grid, provider);
 
   // Camera side.
-  SimulatedCameraOptions sco;
-  sco.width = config.width;
-  sco.height = config.height;
-  sco.fov_rad = config.fov_deg * std::numbers::pi / 180;
-  sco.mount = config.mount;
+  SimulatedCameraOptions sco = config.camera;
+  sco.mount = config.runtime.camera.mount;  // the camera rides on the PTU
   std::unique_ptr<CameraSource> camera;
   if (config.camera_source == "simulated") {
     std::vector<cv::Mat> crops;
@@ -184,17 +165,19 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     }
     camera = std::make_unique<SimulatedCamera>(sco, simulator->scenario(), std::move(crops));
   } else if (config.camera_source == "video") {
-    camera = std::make_unique<VideoCameraSource>(config.video, config.width, config.height);
+    camera = std::make_unique<VideoCameraSource>(config.video, config.camera.width, config.camera.height);
   } else if (config.camera_source == "index") {
-    camera = std::make_unique<VideoCameraSource>(config.camera_index, config.width, config.height);
+    camera = std::make_unique<VideoCameraSource>(config.camera_index, config.camera.width, config.camera.height);
   }
 
   // Detector.
   std::unique_ptr<datasets::WindowScorer> scorer;
   std::unique_ptr<datasets::SlidingWindowDetector> sliding;
   PedestrianDetector detector;
-  if (!config.detector_model.empty()) {
-    scorer = datasets::MakeModelScorer(config.detector_model);
+  if (!config.detector_model.empty() || config.detector_peer.empty()) {
+    // Neither a model nor a peer named: the shipped runtime model.
+    scorer = datasets::MakeModelScorer(
+        config.detector_model.empty() ? ShippedRuntimeModel().string() : config.detector_model);
   } else if (config.detector_peer != "none") {
     scorer = datasets::MakePeerScorer(config.detector_peer);
   }
@@ -215,23 +198,16 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   // however fast the replay goes.
   auto sim_time = std::make_shared<std::atomic<double>>(0.0);
   std::unique_ptr<PtuEmulator> emulator;
-  PtuDriverOptions dopt;
-  dopt.device = config.ptu_device;
-  if (config.ptu_device == "emulator") {
+  PtuDriverOptions dopt = config.ptu;
+  if (config.ptu.device == "emulator") {
     PtuEmulatorOptions eo;
-    eo.resolution_arcsec = config.resolution_arcsec;
+    eo.resolution_arcsec = config.ptu.resolution_arcsec;
     eo.clock = [sim_time] { return sim_time->load(); };
     emulator = std::make_unique<PtuEmulator>(eo);
     emulator->Start();
     dopt.device = emulator->slave_path();
     result.notes.push_back("PTU emulator on " + dopt.device);
   }
-  dopt.timeout_ms = config.ptu_timeout_ms;
-  dopt.reconnect_interval_ms = config.ptu_reconnect_interval_ms;
-  dopt.resolution_arcsec = config.resolution_arcsec;
-  dopt.pan_speed_steps = config.speed_steps;
-  dopt.pan_acceleration_steps = config.acceleration_steps;
-  dopt.pan_base_speed_steps = config.base_speed_steps;
   PtuDriver ptu(dopt);
   try {
     ptu.Connect();
@@ -240,26 +216,11 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     result.notes.push_back(std::string("PTU not connected at start: ") + e.what());
   }
 
-  RuntimeOptions ro;
-  ro.camera.image_width = config.width;
-  ro.camera.fov_rad = config.fov_deg * std::numbers::pi / 180;
-  ro.camera.column_model = config.column_model;
-  ro.camera.mount = config.mount;
+  RuntimeOptions ro = config.runtime;
+  ro.camera.image_width = config.camera.width;
+  ro.camera.fov_rad = config.camera.fov_rad;
   ro.camera.pan_min_rad = ptu.StepsToRadians(static_cast<double>(std::min(ptu.pan_min_steps(), ptu.pan_max_steps())));
   ro.camera.pan_max_rad = ptu.StepsToRadians(static_cast<double>(std::max(ptu.pan_min_steps(), ptu.pan_max_steps())));
-  ro.planner.rule = config.rule;
-  ro.planner.deadband_fraction = config.deadband_fraction;
-  ro.th_u_px = config.th_u_px;
-  ro.roi_detection = config.roi_detection;
-  ro.target_max_coast_s = config.target_max_coast_s;
-  ro.target_min_speed_mps = config.target_min_speed_mps;
-  ro.target_speed_min_span_s = config.target_min_span_s;
-  ro.target_switch_margin_m = config.target_switch_margin_m;
-  ro.target_heir_gate_m = config.target_heir_gate_m;
-  ro.anticipation_s = config.anticipation_s;
-  ro.walker_memory = config.walker_memory_s > 0;
-  if (ro.walker_memory) ro.memory.hold_s = config.walker_memory_s;
-  ro.leave_for_next = config.leave_for_next;
 
   RobotRuntime runtime(ro, laser, camera.get(), detector, ptu,
                        [sim_time](double t) { sim_time->store(t); });
@@ -294,9 +255,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
 
   const RuntimeSummary& s = result.summary;
   nlohmann::json j;
-  j["scenario"] = config.laser_source == "simulator" ? nlohmann::json(config.scenario) : nlohmann::json();
-  j["rule"] = ToString(config.rule);
-  j["column_model"] = ToString(config.column_model);
+  j["scenario"] = config.laser_source == "simulator" ? nlohmann::json(datasets::ScenarioName(config.simulator.scenario)) : nlohmann::json();
+  j["rule"] = ToString(config.runtime.planner.rule);
+  j["column_model"] = ToString(config.runtime.camera.column_model);
   j["cycles"] = s.cycles;
   j["camera_frames"] = s.camera_frames;
   j["scored_cycles"] = s.scored_cycles;

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
 #include "datasets/scenario.h"
@@ -26,7 +27,7 @@ namespace lookout::run {
 struct SimulatedCameraOptions {
   int width = 572;                     // the paper's 572 x 434 images
   int height = 434;
-  double fov_rad = 1.0471975511966;    // horizontal
+  double fov_rad = 60 * std::numbers::pi / 180;  // horizontal, 60 deg
   Pose2D mount;                        // PTU in the robot frame
   double camera_height_m = 1.0;
   double person_height_m = 1.75;

@@ -30,65 +30,150 @@ TEST(RobotConfigTest, ReadsEverySection) {
       "camera: {source: simulated, width: 320, height: 240, fov_deg: 50}\n"
       "detector: {peer: none}\n"
       "ptu: {device: emulator, timeout_ms: 50}\n"
-      "pointing: {rule: predictive, column_model: pinhole, th_u_px: 25, mount: [0.1, 0, 90]}\n"
+      "pointing: {rule: predictive, column_model: pinhole, th_u_px: 25, mount: [0.1, 0, 90], walker_memory_s: 0}\n"
       "output: {render_every: 5}\n",
       "robot.yml");
-  EXPECT_EQ(c.scenario, "moving");
-  EXPECT_EQ(c.seed, 4u);
-  EXPECT_EQ(c.log_topic, "/front_scan");
-  EXPECT_DOUBLE_EQ(c.laser_mount.x, 0.25);
-  EXPECT_NEAR(c.laser_mount.theta, M_PI, 1e-12);
-  EXPECT_EQ(c.width, 320);
+  EXPECT_EQ(c.simulator.scenario, datasets::ScenarioKind::kMoving);
+  EXPECT_EQ(c.simulator.seed, 4u);
+  EXPECT_EQ(c.log_read.ros_topic, "/front_scan");
+  EXPECT_DOUBLE_EQ(c.log_read.mount.x, 0.25);
+  EXPECT_NEAR(c.log_read.mount.theta, M_PI, 1e-12);  // degrees in the file, radians inside
+  EXPECT_EQ(c.camera.width, 320);
+  EXPECT_NEAR(c.camera.fov_rad, 50 * M_PI / 180, 1e-15);
   EXPECT_EQ(c.detector_peer, "none");
-  EXPECT_EQ(c.ptu_timeout_ms, 50);
-  EXPECT_EQ(c.rule, pointing::PointingRule::kPredictive);
-  EXPECT_EQ(c.column_model, pointing::ColumnModel::kPinhole);
-  EXPECT_DOUBLE_EQ(c.th_u_px, 25);
-  EXPECT_NEAR(c.mount.theta, 1.5707963, 1e-6);
+  EXPECT_EQ(c.ptu.timeout_ms, 50);
+  EXPECT_EQ(c.runtime.planner.rule, pointing::PointingRule::kPredictive);
+  EXPECT_EQ(c.runtime.camera.column_model, pointing::ColumnModel::kPinhole);
+  EXPECT_DOUBLE_EQ(c.runtime.th_u_px, 25);
+  EXPECT_NEAR(c.runtime.camera.mount.theta, 1.5707963, 1e-6);
+  EXPECT_FALSE(c.runtime.walker_memory);  // walker_memory_s 0: off
   EXPECT_EQ(c.render_every, 5);
 }
 
-// configs/robot.example.yml documents every key with its default: it must parse, and the
-// values it shows must be the defaults (except the few it sets on purpose).
-TEST(RobotConfigTest, ExampleConfigParsesAndShowsTheDefaults) {
-  const RobotConfig c =
-      ReadRobotConfig(std::filesystem::path(LOOKOUT_SOURCE_DIR) / "configs" / "robot.example.yml");
+std::string ExampleFile() {
+  return ReadFile(std::filesystem::path(LOOKOUT_SOURCE_DIR) / "configs" / "robot.example.yml");
+}
+
+// configs/robot.example.yml is generated from the structs: `lookout run --print-config`
+// (DumpRobotConfig(RobotConfig{})). Regenerate it with that command when a default moves.
+TEST(RobotConfigTest, ExampleFileIsTheDumpOfTheDefaults) {
+  EXPECT_EQ(ExampleFile(), DumpRobotConfig(RobotConfig{}))
+      << "configs/robot.example.yml is stale: lookout run --print-config > configs/robot.example.yml";
+  const auto r = testing::RunLookout("run --print-config");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, ExampleFile());
+  // Every key of the table is in the file, once.
+  for (const auto& k : RobotConfigKeys())
+    EXPECT_NE(ExampleFile().find("\n  " + k.key + ": "), std::string::npos) << k.section << "." << k.key;
+}
+
+// The example file read back gives the components' own defaults: each part of RobotConfig
+// is the component's options struct, and the run's presets differ from it only where named.
+TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
+  const RobotConfig c = ParseRobotConfig(ExampleFile(), "robot.example.yml");
+  // The simulator, the laser sources, the camera, the PTU driver, the runtime: their own.
+  const datasets::SimulatorOptions sim;
+  EXPECT_EQ(c.simulator.scenario, sim.scenario);
+  EXPECT_EQ(c.simulator.seed, sim.seed);
+  EXPECT_EQ(c.simulator.duration_s, sim.duration_s);
+  EXPECT_EQ(c.simulator.laser.rate_hz, sim.laser.rate_hz);
+  const datasets::LaserLogReadOptions read;
+  EXPECT_EQ(c.log_read.ros_topic, read.ros_topic);
+  EXPECT_EQ(c.log_read.mount.x, read.mount.x);
+  EXPECT_EQ(c.log_read.mount.y, read.mount.y);
+  EXPECT_EQ(c.log_read.mount.theta, read.mount.theta);
+  const devices::HokuyoDriverOptions hokuyo;
+  EXPECT_EQ(c.hokuyo.device, hokuyo.device);
+  EXPECT_EQ(c.hokuyo.timeout_ms, hokuyo.timeout_ms);
+  EXPECT_EQ(c.live.max_silence_s, LiveScanOptions{}.max_silence_s);
+  const SimulatedCameraOptions camera;
+  EXPECT_EQ(c.camera.width, camera.width);
+  EXPECT_EQ(c.camera.height, camera.height);
+  EXPECT_EQ(c.camera.fov_rad, camera.fov_rad);  // exactly: 60 deg writes and reads as 60
+  const devices::PtuDriverOptions ptu;
+  EXPECT_EQ(c.ptu.device, "emulator");  // EmulatedPtu(): the driver's defaults on the emulator
+  EXPECT_EQ(EmulatedPtu().device, "emulator");
+  EXPECT_EQ(c.ptu.timeout_ms, ptu.timeout_ms);
+  EXPECT_EQ(c.ptu.reconnect_interval_ms, ptu.reconnect_interval_ms);
+  EXPECT_EQ(c.ptu.resolution_arcsec, ptu.resolution_arcsec);
+  EXPECT_EQ(c.ptu.pan_speed_steps, ptu.pan_speed_steps);
+  EXPECT_EQ(c.ptu.pan_acceleration_steps, ptu.pan_acceleration_steps);
+  EXPECT_EQ(c.ptu.pan_base_speed_steps, ptu.pan_base_speed_steps);
+  const pointing::RuntimeOptions rt;
+  EXPECT_EQ(c.runtime.planner.rule, rt.planner.rule);
+  EXPECT_EQ(c.runtime.planner.deadband_fraction, rt.planner.deadband_fraction);
+  EXPECT_EQ(c.runtime.camera.column_model, rt.camera.column_model);
+  EXPECT_EQ(c.runtime.camera.mount.x, rt.camera.mount.x);
+  EXPECT_EQ(c.runtime.camera.mount.theta, rt.camera.mount.theta);
+  EXPECT_EQ(c.runtime.th_u_px, rt.th_u_px);
+  EXPECT_EQ(c.runtime.roi_detection, rt.roi_detection);
+  EXPECT_EQ(c.runtime.target_max_coast_s, rt.target_max_coast_s);
+  EXPECT_EQ(c.runtime.target_min_speed_mps, rt.target_min_speed_mps);
+  EXPECT_EQ(c.runtime.target_speed_min_span_s, rt.target_speed_min_span_s);
+  EXPECT_EQ(c.runtime.target_switch_margin_m, rt.target_switch_margin_m);
+  EXPECT_EQ(c.runtime.target_heir_gate_m, rt.target_heir_gate_m);
+  EXPECT_EQ(c.runtime.anticipation_s, rt.anticipation_s);
+  EXPECT_EQ(c.runtime.walker_memory, rt.walker_memory);
+  EXPECT_EQ(c.runtime.memory.hold_s, rt.memory.hold_s);
+  EXPECT_EQ(c.runtime.leave_for_next, rt.leave_for_next);
+  // The grid: the RuntimeGrid() preset, which is the grid's and the detector's own
+  // defaults but for the three measured runtime choices.
+  const GridLaserSourceOptions preset = RuntimeGrid();
+  EXPECT_EQ(c.grid.grid.resolution_m, preset.grid.resolution_m);
+  EXPECT_EQ(c.grid.objects.static_neighbour_radius, preset.objects.static_neighbour_radius);
+  EXPECT_EQ(c.grid.objects.track_gate_m, preset.objects.track_gate_m);
+  EXPECT_EQ(preset.grid.resolution_m, 0.03);
+  EXPECT_EQ(preset.objects.static_neighbour_radius, 1);
+  EXPECT_EQ(preset.objects.track_gate_m, 0.25);
+  const grid::OccupancyGridOptions g;
+  EXPECT_EQ(preset.grid.history_scans, g.history_scans);
+  EXPECT_EQ(preset.grid.p_occ, g.p_occ);
+  EXPECT_EQ(preset.objects.ratio_n, grid::MovingObjectOptions{}.ratio_n);
+  // And through the table: every key of the file writes as the default's.
   const RobotConfig d;
-  EXPECT_EQ(c.scenario, "moving");
-  EXPECT_EQ(c.rule, pointing::PointingRule::kPredictive);
-  EXPECT_EQ(c.detector_model, "models/inria_scene15_weighted_h992.lkm");
-  EXPECT_EQ(c.summary, "run-summary.json");
-  EXPECT_EQ(c.laser_source, d.laser_source);
-  EXPECT_DOUBLE_EQ(c.laser_rate_hz, d.laser_rate_hz);
-  EXPECT_EQ(c.laser_timeout_ms, d.laser_timeout_ms);
-  EXPECT_DOUBLE_EQ(c.laser_mount.x, d.laser_mount.x);
-  EXPECT_DOUBLE_EQ(c.laser_mount.theta, d.laser_mount.theta);
-  EXPECT_DOUBLE_EQ(c.laser_max_silence_s, d.laser_max_silence_s);
-  EXPECT_DOUBLE_EQ(c.grid_resolution_m, d.grid_resolution_m);
-  EXPECT_EQ(c.neighbour_radius, d.neighbour_radius);
-  EXPECT_DOUBLE_EQ(c.track_gate_m, d.track_gate_m);
-  EXPECT_EQ(c.width, d.width);
-  EXPECT_EQ(c.height, d.height);
-  EXPECT_DOUBLE_EQ(c.fov_deg, d.fov_deg);
-  EXPECT_DOUBLE_EQ(c.scale_step, d.scale_step);
-  EXPECT_EQ(c.ptu_device, d.ptu_device);
-  EXPECT_EQ(c.ptu_timeout_ms, d.ptu_timeout_ms);
-  EXPECT_DOUBLE_EQ(c.speed_steps, d.speed_steps);
-  EXPECT_DOUBLE_EQ(c.acceleration_steps, d.acceleration_steps);
-  EXPECT_DOUBLE_EQ(c.base_speed_steps, d.base_speed_steps);
-  EXPECT_EQ(c.column_model, d.column_model);
-  EXPECT_DOUBLE_EQ(c.th_u_px, d.th_u_px);
-  EXPECT_EQ(c.roi_detection, d.roi_detection);
-  EXPECT_DOUBLE_EQ(c.deadband_fraction, d.deadband_fraction);
-  EXPECT_DOUBLE_EQ(c.target_max_coast_s, d.target_max_coast_s);
-  EXPECT_DOUBLE_EQ(c.target_min_speed_mps, d.target_min_speed_mps);
-  EXPECT_DOUBLE_EQ(c.target_min_span_s, d.target_min_span_s);
-  EXPECT_DOUBLE_EQ(c.target_switch_margin_m, d.target_switch_margin_m);
-  EXPECT_DOUBLE_EQ(c.target_heir_gate_m, d.target_heir_gate_m);
-  EXPECT_DOUBLE_EQ(c.anticipation_s, d.anticipation_s);
-  EXPECT_DOUBLE_EQ(c.walker_memory_s, d.walker_memory_s);
-  EXPECT_EQ(c.leave_for_next, d.leave_for_next);
-  EXPECT_EQ(c.render_every, d.render_every);
+  for (const auto& k : RobotConfigKeys()) EXPECT_EQ(k.write(c), k.write(d)) << k.section << "." << k.key;
+}
+
+TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
+  RobotConfig c = ParseRobotConfig(
+      "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05}\n"
+      "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
+      "detector: {peer: dt-svm}\n"
+      "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false}\n"
+      "output: {json: \"c.jsonl\"}\n",
+      "robot.yml");
+  const std::string dump = DumpRobotConfig(c);
+  const RobotConfig back = ParseRobotConfig(dump, "dump.yml");
+  EXPECT_EQ(DumpRobotConfig(back), dump);
+  EXPECT_EQ(back.log, "a b.log");
+  EXPECT_EQ(back.log_read.mount.theta, c.log_read.mount.theta);
+  EXPECT_EQ(back.camera.fov_rad, c.camera.fov_rad);
+  EXPECT_EQ(back.runtime.memory.hold_s, 3);
+  EXPECT_FALSE(back.runtime.leave_for_next);
+  EXPECT_NE(dump.find("  mount: [0.1, -0.2, 33.5]"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("  fov_deg: 72.5"), std::string::npos) << dump;
+}
+
+// `run --scenario S` is RobotConfig{} with laser.scenario S: the same grid preset, the
+// same (shipped) detector as `run --config` with a file that names only the scenario.
+TEST(RobotConfigTest, ScenarioAndConfigStartFromTheSameDefaults) {
+  const auto dir = testing::ScratchDir("presets");
+  WriteFileAtomically(dir / "robot.yml", "laser: {scenario: moving}\n");
+  const auto scenario = testing::RunLookout("run --scenario moving --print-config");
+  const auto config = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --print-config");
+  ASSERT_EQ(scenario.exit_code, 0) << scenario.output;
+  ASSERT_EQ(config.exit_code, 0) << config.output;
+  EXPECT_EQ(scenario.output, config.output);
+  EXPECT_NE(scenario.output.find("  scenario: moving"), std::string::npos) << scenario.output;
+  EXPECT_NE(scenario.output.find("  resolution_m: 0.03"), std::string::npos) << scenario.output;
+  const RobotConfig s = SimulatedRobot("moving");
+  EXPECT_EQ(DumpRobotConfig(s), scenario.output);
+  EXPECT_TRUE(s.detector_model.empty() && s.detector_peer.empty());  // the shipped runtime model
+  // Flags override either: the printed config shows them.
+  const auto o = testing::RunLookout("run --scenario loop --rule predictive --no-roi --walker-memory 0 --print-config");
+  EXPECT_NE(o.output.find("  rule: predictive"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("  roi_detection: false"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("  walker_memory_s: 0"), std::string::npos) << o.output;
 }
 
 TEST(RobotConfigTest, UnknownKeysAreErrorsNamingTheKeyAndLine) {
@@ -173,8 +258,8 @@ TEST(RunCommandTest, HokuyoSourceRunsOnTheStreamedScans) {
   emulator.Start();
   RobotConfig c;
   c.laser_source = "hokuyo";
-  c.laser_device = emulator.slave_path();
-  c.duration_s = 2.0;
+  c.hokuyo.device = emulator.slave_path();
+  c.simulator.duration_s = 2.0;
   c.camera_source = "none";
   c.detector_peer = "none";
   const auto dir = testing::ScratchDir("hokuyo");
@@ -188,7 +273,7 @@ TEST(RunCommandTest, HokuyoSourceRunsOnTheStreamedScans) {
   EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
   std::string notes;
   for (const auto& n : r.notes) notes += n + "\n";
-  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.laser_device), std::string::npos) << notes;
+  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.hokuyo.device), std::string::npos) << notes;
   EXPECT_NE(notes.find(" 0 checksum errors"), std::string::npos) << notes;
 }
 
