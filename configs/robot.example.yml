@@ -53,7 +53,7 @@ pointing:
   walker_memory_s: 8              # remember walkers lost at the laser's view edge this long [s]; 0: off
   leave_for_next: true            # predictive: leave the target for a firm coming one when both do not fit
 output:
-  json: ""                        # per-cycle JSON lines (FILE)
+  jsonl: ""                       # per-cycle JSON lines (FILE)
   summary: ""                     # the summary, one JSON document (FILE)
   render: ""                      # folder of side-by-side PNG renders (DIR)
   render_every: 25                # render every Nth camera frame [frames]

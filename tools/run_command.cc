@@ -1,5 +1,6 @@
 // `lookout run`: the robot runtime (laser -> tracks -> pointing -> camera -> fusion).
 #include <iostream>
+#include <sstream>
 
 #include "common/progress.h"
 #include "tools/run/robot_config.h"
@@ -39,7 +40,9 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("anticipation", po::value(&anticipation), "predictive rule: how far ahead to anticipate a switch of target [s] (0: off; overrides the config)")
       ("walker-memory", po::value(&walker_memory), "how long to remember a walker the laser lost at its view's edge [s] (0: off; overrides the config)")
       ("deadband", po::value(&deadband), "predictive rule: re-aim beyond this fraction of FOV/2 (overrides the config)")
-      ("resolution", po::value(&resolution), "grid cell side [m] (overrides the config; runtime default 0.03)");
+      ("resolution", po::value(&resolution),
+       ("grid cell side [m] (overrides the config; runtime default " +
+        (std::ostringstream() << lr::RuntimeGrid().grid.resolution_m).str() + ")").c_str());
   lookout::tools::AddSwitch(opts, "leave-for-next", "predictive rule: leave the target for a firm coming one (default: the config's)");
   lookout::tools::AddSwitch(opts, "roi", "search only the laser-guided strip, not whole frames (default: the config's)");
   lookout::tools::AddSwitch(opts, "print-config", "write the configuration this run would use as YAML (every key; with neither --config nor --scenario: the defaults, configs/robot.example.yml) and exit");

@@ -209,7 +209,9 @@ std::vector<RobotConfigKey> MakeKeys() {
   k.push_back(Field("pointing", "leave_for_next", [](auto& c) -> auto& { return c.runtime.leave_for_next; },
                     "predictive: leave the target for a firm coming one when both do not fit"));
   // output
-  k.push_back(Field("output", "json", [](auto& c) -> auto& { return c.json; }, "per-cycle JSON lines (FILE)"));
+  k.push_back(Field("output", "jsonl", [](auto& c) -> auto& { return c.json; }, "per-cycle JSON lines (FILE)"));
+  k.push_back(Field("output", "json", [](auto& c) -> auto& { return c.json; }, "old spelling of output.jsonl"));
+  k.back().deprecated = true;
   k.push_back(Field("output", "summary", [](auto& c) -> auto& { return c.summary; }, "the summary, one JSON document (FILE)"));
   k.push_back(Field("output", "render", [](auto& c) -> auto& { return c.render; }, "folder of side-by-side PNG renders (DIR)"));
   k.push_back(Field("output", "render_every", [](auto& c) -> auto& { return c.render_every; },
@@ -353,6 +355,7 @@ std::string DumpRobotConfig(const RobotConfig& config) {
       "# live in the components' options structs (a test keeps the two equal).\n";
   std::string section;
   for (const auto& k : RobotConfigKeys()) {
+    if (k.deprecated) continue;
     if (k.section != section) {
       section = k.section;
       out += section + ":\n";

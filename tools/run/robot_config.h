@@ -85,7 +85,7 @@ struct RobotConfig {
   // pointing: the runtime's own options (rule, column model, Th_u, target choice, mount...)
   pointing::RuntimeOptions runtime;
   // output
-  std::string json;     // per-cycle JSON lines
+  std::string json;     // per-cycle JSON lines (output.jsonl)
   std::string summary;  // the summary JSON document
   std::string render;   // folder of renders
   int render_every = 25;
@@ -105,6 +105,8 @@ struct RobotConfigKey {
   std::string comment;  // one line for the example file: meaning, unit, choices
   std::function<void(RobotConfig&, const YAML::Node&)> read;  // throws std::invalid_argument
   std::function<std::string(const RobotConfig&)> write;       // YAML flow text of the value
+  // An old spelling, read for one release and never written (output.json: output.jsonl).
+  bool deprecated = false;
 };
 const std::vector<RobotConfigKey>& RobotConfigKeys();
 

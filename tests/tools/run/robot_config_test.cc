@@ -64,7 +64,8 @@ TEST(RobotConfigTest, ExampleFileIsTheDumpOfTheDefaults) {
   EXPECT_EQ(r.output, ExampleFile());
   // Every key of the table is in the file, once.
   for (const auto& k : RobotConfigKeys())
-    EXPECT_NE(ExampleFile().find("\n  " + k.key + ": "), std::string::npos) << k.section << "." << k.key;
+    EXPECT_EQ(ExampleFile().find("\n  " + k.key + ": ") != std::string::npos, !k.deprecated)
+        << k.section << "." << k.key;
 }
 
 // The example file read back gives the components' own defaults: each part of RobotConfig
@@ -140,7 +141,7 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
       "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false}\n"
-      "output: {json: \"c.jsonl\"}\n",
+      "output: {json: \"c.jsonl\"}\n",  // the old spelling of output.jsonl still reads
       "robot.yml");
   const std::string dump = DumpRobotConfig(c);
   const RobotConfig back = ParseRobotConfig(dump, "dump.yml");
@@ -152,6 +153,8 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_FALSE(back.runtime.leave_for_next);
   EXPECT_NE(dump.find("  mount: [0.1, -0.2, 33.5]"), std::string::npos) << dump;
   EXPECT_NE(dump.find("  fov_deg: 72.5"), std::string::npos) << dump;
+  EXPECT_EQ(back.json, "c.jsonl");
+  EXPECT_NE(dump.find("  jsonl: c.jsonl"), std::string::npos) << dump;
 }
 
 // `run --scenario S` is RobotConfig{} with laser.scenario S: the same grid preset, the
