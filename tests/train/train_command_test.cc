@@ -125,18 +125,24 @@ TEST(TrainCommandTest, KilledAtTwentyRandomPointsAndResumedGivesTheSameModelFile
   ASSERT_GE(cascade::LoadModel(out / "cascade.lkm").classical.num_stages(), 3u);
 
   std::mt19937 rng(20);
-  std::uniform_real_distribution<double> when(0.0, run_s);
-  int killed_running = 0;
+  std::uniform_real_distribution<double> when(0.0, 1.0);
   for (int i = 0; i < 20; ++i) {
-    std::filesystem::remove_all(out);
-    const double at_s = when(rng);
-    const pid_t pid = SpawnLookout(args + " --out " + out.string());
-    ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at_s));
-    kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (WIFSIGNALED(status)) ++killed_running;
+    // A kill must land while the run works: a run that ended first (machines and loads
+    // differ from the timed run) is tried again with the kill earlier.
+    double at_s = when(rng) * run_s;
+    bool killed = false;
+    for (int attempt = 0; attempt < 6 && !killed; ++attempt) {
+      if (attempt > 0) at_s /= 2;
+      std::filesystem::remove_all(out);
+      const pid_t pid = SpawnLookout(args + " --out " + out.string());
+      ASSERT_GT(pid, 0);
+      std::this_thread::sleep_for(std::chrono::duration<double>(at_s));
+      kill(pid, SIGKILL);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      killed = WIFSIGNALED(status);
+    }
+    ASSERT_TRUE(killed) << "kill " << i << ": every run ended before its kill";
     // What a user does next: resume the folder if it holds a run, else start it again.
     const bool has_run = std::filesystem::exists(Checkpoint::PathIn(out));
     const auto next = lookout::testing::RunLookout(args + (has_run ? " --resume " : " --out ") +
@@ -144,8 +150,6 @@ TEST(TrainCommandTest, KilledAtTwentyRandomPointsAndResumedGivesTheSameModelFile
     ASSERT_EQ(next.exit_code, 0) << "kill " << i << " at " << at_s << " s: " << next.output;
     EXPECT_EQ(ReadFile(out / "cascade.lkm"), expected) << "kill " << i << " at " << at_s << " s";
   }
-  // Most kills must land while the run is working, not after it ended.
-  EXPECT_GE(killed_running, 15) << "the run took " << run_s << " s";
 }
 
 TEST(TrainCommandTest, ListsUnreadableImagesAndRefusesTooFewPositives) {
