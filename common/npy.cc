@@ -48,14 +48,23 @@ NpyArray ReadNpyFloat32(const std::filesystem::path& path) {
   size_t count = 1;
   const std::string dims = m[1];
   std::regex num("[0-9]+");
+  // The element count is bounded by the bytes in the file, so every dimension and every
+  // partial product is checked against that before it is used (a shape such as
+  // (4611686018427387904, 4) must not wrap around to a small count).
+  const size_t max_count = (bytes.size() - 10 - hlen) / 4;
   for (auto it = std::sregex_iterator(dims.begin(), dims.end(), num); it != std::sregex_iterator();
        ++it) {
-    a.shape.push_back(std::stoul(it->str()));
-    count *= a.shape.back();
+    const std::string d = it->str();
+    if (d.size() > 18) throw fail("shape dimension " + d + " is larger than the file");
+    const size_t n = std::stoull(d);
+    a.shape.push_back(n);
+    if (n != 0 && count > max_count / n) throw fail("shape holds more values than the file");
+    count *= n;
   }
   if (bytes.size() != 10 + hlen + count * 4) throw fail("data size does not match shape");
   a.data.resize(count);
-  std::memcpy(a.data.data(), bytes.data() + 10 + hlen, count * 4);
+  // memcpy with a null destination is undefined even for zero bytes (an empty array).
+  if (count > 0) std::memcpy(a.data.data(), bytes.data() + 10 + hlen, count * 4);
   return a;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The libFuzzer campaign (docs/RELIABILITY.md): builds fuzz/ with clang + ASan + UBSan in
 # build-fuzz/ and runs every target (or the ones named), each from its committed seeds in
-# fuzz/corpus/<name>/, for a number of executions or seconds, whichever ends first.
+# fuzz/corpus/<name>/ and its past findings in fuzz/regressions/<name>/, for a number of executions or seconds, whichever ends first.
 #   bash scripts/fuzz.sh                      # 1e6 executions per target, at most 30 min each
 #   bash scripts/fuzz.sh --runs 20000 --seconds 10     # CI's short run
 #   bash scripts/fuzz.sh --runs 1000000 ros_bag laser_log
@@ -48,7 +48,8 @@ printf '%-16s %12s %8s %9s\n' target executions seconds findings
 for t in "${targets[@]}"; do
   work="$build/corpus/$t"; found="$build/findings/$t"
   mkdir -p "$work" "$found"
-  seeds="fuzz/corpus/$t"; [ -d "$seeds" ] || seeds=""
+  seeds=""
+  for d in "fuzz/corpus/$t" "fuzz/regressions/$t"; do [ -d "$d" ] && seeds="$seeds $d"; done
   log="$build/findings/$t.log"
   start=$(date +%s)
   set +e

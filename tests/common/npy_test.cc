@@ -8,6 +8,57 @@
 namespace lookout {
 namespace {
 
+// A header for `shape` (e.g. "(0,)") and `data_bytes` zero bytes after it.
+std::string NpyBytes(const std::string& shape, size_t data_bytes) {
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string b = "\x93NUMPY\x01";
+  b += '\0';
+  b += char(header.size() & 0xff);
+  b += char(header.size() >> 8);
+  return b + header + std::string(data_bytes, '\0');
+}
+
+TEST(NpyTest, AnEmptyArrayReadsAsEmpty) {
+  const auto p = testing::ScratchDir("empty") / "e.npy";
+  WriteFileAtomically(p, NpyBytes("(0,)", 0));
+  const NpyArray a = ReadNpyFloat32(p);
+  EXPECT_EQ(a.shape, (std::vector<size_t>{0}));
+  EXPECT_TRUE(a.data.empty());
+}
+
+TEST(NpyTest, AShapeLargerThanTheFileIsRejectedNotWrappedAround) {
+  const auto dir = testing::ScratchDir("big");
+  // 2^62 * 4 values * 4 bytes wraps to 0 in 64 bits: it must not pass as an empty array.
+  for (const std::string shape : {"(4611686018427387904, 4)", "(99999999999999999999999, 1)",
+                                  "(65536, 65536, 65536, 65536)"}) {
+    const auto p = dir / "x.npy";
+    WriteFileAtomically(p, NpyBytes(shape, 0));
+    try {
+      ReadNpyFloat32(p);
+      ADD_FAILURE() << shape << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Every input the fuzzer found (fuzz/regressions/npy/) is read or rejected cleanly.
+TEST(NpyTest, ReplaysTheFuzzersFindings) {
+  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "npy";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  int replayed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    try {
+      ReadNpyFloat32(e.path());
+    } catch (const std::runtime_error&) {
+    }
+    ++replayed;
+  }
+  EXPECT_GE(replayed, 1);
+}
+
 TEST(NpyTest, RoundTripsShapeAndValues) {
   const auto p = testing::ScratchDir("rt") / "a.npy";
   std::vector<float> v(6 * 7);
