@@ -89,7 +89,10 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
       continue;
     }
     double s, x, y, id = 0;
-    if (!ParseDouble(cells[c_scan], &s) || s < 0 || s != std::floor(s)) {
+    // Scan indices and ids become int64: beyond 2^53 a double holds no exact integer, and
+    // beyond 2^63 the conversion is undefined (fuzz finding), so both are bounded.
+    constexpr double kMaxIndex = 9007199254740992.0;  // 2^53
+    if (!ParseDouble(cells[c_scan], &s) || s < 0 || s != std::floor(s) || s > kMaxIndex) {
       problem("bad scan_index '" + cells[c_scan] + "'");
       continue;
     }
@@ -99,7 +102,7 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
     }
     const auto scan = static_cast<int64_t>(s);
     if (c_id >= 0) {
-      if (!ParseDouble(cells[c_id], &id)) {
+      if (!ParseDouble(cells[c_id], &id) || !(std::fabs(id) <= kMaxIndex)) {
         problem("bad " + gt.id_column + " '" + cells[c_id] + "'");
         continue;
       }

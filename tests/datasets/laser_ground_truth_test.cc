@@ -35,6 +35,37 @@ TEST(LaserGroundTruthTest, ReadsLaserFrameLegLabels) {
   EXPECT_THROW(ReadGroundTruthCsv(dir / "n.csv"), std::runtime_error);
 }
 
+TEST(LaserGroundTruthTest, IndicesAndIdsBeyondExactIntegersAreSkippedRows) {
+  const auto dir = testing::ScratchDir("huge");
+  WriteFileAtomically(dir / "g.csv",
+                      "scan_index,person_id,x_odom,y_odom\n"
+                      "6.66667e+90,1,0,0\n1,9.3e18,0,0\n1,-inf,0,0\n1,nan,0,0\n"
+                      "9007199254740992,2,1,1\n");
+  const GroundTruth gt = ReadGroundTruthCsv(dir / "g.csv");
+  EXPECT_EQ(gt.rows, 1);
+  EXPECT_EQ(gt.skipped, 4);
+  EXPECT_EQ(gt.by_scan.at(9007199254740992LL)[0].object_id, 2);
+  ASSERT_GE(gt.problems.size(), 2u);
+  EXPECT_NE(gt.problems[0].find("g.csv:2: bad scan_index"), std::string::npos) << gt.problems[0];
+  EXPECT_NE(gt.problems[1].find("g.csv:3: bad person_id"), std::string::npos) << gt.problems[1];
+}
+
+// Every input the fuzzer found (fuzz/regressions/ground_truth/) is read or rejected cleanly.
+TEST(LaserGroundTruthTest, ReplaysTheFuzzersFindings) {
+  const auto dir =
+      std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "ground_truth";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  int replayed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    try {
+      ReadGroundTruthCsv(e.path());
+    } catch (const std::runtime_error&) {
+    }
+    ++replayed;
+  }
+  EXPECT_GE(replayed, 1);
+}
+
 TEST(LaserTrackMetricsTest, MatchesOneToOneWithinTheRadius) {
   TrackScoreOptions o;
   o.match_radius_m = 0.5;
