@@ -1,2 +1,6 @@
 lookout_module(NAME cascade DIR ${CMAKE_CURRENT_SOURCE_DIR}
   DEPS lookout::hogcore lookout::common nlohmann_json::nlohmann_json)
+# cascade/scoring: how a window gets a score (the WindowScorer interface, the cascade and
+# linear scorers, the factory that loads them), next to the models it scores with.
+lookout_module(NAME scoring DIR ${CMAKE_CURRENT_SOURCE_DIR}/scoring
+  DEPS lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS})

@@ -1,2 +1,2 @@
 lookout_module(NAME datasets DIR ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPS lookout::hogcore lookout::grid lookout::common ${OpenCV_LIBS} Boost::iostreams ${LZ4_LIBRARY} TBB::tbb Eigen3::Eigen)
+  DEPS lookout::scoring lookout::hogcore lookout::grid lookout::common ${OpenCV_LIBS} Boost::iostreams ${LZ4_LIBRARY} TBB::tbb Eigen3::Eigen)

@@ -123,7 +123,7 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
   return r;
 }
 
-ImageEvalResult EvaluateImages(const WindowScorer& scorer,
+ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
                                const std::vector<AnnotatedImage>& truth,
                                const DetectorOptions& detector,
                                const ImageEvalOptions& options,

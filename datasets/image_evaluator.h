@@ -18,7 +18,7 @@
 #include "datasets/annotated_image.h"
 #include "datasets/det_plot.h"
 #include "datasets/sliding_window_detector.h"
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 
 namespace lookout::datasets {
 
@@ -57,7 +57,7 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
 // Runs a SlidingWindowDetector of `scorer` over every image (TBB, parallel over images),
 // then EvaluateDetections. Missing or unreadable images are listed in skipped and left
 // out (with their people); the rest are evaluated.
-ImageEvalResult EvaluateImages(const WindowScorer& scorer,
+ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
                                const std::vector<AnnotatedImage>& truth,
                                const DetectorOptions& detector,
                                const ImageEvalOptions& options,

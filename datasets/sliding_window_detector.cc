@@ -42,7 +42,7 @@ std::vector<Detection> NonMaximumSuppression(std::vector<Detection> d, double io
   return kept;
 }
 
-SlidingWindowDetector::SlidingWindowDetector(const WindowScorer& scorer,
+SlidingWindowDetector::SlidingWindowDetector(const scoring::WindowScorer& scorer,
                                              const DetectorOptions& options)
     : scorer_(scorer), options_(options), extractor_(scorer.Hog()) {
   options_.Validate();

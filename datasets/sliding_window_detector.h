@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "datasets/image_pyramid.h"
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 #include "hogcore/hog_extractor.h"
 
 namespace lookout::datasets {
@@ -46,13 +46,13 @@ double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b);
 class SlidingWindowDetector {
  public:
   // Keeps a reference to `scorer`, which must outlive the detector.
-  SlidingWindowDetector(const WindowScorer& scorer, const DetectorOptions& options);
+  SlidingWindowDetector(const scoring::WindowScorer& scorer, const DetectorOptions& options);
 
   // Detections in `image` (CV_8UC1 or CV_8UC3), highest score first. Const, thread-safe.
   std::vector<Detection> Detect(const cv::Mat& image) const;
 
  private:
-  const WindowScorer& scorer_;
+  const scoring::WindowScorer& scorer_;
   DetectorOptions options_;
   hog::HogExtractor extractor_;
 };

@@ -11,7 +11,7 @@
 
 namespace lookout::datasets {
 
-WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
+WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
                                  const std::vector<ListEntry>& positives,
                                  const std::vector<ListEntry>& negatives,
                                  const WindowEvalOptions& options,

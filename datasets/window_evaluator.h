@@ -13,7 +13,7 @@
 #include "datasets/image_pyramid.h"
 #include "datasets/list_file.h"
 #include "datasets/window_sampler.h"
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 
 namespace lookout::datasets {
 
@@ -37,7 +37,7 @@ struct WindowEvalResult {
 
 // Scores everything; parallel over images (TBB, the caller's arena decides threads).
 // Progress is reported from the calling thread. Throws only for bad options.
-WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
+WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
                                  const std::vector<ListEntry>& positives,
                                  const std::vector<ListEntry>& negatives,
                                  const WindowEvalOptions& options,

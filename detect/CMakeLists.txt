@@ -3,9 +3,9 @@
 lookout_module(NAME grid DIR ${CMAKE_CURRENT_SOURCE_DIR}/grid
   DEPS lookout::common Eigen3::Eigen ${OpenCV_LIBS})
 lookout_module(NAME vision DIR ${CMAKE_CURRENT_SOURCE_DIR}/vision
-  DEPS lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS} TBB::tbb)
+  DEPS lookout::scoring lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS} TBB::tbb)
 lookout_module(NAME pointing DIR ${CMAKE_CURRENT_SOURCE_DIR}/pointing
-  DEPS lookout::grid lookout::vision lookout::datasets lookout::common Eigen3::Eigen Threads::Threads
+  DEPS lookout::grid lookout::vision lookout::scoring lookout::datasets lookout::common Eigen3::Eigen Threads::Threads
   ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
 add_library(lookout_detect INTERFACE)
 add_library(lookout::detect ALIAS lookout_detect)

@@ -15,7 +15,7 @@
 #include "cascade/model_file.h"
 #include "common/atomic_file.h"
 #include "common/image_file.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_session.h"
 #include "detect/vision/pedestrian_detector.h"
@@ -51,7 +51,7 @@ void HogStage(const std::string& video, const std::filesystem::path& out) {
 // Stage 2: the shipped model on the first frames of the video at the paper's 572x434,
 // one thread: an annotated video, a few annotated stills and the rate.
 nlohmann::json DetectStage(const std::string& video, const std::filesystem::path& out, int frames) {
-  const auto model_path = lookout::datasets::FindShippedModel(lookout::tools::kDefaultModelFile);
+  const auto model_path = lookout::scoring::FindShippedModel(lookout::tools::kDefaultModelFile);
   const lookout::cascade::Model model = lookout::cascade::LoadModel(model_path);
   // vtest.avi's people are 60-90 px tall at 572x434, below the 128-px window: look for
   // people from 72 px (the first level is upsampled 1.78x). The classical rule and
@@ -100,7 +100,7 @@ nlohmann::json RunStage(const std::string& scenario, const std::filesystem::path
   c.scenario = scenario;
   c.camera_source = "simulated";
   c.ptu_device = "emulator";
-  c.detector_model = lookout::datasets::FindShippedModel(lookout::tools::kRuntimeModelFile).string();
+  c.detector_model = lookout::scoring::FindShippedModel(lookout::tools::kRuntimeModelFile).string();
   c.people_crops = crops;
   c.rule = lookout::pointing::PointingRule::kPredictive;
   c.render = (out / ("run_" + scenario)).string();

@@ -1,6 +1,6 @@
 #include "tools/detector_flags.h"
 
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 
 namespace lookout::tools {
 
@@ -30,7 +30,7 @@ void AddDetectorFlags(po::options_description& options) {
 
 std::string ModelPath(const po::variables_map& vm) {
   if (vm.count("model")) return vm["model"].as<std::string>();
-  return datasets::FindShippedModel(kDefaultModelFile).string();
+  return scoring::FindShippedModel(kDefaultModelFile).string();
 }
 
 vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {

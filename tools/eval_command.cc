@@ -19,10 +19,8 @@
 #include "datasets/image_evaluator.h"
 #include "datasets/inria_dataset.h"
 #include "datasets/list_file.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "datasets/window_evaluator.h"
-#include "train/cascade_model_loader.h"
-#include "train/cascade_window_scorer.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 
@@ -33,19 +31,17 @@ namespace po = lookout::tools::po;
 using nlohmann::json;
 
 // The weighted rule's score of a cascade scorer; nothing for a classical cascade or a peer.
-std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const ds::WindowScorer& s) {
-  const auto* c = dynamic_cast<const lookout::train::CascadeWindowScorer*>(&s);
-  if (!c || c->evaluator().rule() != lookout::cascade::CascadeRule::kWeighted) return std::nullopt;
-  return c->evaluator().weighted_score();
+std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const lookout::scoring::WindowScorer& s) {
+  const auto* c = s.Cascade();
+  if (!c || c->rule() != lookout::cascade::CascadeRule::kWeighted) return std::nullopt;
+  return c->weighted_score();
 }
 
-// The single place that builds the scorer under evaluation. A cascade file is loaded
-// here directly (not through ds::MakeModelScorer) because --weighted-score is a choice
-// of the cascade adapter.
-std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
+// The single place that builds the scorer under evaluation (through the scorer factory).
+std::unique_ptr<lookout::scoring::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (vm.count("model")) {
     const std::string file = vm["model"].as<std::string>();
-    auto scorer = lookout::train::LoadCascadeScorer(file, lookout::tools::ParseWeightedScoreFlag(vm));
+    auto scorer = lookout::scoring::MakeModelScorer(file, lookout::tools::ParseWeightedScoreFlag(vm));
     if (!vm["weighted-score"].defaulted() && !WeightedScoreOf(*scorer))
       throw lookout::tools::UsageError("--weighted-score " + vm["weighted-score"].as<std::string>() + ": " + file +
                                        " holds a classical cascade, which has one score");
@@ -54,10 +50,10 @@ std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (!vm["weighted-score"].defaulted())
     throw lookout::tools::UsageError("--weighted-score goes with --model (a weighted cascade)");
   const std::string peer = vm["peer"].as<std::string>();
-  const auto known = ds::PeerNames();
+  const auto known = lookout::scoring::PeerNames();
   if (std::find(known.begin(), known.end(), peer) == known.end())
     throw lookout::tools::UsageError("unknown peer '" + peer + "' (known: opencv-default, dt-svm)");
-  return ds::MakePeerScorer(peer, vm.count("peer-model") ? vm["peer-model"].as<std::string>() : "");
+  return lookout::scoring::MakePeerScorer(peer, vm.count("peer-model") ? vm["peer-model"].as<std::string>() : "");
 }
 
 std::string Fmt(const char* f, double v) {

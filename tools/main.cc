@@ -9,7 +9,6 @@
 #include <iostream>
 
 #include "tools/command.h"
-#include "train/cascade_model_loader.h"
 
 namespace {
 
@@ -27,8 +26,6 @@ int main(int argc, char** argv) {
   using lookout::tools::Commands;
   // Our own messages name the file and what is wrong; OpenCV's warnings would repeat them.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
-  // --model files (.lkm) become scorers wherever the scorer factory is used.
-  lookout::train::RegisterCascadeModelLoader();
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

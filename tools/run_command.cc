@@ -4,7 +4,7 @@
 #include "common/progress.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_session.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 
@@ -59,7 +59,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     c.scenario = scenario;
     c.camera_source = "simulated";
     c.ptu_device = "emulator";
-    c.detector_model = lookout::datasets::FindShippedModel(lookout::tools::kRuntimeModelFile).string();
+    c.detector_model = lookout::scoring::FindShippedModel(lookout::tools::kRuntimeModelFile).string();
   }
   lookout::tools::RequireOneOf(vm, {"model", "peer"}, /*allow_none=*/true);
   if (vm.count("model")) c.detector_model = vm["model"].as<std::string>();

@@ -113,7 +113,7 @@ DalalTriggsResult TrainDalalTriggs(const std::vector<datasets::ListEntry>& posit
   for (int64_t i = 0; i < neg.rows(); ++i) x.push_back(neg.row(i)), y.push_back(-1);
   if (progress) progress({"training the SVM (1 of 2)", 0, 0});
   LinearSvmModel first = TrainLinearSvm(x, y, dims, o.svm);
-  const datasets::LinearWindowScorer initial(o.name, first.weights, first.bias, o.hog);
+  const scoring::LinearWindowScorer initial(o.name, first.weights, first.bias, o.hog);
 
   // One round of hard negatives (Dalal-Triggs section 4): search every window of every
   // level of every negative image; keep each image's highest-scoring windows above the
@@ -168,7 +168,7 @@ DalalTriggsResult TrainDalalTriggs(const std::vector<datasets::ListEntry>& posit
 
   if (progress) progress({"training the SVM (2 of 2)", 0, 0});
   LinearSvmModel second = TrainLinearSvm(x, y, dims, o.svm);
-  r.scorer = datasets::LinearWindowScorer(o.name, second.weights, second.bias, o.hog);
+  r.scorer = scoring::LinearWindowScorer(o.name, second.weights, second.bias, o.hog);
   r.positives = pos.rows();
   r.random_negatives = neg.rows();
   r.hard_negatives = int64_t(all.size());

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "common/progress.h"
-#include "datasets/linear_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 #include "datasets/list_file.h"
 #include "datasets/window_sampler.h"
 
@@ -56,7 +56,7 @@ struct DalalTriggsOptions {
 };
 
 struct DalalTriggsResult {
-  datasets::LinearWindowScorer scorer;
+  scoring::LinearWindowScorer scorer;
   int64_t positives = 0, random_negatives = 0, hard_negatives = 0;
   int64_t negative_windows_scanned = 0;     // windows searched for hard negatives
   int64_t hard_candidates = 0;              // windows scoring above hard_threshold

@@ -11,7 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "datasets/sliding_window_detector.h"
 #include "detect/pointing/grid_laser_source.h"
 #include "detect/pointing/hokuyo_driver.h"
@@ -159,13 +159,13 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   }
 
   // Detector.
-  std::unique_ptr<datasets::WindowScorer> scorer;
+  std::unique_ptr<scoring::WindowScorer> scorer;
   std::unique_ptr<datasets::SlidingWindowDetector> sliding;
   PedestrianDetector detector;
   if (!config.detector_model.empty()) {
-    scorer = datasets::MakeModelScorer(config.detector_model);
+    scorer = scoring::MakeModelScorer(config.detector_model);
   } else if (config.detector_peer != "none") {
-    scorer = datasets::MakePeerScorer(config.detector_peer);
+    scorer = scoring::MakePeerScorer(config.detector_peer);
   }
   if (scorer) {
     datasets::DetectorOptions dopt;

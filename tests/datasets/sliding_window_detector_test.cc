@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "datasets/linear_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 
 namespace lookout::datasets {
 namespace {
@@ -18,7 +18,7 @@ TEST(SlidingWindowDetectorTest, FindsTheTemplateWindowAndReportsItsPersonBox) {
   const auto grid = ex.Compute(img);
   const int cx = 7, cy = 9;  // window at pixel (56, 72)
   std::vector<float> w = grid.WindowDescriptor(cx, cy);
-  const LinearWindowScorer scorer("template", w, 0.f, h);
+  const scoring::LinearWindowScorer scorer("template", w, 0.f, h);
   DetectorOptions o;
   o.pyramid = {1.2, 1.0, 1};  // one level, scale 1
   const auto found = SlidingWindowDetector(scorer, o).Detect(img);

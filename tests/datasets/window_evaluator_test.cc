@@ -6,7 +6,7 @@
 #include <fstream>
 #include <random>
 
-#include "datasets/linear_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 #include "tests/test_support.h"
 
 namespace lookout::datasets {
@@ -78,7 +78,7 @@ TEST(WindowEvaluatorTest, ScoresEveryWindowAndCountsMissingImages) {
   std::vector<float> w(size_t(h.DescriptorSize()));
   std::mt19937 rng(3);
   for (auto& v : w) v = std::uniform_real_distribution<float>(-1, 1)(rng);
-  const LinearWindowScorer scorer("random", w, 0.25f, h);
+  const scoring::LinearWindowScorer scorer("random", w, 0.25f, h);
   WindowEvalOptions o;
   o.pyramid.max_upscale = 1.5;
   const auto r = EvaluateWindows(scorer, ReadListFile(dir / "pos.lst", dir),

@@ -1,4 +1,4 @@
-#include "datasets/linear_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -11,14 +11,14 @@
 #include "hogcore/hog_extractor.h"
 #include "tests/test_support.h"
 
-namespace lookout::datasets {
+namespace lookout::scoring {
 namespace {
 
 std::vector<cv::Mat> TestImages() {
   std::vector<cv::Mat> out;
   const auto root = testing::DataRoot() / "inria-person";
   if (std::filesystem::exists(root / "pos_val.lst")) {
-    const auto list = ReadListFile(root / "pos_val.lst", root);
+    const auto list = datasets::ReadListFile(root / "pos_val.lst", root);
     for (size_t i = 0; i < list.size() && out.size() < 4; i += 37)
       out.push_back(cv::imread(list[i].path.string(), cv::IMREAD_COLOR));
   }
@@ -130,4 +130,4 @@ TEST(LinearWindowScorerTest, DamagedFilesFailWithFileAndLine) {
 }
 
 }  // namespace
-}  // namespace lookout::datasets
+}  // namespace lookout::scoring

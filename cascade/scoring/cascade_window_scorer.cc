@@ -1,8 +1,8 @@
-#include "train/cascade_window_scorer.h"
+#include "cascade/scoring/cascade_window_scorer.h"
 
 #include <stdexcept>
 
-namespace lookout::train {
+namespace lookout::scoring {
 
 CascadeWindowScorer::CascadeWindowScorer(const cascade::ClassicalCascade& c, std::string name)
     : evaluator_(c), name_(std::move(name)) {}
@@ -19,4 +19,4 @@ void CascadeWindowScorer::ScoreWindows(const hog::HogGrid& grid, std::vector<flo
   evaluator_.EvaluateAll(grid, scores);
 }
 
-}  // namespace lookout::train
+}  // namespace lookout::scoring

@@ -1,4 +1,4 @@
-#include "datasets/linear_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 
 #include <opencv2/objdetect.hpp>
 
@@ -9,7 +9,7 @@
 
 #include "common/atomic_file.h"
 
-namespace lookout::datasets {
+namespace lookout::scoring {
 
 LinearWindowScorer::LinearWindowScorer(std::string name, std::vector<float> weights,
                                        float bias, const hog::HogOptions& hog,
@@ -207,4 +207,4 @@ hog::HogOptions ParseHogOptions(const std::string& text) {
   return o;
 }
 
-}  // namespace lookout::datasets
+}  // namespace lookout::scoring

@@ -1,19 +1,14 @@
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 
 #include <cstdlib>
 #include <stdexcept>
 #include <system_error>
 
-#include "datasets/linear_window_scorer.h"
+#include "cascade/model_file.h"
+#include "cascade/scoring/cascade_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 
-namespace lookout::datasets {
-
-namespace {
-ModelLoader& Loader() {
-  static ModelLoader loader;
-  return loader;
-}
-}  // namespace
+namespace lookout::scoring {
 
 std::vector<std::string> PeerNames() { return {"opencv-default", "dt-svm"}; }
 
@@ -31,15 +26,12 @@ std::unique_ptr<WindowScorer> MakePeerScorer(const std::string& name,
   throw std::invalid_argument("unknown peer '" + name + "' (known: opencv-default, dt-svm)");
 }
 
-void SetModelLoader(ModelLoader loader) { Loader() = std::move(loader); }
-
-std::unique_ptr<WindowScorer> MakeModelScorer(const std::filesystem::path& model_file) {
-  if (!Loader())
-    throw std::runtime_error(model_file.string() +
-                             ": no loader for model files is built into this program yet "
-                             "(the cascade adapter registers one with "
-                             "datasets::SetModelLoader); use --peer for now");
-  return Loader()(model_file);
+std::unique_ptr<WindowScorer> MakeModelScorer(const std::filesystem::path& model_file,
+                                              cascade::WeightedScore score) {
+  const cascade::Model model = cascade::LoadModel(model_file);
+  const std::string name = model_file.stem().string();
+  if (model.weighted) return std::make_unique<CascadeWindowScorer>(*model.weighted, name, score);
+  return std::make_unique<CascadeWindowScorer>(model.classical, name);
 }
 
 std::filesystem::path FindShippedModel(const std::string& file_name) {
@@ -64,4 +56,4 @@ std::filesystem::path FindShippedModel(const std::string& file_name) {
                            "; set LOOKOUT_MODELS or give the file)");
 }
 
-}  // namespace lookout::datasets
+}  // namespace lookout::scoring

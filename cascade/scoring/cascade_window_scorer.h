@@ -1,5 +1,5 @@
-// CascadeWindowScorer: a cascade (classical or weighted rule) as a datasets::WindowScorer,
-// for evaluation (DET curves, FPPW) and mining. Scores are CascadeEvaluator's
+// CascadeWindowScorer: a cascade (classical or weighted rule) as a WindowScorer, for the
+// detector, evaluation (DET curves, FPPW) and mining. Scores are CascadeEvaluator's
 // stage-ordered scores (cascade/cascade_evaluator.h): a window rejected at stage e scores
 // in [e, e + 0.5), an accepted one in [L - 0.5, L), so rejected windows stay ordered by how
 // far they got and by their margin there; DecisionThreshold() = L - 0.5.
@@ -9,11 +9,11 @@
 #include <string>
 
 #include "cascade/cascade_evaluator.h"
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 
-namespace lookout::train {
+namespace lookout::scoring {
 
-class CascadeWindowScorer : public datasets::WindowScorer {
+class CascadeWindowScorer : public WindowScorer {
  public:
   CascadeWindowScorer(const cascade::ClassicalCascade& cascade, std::string name);
   // `score`: how the weighted rule ranks the windows it accepts (decisions do not change).
@@ -25,6 +25,7 @@ class CascadeWindowScorer : public datasets::WindowScorer {
   void ScoreWindows(const hog::HogGrid& grid, std::vector<float>* scores) const override;
   float DecisionThreshold() const override { return evaluator_.DecisionThreshold(); }
 
+  const cascade::CascadeEvaluator* Cascade() const override { return &evaluator_; }
   const cascade::CascadeEvaluator& evaluator() const { return evaluator_; }
 
  private:
@@ -32,4 +33,4 @@ class CascadeWindowScorer : public datasets::WindowScorer {
   std::string name_;
 };
 
-}  // namespace lookout::train
+}  // namespace lookout::scoring

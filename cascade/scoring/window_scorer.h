@@ -1,15 +1,16 @@
-// WindowScorer: the one interface through which evaluation (and negative mining) sees a
-// window classifier — the cascade models, the linear-SVM peers. A scorer reads HOG
-// features from a dense grid computed with its own options (Hog()).
+// WindowScorer: the one interface through which the detector, evaluation and negative
+// mining see a window classifier — the cascade models, the linear-SVM peers. A scorer
+// reads HOG features from a dense grid computed with its own options (Hog()).
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "cascade/cascade_evaluator.h"
 #include "hogcore/hog_grid.h"
 #include "hogcore/hog_options.h"
 
-namespace lookout::datasets {
+namespace lookout::scoring {
 
 class WindowScorer {
  public:
@@ -28,6 +29,11 @@ class WindowScorer {
 
   // The score at or above which the scorer calls a window a person.
   virtual float DecisionThreshold() const { return 0.f; }
+
+  // The cascade behind the scorer, or null. When there is one, ScoreWindows' scores are
+  // its stage-ordered scores, and a caller may evaluate windows through it directly
+  // (early rejection, CascadeEvaluator::EvaluateMany) with the same scores.
+  virtual const cascade::CascadeEvaluator* Cascade() const { return nullptr; }
 };
 
-}  // namespace lookout::datasets
+}  // namespace lookout::scoring

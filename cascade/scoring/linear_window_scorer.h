@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 #include "hogcore/hog_options.h"
 
-namespace lookout::datasets {
+namespace lookout::scoring {
 
 class LinearWindowScorer : public WindowScorer {
  public:
@@ -69,4 +69,4 @@ class LinearWindowScorer : public WindowScorer {
 // bad key or value. Missing keys keep their defaults.
 hog::HogOptions ParseHogOptions(const std::string& text);
 
-}  // namespace lookout::datasets
+}  // namespace lookout::scoring

@@ -1,4 +1,4 @@
-#include "train/cascade_window_scorer.h"
+#include "cascade/scoring/cascade_window_scorer.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "hogcore/hog_extractor.h"
 
-namespace lookout::train {
+namespace lookout::scoring {
 namespace {
 
 TEST(CascadeWindowScorerTest, ScoresFollowTheEvaluatorAndItsThreshold) {
@@ -40,4 +40,4 @@ TEST(CascadeWindowScorerTest, ScoresFollowTheEvaluatorAndItsThreshold) {
 }
 
 }  // namespace
-}  // namespace lookout::train
+}  // namespace lookout::scoring
