@@ -52,7 +52,7 @@ std::vector<Detection> SlidingWindowDetector::Detect(const cv::Mat& image) const
   const auto& hog = scorer_.Hog();
   std::vector<Detection> cand;
   std::vector<float> scores;
-  ForEachPyramidLevel(image, extractor_, options_.pyramid, [&](double s, const hog::HogGrid& g) {
+  hog::ForEachPyramidLevel(image, extractor_, options_.pyramid, [&](double s, const hog::HogGrid& g) {
     scorer_.ScoreWindows(g, &scores);
     const double bh = hog.window_height * options_.box_height_fraction / s;
     const double bw = bh * options_.box_aspect;

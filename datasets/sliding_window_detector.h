@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "datasets/image_pyramid.h"
+#include "hogcore/image_pyramid.h"
 #include "cascade/scoring/window_scorer.h"
 #include "hogcore/hog_extractor.h"
 
@@ -22,7 +22,7 @@ struct Detection {
 };
 
 struct DetectorOptions {
-  PyramidOptions pyramid{1.1, 1.0, 64};
+  hog::PyramidOptions pyramid{1.1, 1.0, 64, 0, hog::PyramidInterpolation::kAreaWhenShrinking};
   // Windows scoring below this are dropped before NMS. Low by default: the DET curve
   // needs the weak detections too.
   float min_score = -std::numeric_limits<float>::infinity();

@@ -57,7 +57,7 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
       negatives, 16,
       [&](size_t i, cv::Mat& img) {
         std::vector<float> scores;
-        ForEachPyramidLevel(img, extractor, options.pyramid, [&](double, const hog::HogGrid& g) {
+        hog::ForEachPyramidLevel(img, extractor, options.pyramid, [&](double, const hog::HogGrid& g) {
           scorer.ScoreWindows(g, &scores);
           neg[i].insert(neg[i].end(), scores.begin(), scores.end());
         });

@@ -10,7 +10,6 @@
 
 #include "common/progress.h"
 #include "datasets/det_plot.h"
-#include "datasets/image_pyramid.h"
 #include "datasets/list_file.h"
 #include "datasets/window_sampler.h"
 #include "cascade/scoring/window_scorer.h"
@@ -18,7 +17,7 @@
 namespace lookout::datasets {
 
 struct WindowEvalOptions {
-  PyramidOptions pyramid;  // levels of the negative images
+  hog::PyramidOptions pyramid = kProtocolPyramid;  // levels of the negative images
   CropOptions crops;       // where the window lies in a positive crop; mirror adds one
   void Validate() const { pyramid.Validate(); crops.Validate(); }
 };

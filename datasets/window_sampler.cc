@@ -155,7 +155,7 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
       [&](size_t i, cv::Mat& img) {
         for (int m = 0; m < per; ++m) {
           if (m == 1) cv::flip(img, img, 1);
-          const int64_t n = CountPyramidWindows(img.size(), hog, options.pyramid);
+          const int64_t n = hog::CountPyramidWindows(img.size(), hog, options.pyramid);
           available[i] += n;
           if (n == 0) continue;
           // Draw k distinct window indices (over all levels, largest first, row-major
@@ -175,7 +175,7 @@ WindowSamples SampleNegativeWindows(const std::vector<ListEntry>& images,
           }
           int64_t base = 0;
           size_t next = 0;
-          ForEachPyramidLevel(img, extractor, options.pyramid,
+          hog::ForEachPyramidLevel(img, extractor, options.pyramid,
                               [&](double, const hog::HogGrid& g) {
             const int64_t count = int64_t(g.windows_x()) * g.windows_y();
             for (; next < pick.size() && pick[next] < base + count; ++next) {

@@ -1,6 +1,6 @@
 // Window sampling for training and evaluation (Dalal & Triggs 2005, section 4):
 // positive windows from person crops, negative windows from person-free images at every
-// position and scale of the pyramid (image_pyramid.h), drawn deterministically from a
+// position and scale of the pyramid (hogcore/image_pyramid.h), drawn deterministically from a
 // seed. Features always come from the dense grid of a pyramid level (SPEC §4), never
 // recomputed per window.
 #pragma once
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/progress.h"
-#include "datasets/image_pyramid.h"
+#include "hogcore/image_pyramid.h"
 #include "datasets/list_file.h"
 #include "hogcore/hog_extractor.h"
 
@@ -59,8 +59,13 @@ WindowSamples SamplePositiveWindows(const std::vector<ListEntry>& crops,
                                     const CropOptions& options,
                                     const ProgressCallback& progress = {});
 
+// The pyramid of the window-level protocol (negative images for sampling and evaluation):
+// factors 2 / 1.2^i, INTER_AREA when shrinking, as docs/EVALUATION.md's figures were measured.
+inline constexpr hog::PyramidOptions kProtocolPyramid{
+    1.2, 2.0, 64, 0, hog::PyramidInterpolation::kAreaWhenShrinking};
+
 struct NegativeSampleOptions {
-  PyramidOptions pyramid;
+  hog::PyramidOptions pyramid = kProtocolPyramid;
   int windows_per_image = 10;  // drawn uniformly without replacement among all windows
   bool mirror = false;         // also draw from the mirrored image
   uint64_t seed = 1;

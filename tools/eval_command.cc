@@ -143,9 +143,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
 
-  ds::PyramidOptions pyramid;
+  lookout::hog::PyramidOptions pyramid = ds::kProtocolPyramid;
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);
-  pyramid.max_upscale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
+  pyramid.first_scale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
   try {
     pyramid.Validate();
   } catch (const std::invalid_argument& e) {
@@ -163,7 +163,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   const std::string curve_name =
       scorer->Name() + (weighted_score == lookout::cascade::WeightedScore::kConfidence ? ", paper score" : "");
   out["hog"] = scorer->Hog().ToString();
-  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.max_upscale}};
+  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale}};
   ds::DetCurve curve;
   ds::DetPlotOptions plot;
   plot.title = vm["title"].as<std::string>();

@@ -30,7 +30,7 @@ LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM 
     ("hard-threshold", po::value<float>(&o.hard_threshold)->default_value(-1.f),
      "windows scoring above this are hard")
     ("scale-step", po::value<double>(&o.negatives.pyramid.scale_step)->default_value(1.2), "pyramid scale step")
-    ("max-upscale", po::value<double>(&o.negatives.pyramid.max_upscale)->default_value(2.0),
+    ("max-upscale", po::value<double>(&o.negatives.pyramid.first_scale)->default_value(2.0),
      "largest pyramid factor")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)")
     ("quiet", po::bool_switch(), "no progress line");

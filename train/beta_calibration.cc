@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "hogcore/hog_extractor.h"
-#include "train/report_pyramid.h"
+#include "train/rejection_profile.h"
 
 namespace lookout::train {
 
@@ -131,13 +131,11 @@ NegativeConfidences MeasureNegativeConfidences(const cascade::ClassicalCascade& 
   const hog::HogExtractor extractor(c.hog());
   std::vector<std::vector<float>> per(images.size());
   std::vector<int64_t> accepted(images.size(), 0);
-  // The pyramid of MeasureRejection (train/report_pyramid.h), so that a target FPPW
+  // The pyramid of MeasureRejection (train::ReportPyramid), so that a target FPPW
   // means the same share of windows as convert's rejection report.
   tbb::parallel_for(size_t(0), images.size(), [&](size_t i) {
-    cv::Mat level;
-    hog::HogGrid grid;
     std::vector<float> d(c.hog().DescriptorSize()), conf;
-    ForEachReportLevel(images[i], step, extractor, level, grid, [&](const hog::HogGrid& g) {
+    hog::ForEachPyramidLevel(images[i], extractor, ReportPyramid(step), [&](double, const hog::HogGrid& g) {
       for (int cy = 0; cy < g.windows_y(); ++cy)
         for (int cx = 0; cx < g.windows_x(); ++cx) {
           g.WindowDescriptor(cx, cy, d.data());

@@ -10,7 +10,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "datasets/image_pyramid.h"
+#include "hogcore/image_pyramid.h"
 
 namespace lookout::train {
 
@@ -134,7 +134,7 @@ DalalTriggsResult TrainDalalTriggs(const std::vector<datasets::ListEntry>& posit
       auto& hard = per_image[i];
       for (int m = 0; m < (o.negatives.mirror ? 2 : 1); ++m) {
         if (m == 1) cv::flip(img, img, 1);
-        datasets::ForEachPyramidLevel(img, extractor, o.negatives.pyramid,
+        hog::ForEachPyramidLevel(img, extractor, o.negatives.pyramid,
                                       [&](double, const hog::HogGrid& g) {
           initial.ScoreWindows(g, &scores);
           scanned[i] += int64_t(scores.size());

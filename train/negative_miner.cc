@@ -11,18 +11,10 @@
 
 #include "cascade/cascade_evaluator.h"
 #include "hogcore/hog_extractor.h"
+#include "hogcore/image_pyramid.h"
 
 namespace lookout::train {
 namespace {
-
-// Window positions of a level of size `s`, as HogExtractor::Compute lays out its grid.
-int64_t WindowsOf(cv::Size s, const hog::HogOptions& o) {
-  const int cells_x = s.width / o.cell_size, cells_y = s.height / o.cell_size;
-  const int bx = cells_x - o.block_cells + 1, by = cells_y - o.block_cells + 1;
-  const int st = o.block_stride / o.cell_size;
-  const int wx = bx - (o.BlocksPerWindowX() - 1) * st, wy = by - (o.BlocksPerWindowY() - 1) * st;
-  return wx > 0 && wy > 0 ? int64_t(wx) * wy : 0;
-}
 
 constexpr int kBatch = 32;           // sources per batch: fixed, so results never depend on threads
 constexpr double kOversample = 4.0;  // expected accepted windows kept per pass / wanted
@@ -31,21 +23,25 @@ constexpr double kOversample = 4.0;  // expected accepted windows kept per pass 
 
 NegativeMiner::NegativeMiner(const std::vector<cv::Mat>& images, const TrainOptions& o)
     : images_(images), options_(o) {
-  // Scales step^j for integer j: scale 1 (the images as they are, unresampled like the
-  // positives and like run-time frames) is always a level; resampled levels alone would
-  // let the cascade learn "smoothed means background".
-  std::vector<double> scales;
+  // The one pyramid (hogcore/image_pyramid.h) from step^up, the largest power of the step
+  // <= neg_scale_max, down by the step: the factors step^j for integer j, so scale 1 (the
+  // images as they are, unresampled like the positives and like run-time frames) is always
+  // a level; resampled levels alone would let the cascade learn "smoothed means
+  // background". (Any factor the options allow: the ladder is not validated against the
+  // detector's ranges.)
   int up = 0;
   while (std::pow(o.neg_scale_step, up + 1) <= o.neg_scale_max * (1 + 1e-9)) ++up;
-  for (int j = up; j > -64; --j) scales.push_back(std::pow(o.neg_scale_step, j));
+  hog::PyramidOptions pyramid;
+  pyramid.scale_step = o.neg_scale_step;
+  pyramid.first_scale = std::pow(o.neg_scale_step, up);
+  pyramid.max_levels = up + 64;
+  pyramid.interpolation = hog::PyramidInterpolation::kLinear;
   for (int i = 0; i < static_cast<int>(images.size()); ++i) {
     const cv::Size sz = images[i].size();
     for (int m = 0; m < (o.mirror_negatives ? 2 : 1); ++m) {
-      for (double s : scales) {
-        const cv::Size level(static_cast<int>(std::lround(sz.width * s)),
-                             static_cast<int>(std::lround(sz.height * s)));
-        if (level.width < o.hog.window_width || level.height < o.hog.window_height) break;
-        const int64_t n = WindowsOf(level, o.hog);
+      for (double s : hog::PyramidScales(sz, o.hog, pyramid)) {
+        const cv::Size level = hog::PyramidLevelSize(sz, s);
+        const int64_t n = hog::CountLevelWindows(level, o.hog);
         if (n > 0) {
           sources_.push_back({i, m == 1, s, level, n});
           total_windows_ += n;

@@ -6,9 +6,17 @@
 #include <cmath>
 
 #include "hogcore/hog_extractor.h"
-#include "train/report_pyramid.h"
 
 namespace lookout::train {
+
+hog::PyramidOptions ReportPyramid(double scale_step) {
+  hog::PyramidOptions p;
+  p.scale_step = scale_step;
+  p.first_scale = 1.0;
+  p.max_levels = 1 << 20;  // every level that holds a window
+  p.interpolation = hog::PyramidInterpolation::kLinear;
+  return p;
+}
 
 RejectionProfile MeasureRejection(const cascade::CascadeEvaluator& ev,
                                   const std::vector<cv::Mat>& images, double step) {
@@ -16,9 +24,7 @@ RejectionProfile MeasureRejection(const cascade::CascadeEvaluator& ev,
   const hog::HogExtractor extractor(ev.hog());
   std::vector<std::vector<int64_t>> per(images.size(), std::vector<int64_t>(L + 1, 0));
   tbb::parallel_for(size_t(0), images.size(), [&](size_t i) {
-    cv::Mat level;
-    hog::HogGrid grid;
-    ForEachReportLevel(images[i], step, extractor, level, grid, [&](const hog::HogGrid& g) {
+    hog::ForEachPyramidLevel(images[i], extractor, ReportPyramid(step), [&](double, const hog::HogGrid& g) {
       for (int cy = 0; cy < g.windows_y(); ++cy)
         for (int cx = 0; cx < g.windows_x(); ++cx) ++per[i][ev.Evaluate(g, cx, cy).stages_passed];
     });

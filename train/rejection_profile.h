@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cascade/cascade_evaluator.h"
+#include "hogcore/image_pyramid.h"
 
 namespace lookout::train {
 
@@ -21,6 +22,11 @@ struct RejectionProfile {
   double mean_stages = 0;            // mean number of stages evaluated per window
   double AcceptedShare() const { return windows ? double(accepted) / double(windows) : 0.0; }
 };
+
+// The pyramid of convert's reports (MeasureRejection and MeasureNegativeConfidences, so
+// that "a share of windows" means the same windows in both): scale 1, then divided by
+// `scale_step` while a window fits, every level bilinear.
+hog::PyramidOptions ReportPyramid(double scale_step);
 
 RejectionProfile MeasureRejection(const cascade::CascadeEvaluator& evaluator,
                                   const std::vector<cv::Mat>& images, double scale_step = 1.25);

@@ -169,7 +169,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   }
   if (scorer) {
     datasets::DetectorOptions dopt;
-    dopt.pyramid = {config.scale_step, 1.3, 64};
+    dopt.pyramid = {config.scale_step, 1.3, 64, 0, hog::PyramidInterpolation::kAreaWhenShrinking};
     dopt.min_score = scorer->DecisionThreshold();
     sliding = std::make_unique<datasets::SlidingWindowDetector>(*scorer, dopt);
     detector = [&sliding](const cv::Mat& img) {

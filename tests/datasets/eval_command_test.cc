@@ -6,7 +6,8 @@
 #include <fstream>
 
 #include "common/atomic_file.h"
-#include "datasets/image_pyramid.h"
+#include "datasets/window_sampler.h"
+#include "hogcore/image_pyramid.h"
 #include "tests/test_support.h"
 
 namespace lookout::datasets {
@@ -47,7 +48,7 @@ TEST(EvalCommandTest, WindowLevelWritesJsonPlotAndCsv) {
   EXPECT_EQ(j["images"], 2);
   EXPECT_EQ(j["skipped_images"], 1);
   EXPECT_EQ(j["negative_windows"],
-            2 * CountPyramidWindows({200, 200}, hog::HogOptions::OpenCvCompatible(), {1.2, 2.0, 64}));
+            2 * hog::CountPyramidWindows({200, 200}, hog::HogOptions::OpenCvCompatible(), kProtocolPyramid));
   for (const char* k : {"1e-2", "1e-3", "1e-4", "1e-5"}) {
     ASSERT_TRUE(j["miss_rate_at_fppw"][k].is_number()) << k;
     EXPECT_GE(j["miss_rate_at_fppw"][k].get<double>(), 0.0);

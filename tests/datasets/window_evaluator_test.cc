@@ -80,7 +80,7 @@ TEST(WindowEvaluatorTest, ScoresEveryWindowAndCountsMissingImages) {
   for (auto& v : w) v = std::uniform_real_distribution<float>(-1, 1)(rng);
   const scoring::LinearWindowScorer scorer("random", w, 0.25f, h);
   WindowEvalOptions o;
-  o.pyramid.max_upscale = 1.5;
+  o.pyramid.first_scale = 1.5;
   const auto r = EvaluateWindows(scorer, ReadListFile(dir / "pos.lst", dir),
                                  ReadListFile(dir / "neg.lst", dir), o);
   EXPECT_EQ(r.positives, 3);
@@ -88,8 +88,8 @@ TEST(WindowEvaluatorTest, ScoresEveryWindowAndCountsMissingImages) {
   EXPECT_EQ(r.negative_images, 2);
   ASSERT_EQ(r.skipped.size(), 2u);
   EXPECT_NE(r.skipped[0].find("absent.png (list line 4)"), std::string::npos) << r.skipped[0];
-  EXPECT_EQ(r.negative_windows, CountPyramidWindows({150, 170}, h, o.pyramid) +
-                                    CountPyramidWindows({180, 170}, h, o.pyramid));
+  EXPECT_EQ(r.negative_windows, hog::CountPyramidWindows({150, 170}, h, o.pyramid) +
+                                    hog::CountPyramidWindows({180, 170}, h, o.pyramid));
   EXPECT_TRUE(std::is_sorted(r.negative_scores.rbegin(), r.negative_scores.rend()));
   // A positive's score is the scorer's score of the crop's H96 window at (16, 16).
   const hog::HogExtractor ex(h);

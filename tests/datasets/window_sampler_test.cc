@@ -36,31 +36,6 @@ TEST(WindowSamplerTest, CropWindowIsTheH96WindowOfComputeWindow) {
   EXPECT_THROW(ComputeCropGrid(Noise(60, 120, CV_8UC1, 3), ex, {}), std::invalid_argument);
 }
 
-TEST(WindowSamplerTest, PyramidCountMatchesTheGridsVisited) {
-  const hog::HogExtractor ex;
-  PyramidOptions o;
-  o.scale_step = 1.3;
-  o.max_upscale = 1.8;
-  const cv::Mat img = Noise(200, 170, CV_8UC1, 4);
-  int64_t seen = 0;
-  std::vector<double> scales;
-  ForEachPyramidLevel(img, ex, o, [&](double s, const hog::HogGrid& g) {
-    scales.push_back(s);
-    seen += int64_t(g.windows_x()) * g.windows_y();
-  });
-  EXPECT_EQ(seen, CountPyramidWindows(img.size(), ex.options(), o));
-  EXPECT_EQ(scales, PyramidScales(img.size(), ex.options(), o));
-  ASSERT_GE(scales.size(), 3u);
-  EXPECT_DOUBLE_EQ(scales[0], 1.8);
-  EXPECT_NEAR(scales[1], 1.8 / 1.3, 1e-12);
-  // The window does not fit a level under 64 x 128.
-  EXPECT_GE(170 * scales.back(), 127.5);
-  EXPECT_TRUE(PyramidScales({60, 100}, ex.options(), {1.2, 1.0, 64}).empty());
-  PyramidOptions bad;
-  bad.scale_step = 1.0;
-  EXPECT_THROW(bad.Validate(), std::invalid_argument);
-}
-
 TEST(WindowSamplerTest, NegativeSamplingIsSeededAndCountsAvailableWindows) {
   const auto dir = testing::ScratchDir("neg");
   std::ofstream list(dir / "neg.lst");
@@ -74,7 +49,7 @@ TEST(WindowSamplerTest, NegativeSamplingIsSeededAndCountsAvailableWindows) {
   const hog::HogExtractor ex;
   NegativeSampleOptions o;
   o.windows_per_image = 5;
-  o.pyramid.max_upscale = 1.0;
+  o.pyramid.first_scale = 1.0;
   const auto a = SampleNegativeWindows(entries, ex, o);
   const auto b = SampleNegativeWindows(entries, ex, o);
   o.seed = 2;
@@ -84,7 +59,7 @@ TEST(WindowSamplerTest, NegativeSamplingIsSeededAndCountsAvailableWindows) {
   EXPECT_NE(a.skipped[0].find("missing.png (list line 5)"), std::string::npos);
   int64_t expected_rows = 0, available = 0;
   for (int i = 0; i < 4; ++i) {
-    const int64_t n = CountPyramidWindows({120 + 20 * i, 160}, ex.options(), o.pyramid);
+    const int64_t n = hog::CountPyramidWindows({120 + 20 * i, 160}, ex.options(), o.pyramid);
     available += n;
     expected_rows += std::min<int64_t>(n, 5);
   }

@@ -120,7 +120,7 @@ TEST(LinearSvmTest, DalalTriggsRecipeLearnsSyntheticPeopleDeterministically) {
   const auto n = datasets::ReadListFile(dir / "neg.lst", dir);
   DalalTriggsOptions o;
   o.negatives.windows_per_image = 5;
-  o.negatives.pyramid.max_upscale = 1.0;
+  o.negatives.pyramid.first_scale = 1.0;
   o.hard_per_image = 5;
   const auto a = TrainDalalTriggs(p, n, o);
   const auto b = TrainDalalTriggs(p, n, o);
@@ -136,7 +136,7 @@ TEST(LinearSvmTest, DalalTriggsRecipeLearnsSyntheticPeopleDeterministically) {
   for (int64_t i = 0; i < ps.rows(); ++i) min_pos = std::min(min_pos, a.scorer.ScoreDescriptor(ps.row(i)));
   float max_neg = -1e9f;
   for (const auto& e : n) {
-    datasets::ForEachPyramidLevel(cv::imread(e.path.string(), cv::IMREAD_UNCHANGED), ex,
+    hog::ForEachPyramidLevel(cv::imread(e.path.string(), cv::IMREAD_UNCHANGED), ex,
                                   o.negatives.pyramid, [&](double, const hog::HogGrid& g) {
       std::vector<float> s;
       a.scorer.ScoreWindows(g, &s);
