@@ -123,14 +123,12 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
   return r;
 }
 
-ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
+ImageEvalResult EvaluateImages(const std::string& name, const ImageDetector& detector,
                                const std::vector<AnnotatedImage>& truth,
-                               const DetectorOptions& detector,
                                const ImageEvalOptions& options,
                                const ProgressCallback& progress) {
   options.Validate();
   const auto start = std::chrono::steady_clock::now();
-  const SlidingWindowDetector det(scorer, detector);
   std::vector<std::vector<Detection>> found(truth.size());
   std::vector<std::string> err(truth.size());
   const size_t chunk = 8;
@@ -143,12 +141,12 @@ ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
         return;
       }
       try {
-        found[i] = det.Detect(img);
+        found[i] = detector(img);
       } catch (const std::exception& ex) {
         err[i] = ex.what();
       }
     });
-    if (progress) progress({"detecting with " + scorer.Name(), int64_t(e), int64_t(truth.size())});
+    if (progress) progress({"detecting with " + name, int64_t(e), int64_t(truth.size())});
   }
   std::vector<AnnotatedImage> kept_truth;
   std::vector<std::vector<Detection>> kept_found;
@@ -164,7 +162,7 @@ ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
     kept_found.push_back(std::move(found[i]));
   }
   ImageEvalResult r = EvaluateDetections(kept_truth, kept_found, options);
-  r.scorer = scorer.Name();
+  r.scorer = name;
   r.skipped = std::move(skipped);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -10,15 +10,17 @@
 // Ignore regions are used as given (they are areas, not people: not standardised).
 #pragma once
 
+#include <opencv2/core/mat.hpp>
+
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "common/progress.h"
 #include "datasets/annotated_image.h"
 #include "datasets/det_plot.h"
-#include "datasets/sliding_window_detector.h"
-#include "cascade/scoring/window_scorer.h"
+#include "common/detection.h"
 
 namespace lookout::datasets {
 
@@ -54,12 +56,16 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
                                    const std::vector<std::vector<Detection>>& detections,
                                    const ImageEvalOptions& options);
 
-// Runs a SlidingWindowDetector of `scorer` over every image (TBB, parallel over images),
-// then EvaluateDetections. Missing or unreadable images are listed in skipped and left
-// out (with their people); the rest are evaluated.
-ImageEvalResult EvaluateImages(const scoring::WindowScorer& scorer,
+// A detector as the evaluation sees it: an image (as ReadImageForHog reads it) in,
+// detections out. Called from several threads at once (it must be thread-safe, as
+// vision::PedestrianDetector::Detect is).
+using ImageDetector = std::function<std::vector<Detection>(const cv::Mat& image)>;
+
+// Runs `detector` over every image (TBB, parallel over images), then EvaluateDetections;
+// the result is named `name`. Missing or unreadable images, and images the detector throws
+// on, are listed in skipped and left out (with their people); the rest are evaluated.
+ImageEvalResult EvaluateImages(const std::string& name, const ImageDetector& detector,
                                const std::vector<AnnotatedImage>& truth,
-                               const DetectorOptions& detector,
                                const ImageEvalOptions& options,
                                const ProgressCallback& progress = {});
 

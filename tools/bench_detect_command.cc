@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "cascade/scoring/cascade_window_scorer.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 #include "tools/hog_flags.h"
@@ -148,10 +151,10 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
       lookout::vision::DetectorOptions o = lookout::tools::DetectorOptionsFromFlags(vm);
       o.threads = threads;
       o.measure_phases = phases;
+      const std::string name = std::filesystem::path(lookout::tools::ModelPath(vm)).stem().string();
       const lookout::vision::PedestrianDetector det(
-          r.rule == lookout::cascade::CascadeRule::kWeighted
-              ? lookout::cascade::CascadeEvaluator(*model.weighted, weighted_score)
-              : lookout::cascade::CascadeEvaluator(model.classical),
+          weighted ? std::make_shared<lookout::scoring::CascadeWindowScorer>(*model.weighted, name, weighted_score)
+                   : std::make_shared<lookout::scoring::CascadeWindowScorer>(model.classical, name),
           o);
       lookout::vision::DetectionStats stats;
       size_t dets = 0;

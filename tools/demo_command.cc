@@ -15,6 +15,7 @@
 #include "cascade/model_file.h"
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/scorer_factory.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_session.h"
@@ -61,7 +62,8 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
   options.min_object_height = 72;
   options.nms.method = lookout::vision::NmsMethod::kOpenCvGrouping;
   const lookout::vision::PedestrianDetector detector(
-      lookout::cascade::CascadeEvaluator(model.classical), options);
+      std::make_shared<lookout::scoring::CascadeWindowScorer>(model.classical, model_path.stem().string()),
+      options);
   cv::VideoCapture cap(video);
   cv::VideoWriter writer;
   const auto avi = (out / "detections.avi").string();

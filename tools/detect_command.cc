@@ -95,7 +95,7 @@ class FrameSource {
   int skipped_ = 0;
 };
 
-void Draw(cv::Mat& img, const std::vector<lookout::vision::Detection>& dets) {
+void Draw(cv::Mat& img, const std::vector<lookout::Detection>& dets) {
   for (const auto& d : dets) {
     cv::rectangle(img, d.box, cv::Scalar(0, 255, 0), 2);
     char text[32];
@@ -182,7 +182,7 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
               detector.options().threads,
               source.skipped() ? (", " + std::to_string(source.skipped()) + " skipped").c_str() : "");
   if (rule == lookout::cascade::CascadeRule::kWeighted)
-    std::printf("weighted score: %s\n", lookout::cascade::WeightedScoreName(detector.evaluator().weighted_score()));
+    std::printf("weighted score: %s\n", lookout::cascade::WeightedScoreName(detector.cascade()->weighted_score()));
   std::printf("end to end (decode, resize, detect, write): %.1f frames/s\n", frames / total_s);
   std::printf("%.1f frames/s\n", frames / detect_s);
   return 0;

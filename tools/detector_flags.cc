@@ -1,8 +1,10 @@
 #include "tools/detector_flags.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <thread>
 
+#include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/scorer_factory.h"
 
 namespace lookout::tools {
@@ -86,9 +88,12 @@ vision::PedestrianDetector MakeDetector(const po::variables_map& vm, cascade::Ca
                      " holds a classical cascade (convert it with lookout convert)");
   if (rule_used) *rule_used = weighted ? cascade::CascadeRule::kWeighted : cascade::CascadeRule::kClassical;
   const cascade::WeightedScore score = WeightedScoreFromFlags(vm, weighted, ModelPath(vm));
+  const std::string name = std::filesystem::path(ModelPath(vm)).stem().string();
+  std::shared_ptr<const scoring::WindowScorer> scorer =
+      weighted ? std::make_shared<scoring::CascadeWindowScorer>(*model.weighted, name, score)
+               : std::make_shared<scoring::CascadeWindowScorer>(model.classical, name);
   try {
-    return weighted ? vision::PedestrianDetector(cascade::CascadeEvaluator(*model.weighted, score), o)
-                    : vision::PedestrianDetector(cascade::CascadeEvaluator(model.classical), o);
+    return vision::PedestrianDetector(std::move(scorer), o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -21,6 +22,7 @@
 #include "datasets/list_file.h"
 #include "cascade/scoring/scorer_factory.h"
 #include "datasets/window_evaluator.h"
+#include "detect/vision/pedestrian_detector.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 
@@ -152,7 +154,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     throw lookout::tools::UsageError(e.what());
   }
 
-  const auto scorer = MakeScorer(vm);
+  const std::shared_ptr<const lookout::scoring::WindowScorer> scorer = MakeScorer(vm);
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
   json out;
   out["scorer"] = scorer->Name();
@@ -221,16 +223,29 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
       truth = ds::ReadAnnotationFile(vm["annotations"].as<std::string>(),
                                      vm.count("image-root") ? vm["image-root"].as<std::string>() : "");
     }
-    ds::DetectorOptions d;
-    d.pyramid = pyramid;
-    d.nms_iou = vm["nms-iou"].as<double>();
-    if (vm.count("min-score")) d.min_score = vm["min-score"].as<float>();
+    // The one detector, set as the image-level protocol was measured: INTER_AREA levels,
+    // every window down to --min-score (the DET curve needs the weak detections too), the
+    // 5000 best per image to NMS, and the person's box inside the window (INRIA's H96).
+    namespace vision = lookout::vision;
+    vision::DetectorOptions d;
+    d.scale_step = pyramid.scale_step;
+    d.first_scale = pyramid.first_scale;
+    d.max_levels = pyramid.max_levels;
+    d.interpolation = pyramid.interpolation;
+    d.min_score = vm.count("min-score") ? vm["min-score"].as<float>() : -std::numeric_limits<float>::infinity();
+    d.max_candidates = 5000;
+    d.box = vision::BoxConvention::kPersonInWindow;
+    d.nms.method = vision::NmsMethod::kGreedyIoU;
+    d.nms.iou_threshold = vm["nms-iou"].as<double>();
+    std::optional<vision::PedestrianDetector> detector;
     try {
-      d.Validate();
+      detector.emplace(scorer, d);
     } catch (const std::invalid_argument& e) {
       throw lookout::tools::UsageError(e.what());
     }
-    const auto r = ds::EvaluateImages(*scorer, truth, d, {}, console.Callback());
+    const auto r = ds::EvaluateImages(
+        scorer->Name(), [&](const cv::Mat& image) { return detector->Detect(image); }, truth, {},
+        console.Callback());
     console.Finish();
     skipped = problems;
     skipped.insert(skipped.end(), r.skipped.begin(), r.skipped.end());

@@ -70,7 +70,7 @@ double RuntimeSummary::realtime_factor() const {
 }
 
 RobotRuntime::RobotRuntime(const RuntimeOptions& options, LaserSource& laser,
-                           CameraSource* camera, PedestrianDetector detector, PanUnit& ptu,
+                           CameraSource* camera, FrameDetector detector, PanUnit& ptu,
                            std::function<void(double)> set_time)
     : options_(options),
       geometry_(options.camera),

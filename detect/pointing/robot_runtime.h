@@ -10,7 +10,7 @@
 //    the global frame, and ground truth when known);
 //  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
 //    known, for scoring);
-//  - PedestrianDetector: boxes in an image;
+//  - FrameDetector: pedestrian boxes in an image (the session wraps the vision detector);
 //  - PanUnit: the PTU.
 // The loop never stops because the PTU does not answer: the cycle goes on with the last
 // known pan and records ptu_ok = false.
@@ -80,7 +80,8 @@ class CameraSource {
   virtual bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* frame) = 0;
 };
 
-using PedestrianDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
+// Pedestrian boxes (image pixels) in a frame; empty: no detector (laser-only pointing).
+using FrameDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
 
 struct RuntimeOptions {
   CameraGeometryOptions camera;
@@ -213,7 +214,7 @@ class RobotRuntime {
   // given, is called with each scan's time before the PTU is talked to (an emulated unit
   // on a simulated clock). The sources must outlive the runtime.
   RobotRuntime(const RuntimeOptions& options, LaserSource& laser, CameraSource* camera,
-               PedestrianDetector detector, PanUnit& ptu,
+               FrameDetector detector, PanUnit& ptu,
                std::function<void(double)> set_time = {});
 
   RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
@@ -255,7 +256,7 @@ class RobotRuntime {
   WalkerMemoryOptions memory_options_;
   LaserSource& laser_;
   CameraSource* camera_;
-  PedestrianDetector detector_;
+  FrameDetector detector_;
   PanUnit& ptu_;
   std::function<void(double)> set_time_;
 };

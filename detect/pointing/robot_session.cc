@@ -12,7 +12,6 @@
 #include "common/atomic_file.h"
 #include "common/image_file.h"
 #include "cascade/scoring/scorer_factory.h"
-#include "datasets/sliding_window_detector.h"
 #include "detect/pointing/grid_laser_source.h"
 #include "detect/pointing/hokuyo_driver.h"
 #include "detect/pointing/ptu_driver.h"
@@ -76,6 +75,21 @@ nlohmann::json CycleJson(const CycleRecord& r) {
 }
 
 }  // namespace
+
+vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config) {
+  vision::DetectorOptions o;
+  o.scale_step = config.scale_step;
+  o.min_object_height = kRuntimeMinObjectHeight;
+  return o;
+}
+
+std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config) {
+  std::shared_ptr<const scoring::WindowScorer> scorer;
+  if (!config.detector_model.empty()) scorer = scoring::MakeModelScorer(config.detector_model);
+  else if (config.detector_peer != "none") scorer = scoring::MakePeerScorer(config.detector_peer);
+  if (!scorer) return std::nullopt;
+  return vision::PedestrianDetector(std::move(scorer), RuntimeDetectorOptions(config));
+}
 
 SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress) {
   config.Validate();
@@ -158,26 +172,16 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     camera = std::move(v);
   }
 
-  // Detector.
-  std::unique_ptr<scoring::WindowScorer> scorer;
-  std::unique_ptr<datasets::SlidingWindowDetector> sliding;
-  PedestrianDetector detector;
-  if (!config.detector_model.empty()) {
-    scorer = scoring::MakeModelScorer(config.detector_model);
-  } else if (config.detector_peer != "none") {
-    scorer = scoring::MakePeerScorer(config.detector_peer);
-  }
-  if (scorer) {
-    datasets::DetectorOptions dopt;
-    dopt.pyramid = {config.scale_step, 1.3, 64, 0, hog::PyramidInterpolation::kAreaWhenShrinking};
-    dopt.min_score = scorer->DecisionThreshold();
-    sliding = std::make_unique<datasets::SlidingWindowDetector>(*scorer, dopt);
-    detector = [&sliding](const cv::Mat& img) {
+  // Detector: the one sliding-window detector, handed to the loop as a FrameDetector.
+  const std::optional<vision::PedestrianDetector> pedestrians = MakeRuntimeDetector(config);
+  FrameDetector detector;
+  if (pedestrians) {
+    detector = [&pedestrians](const cv::Mat& img) {
       std::vector<cv::Rect> boxes;
-      for (const auto& d : sliding->Detect(img)) boxes.push_back(cv::Rect(d.box));
+      for (const auto& d : pedestrians->Detect(img)) boxes.push_back(cv::Rect(d.box));
       return boxes;
     };
-    result.notes.push_back("detector: " + scorer->Name());
+    result.notes.push_back("detector: " + pedestrians->scorer().Name());
   }
 
   // PTU: the emulator runs on the laser's clock so that the unit moves in simulated time

@@ -9,12 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/progress.h"
 #include "detect/pointing/robot_config.h"
 #include "detect/pointing/robot_runtime.h"
+#include "detect/vision/pedestrian_detector.h"
 
 namespace lookout::pointing {
 
@@ -24,6 +26,21 @@ struct SessionResult {
   std::vector<std::string> notes;    // e.g. "no person crops: frames have no people"
   int renders = 0;
 };
+
+// People from this height (pixels of the frame) up: the first pyramid level enlarges the
+// frame 128 / 98 = 1.31x, about the 1.3 of the earlier runtime detector, so that the
+// laser-guided search's patches (a person scaled to 96 px, H96) are seen at scale ~1.
+inline constexpr int kRuntimeMinObjectHeight = 98;
+
+// The options of the runtime's detector: scale step detector.scale_step, people from
+// kRuntimeMinObjectHeight, every other option the detector's default (windows the scorer
+// accepts, the window as the box, greedy NMS at IoU 0.5, one thread).
+vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config);
+
+// The detector `run` uses: vision::PedestrianDetector over the scorer of detector.model
+// (scoring::MakeModelScorer) or else detector.peer; nullopt for peer "none" and no model.
+// Throws what the scorer factory throws for a missing or damaged model file.
+std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config);
 
 SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress = {});
 

@@ -21,12 +21,6 @@ void NmsOptions::Validate() const {
                                 ": must be in (0, 2)");
 }
 
-double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
-
 namespace {
 
 bool Before(const Detection& a, const Detection& b) {

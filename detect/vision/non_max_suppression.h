@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "detect/vision/detection.h"
+#include "common/detection.h"
 
 namespace lookout::vision {
 
@@ -22,8 +22,6 @@ struct NmsOptions {
   double group_eps = 0.2;      // grouping: relative difference of similar boxes
   void Validate() const;       // throws std::invalid_argument naming the field
 };
-
-double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b);
 
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections,
                                          const NmsOptions& options);

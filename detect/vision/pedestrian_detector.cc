@@ -1,6 +1,5 @@
 #include "detect/vision/pedestrian_detector.h"
 
-#include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -19,11 +18,14 @@ namespace {
   throw std::invalid_argument("detector option " + field + " = " + value + ": " + why);
 }
 
-// One pyramid level's scratch: its HOG grid and the window batch, reused frame to frame.
+// One pyramid level's scratch: its HOG grid, resized image and window batch, reused frame
+// to frame.
 struct Scratch {
   hog::HogGrid grid;
+  cv::Mat level;
   std::vector<cv::Point> cells;
   std::vector<cascade::WindowResult> results;
+  std::vector<float> scores;
 };
 
 // Windows per EvaluateMany batch (whole rows until at least this many): in practice a
@@ -53,12 +55,36 @@ void DetectorOptions::Validate(const hog::HogOptions& hog) const {
     Bad("stride", std::to_string(stride),
         "must be a positive multiple of the cell size (" + std::to_string(hog.cell_size) + ")");
   if (min_object_height < 0) Bad("min_object_height", std::to_string(min_object_height), "must be >= 0");
+  if (min_object_height > 0 && hog.window_height > 16 * min_object_height)
+    Bad("min_object_height", std::to_string(min_object_height),
+        "must be at least 1/16 of the window height (" + std::to_string(hog.window_height) + ")");
   if (max_object_height < 0) Bad("max_object_height", std::to_string(max_object_height), "must be >= 0");
   if (max_object_height > 0 && min_object_height > max_object_height)
     Bad("min_object_height", std::to_string(min_object_height), "exceeds max_object_height");
+  if (!(first_scale >= 0.05 && first_scale <= 16))
+    Bad("first_scale", std::to_string(first_scale), "must be in [0.05, 16]");
+  if (min_object_height > 0 && first_scale != 1.0)
+    Bad("first_scale", std::to_string(first_scale), "goes without min_object_height (give one)");
   if (max_levels < 1) Bad("max_levels", std::to_string(max_levels), "must be >= 1");
+  if (min_score && std::isnan(*min_score)) Bad("min_score", "nan", "must be a number");
+  if (max_candidates < 0) Bad("max_candidates", std::to_string(max_candidates), "must be >= 0 (0: all)");
+  if (!(box_height_fraction > 0 && box_height_fraction <= 1))
+    Bad("box_height_fraction", std::to_string(box_height_fraction), "must be in (0, 1]");
+  if (!(box_aspect > 0 && box_aspect <= 4))
+    Bad("box_aspect", std::to_string(box_aspect), "must be in (0, 4]");
   if (threads < 1) Bad("threads", std::to_string(threads), "must be >= 1");
   nms.Validate();
+}
+
+hog::PyramidOptions DetectorOptions::Pyramid(const hog::HogOptions& hog) const {
+  hog::PyramidOptions p;
+  p.scale_step = scale_step;
+  // A level of factor s shows objects of height window_height / s.
+  p.first_scale = min_object_height > 0 ? double(hog.window_height) / min_object_height : first_scale;
+  p.max_levels = max_levels;
+  p.max_object_height = max_object_height;
+  p.interpolation = interpolation;
+  return p;
 }
 
 void DetectionStats::Add(const DetectionStats& o) {
@@ -72,86 +98,100 @@ void DetectionStats::Add(const DetectionStats& o) {
   nms_seconds += o.nms_seconds;
 }
 
-PedestrianDetector::PedestrianDetector(cascade::CascadeEvaluator evaluator, DetectorOptions options)
-    : evaluator_(std::move(evaluator)), options_(options), hog_(evaluator_.hog()) {
-  options_.Validate(evaluator_.hog());
+PedestrianDetector::PedestrianDetector(std::shared_ptr<const scoring::WindowScorer> scorer,
+                                       DetectorOptions options)
+    : scorer_(std::move(scorer)),
+      options_(options),
+      hog_(scorer_ ? scorer_->Hog() : hog::HogOptions{}) {
+  if (!scorer_) throw std::invalid_argument("PedestrianDetector: no scorer");
+  options_.Validate(scorer_->Hog());
+  pyramid_ = options_.Pyramid(scorer_->Hog());
+  pyramid_.Validate();
+  min_score_ = options_.min_score ? *options_.min_score : scorer_->DecisionThreshold();
 }
 
 std::vector<double> PedestrianDetector::Scales(cv::Size image) const {
-  const auto& h = evaluator_.hog();
-  const double win_h = h.window_height, win_w = h.window_width;
-  // A level of factor s shows objects of height win_h / s.
-  double s = options_.min_object_height > 0 ? win_h / options_.min_object_height : 1.0;
-  std::vector<double> scales;
-  while (int(scales.size()) < options_.max_levels) {
-    if (std::lround(image.width * s) < win_w || std::lround(image.height * s) < win_h) break;
-    if (options_.max_object_height > 0 && win_h / s > options_.max_object_height * 1.000001) break;
-    scales.push_back(s);
-    s /= options_.scale_step;
-  }
-  return scales;
+  return hog::PyramidScales(image, scorer_->Hog(), pyramid_);
 }
 
 std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, DetectionStats* stats) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw std::invalid_argument("PedestrianDetector::Detect: image must be 8-bit, 1 or 3 channels");
-  const std::vector<double> scales = Scales(image.size());
+  // The frame split into channel planes once (kLinear), read by every level (and thread).
+  const hog::ImagePyramid pyramid(image, hog_, pyramid_);
+  const std::vector<double>& scales = pyramid.scales();
   std::vector<LevelResult> results(scales.size());
-  const auto& h = evaluator_.hog();
+  const auto& h = scorer_->Hog();
   const int step = options_.stride / h.cell_size;
-  // The frame split into channel planes once, read by every level (and thread).
-  const hog::PlanarImage planar(image);
+  const cascade::CascadeEvaluator* cascade = scorer_->Cascade();
+  const int stages = cascade ? cascade->num_stages() : 0;
+  const float threshold = scorer_->DecisionThreshold();
+  const bool person_box = options_.box == BoxConvention::kPersonInWindow;
 
   auto run_level = [&](size_t i, Scratch& scratch) {
     const bool timed = options_.measure_phases;
     const double t0 = timed ? ThreadSeconds() : 0.0;
     const double s = scales[i];
-    const cv::Size size(int(std::lround(image.cols * s)), int(std::lround(image.rows * s)));
-    if (size != image.size()) {
-      // Bilinear for every factor: INTER_AREA is several times slower at the non-integer
-      // factors of a 1.05 pyramid, and neighbouring levels differ by 5 % only. The level
-      // is never formed: the HOG reads cv::resize's INTER_LINEAR values row by row from
-      // the frame's planes (bit-identical, hogcore/linear_resize.h), which saves writing
-      // and re-reading every level's interleaved pixels.
-      hog_.ComputeResized(planar, size, &scratch.grid);
-    } else {
-      hog_.Compute(image, &scratch.grid);
-    }
+    const cv::Size size = pyramid.level_size(int(i));
+    pyramid.ComputeLevel(int(i), &scratch.grid, &scratch.level);
     const hog::HogGrid& grid = scratch.grid;
     const double sx = double(image.cols) / size.width, sy = double(image.rows) / size.height;
     LevelResult& out = results[i];
     out.detections.clear();
     out.stats = {};
-    out.stats.rejected_at.assign(evaluator_.num_stages(), 0);
+    out.stats.rejected_at.assign(stages, 0);
     const double t1 = timed ? ThreadSeconds() : 0.0;
-    // Windows are evaluated in batches of whole rows (cascade::CascadeEvaluator::
-    // EvaluateMany: stage by stage over the batch, vectorised gathers) and read back in
-    // row-major order, so detections come out in the same order as window by window.
-    auto& cells = scratch.cells;
-    auto& res = scratch.results;
-    for (int cy0 = 0; cy0 < grid.windows_y();) {
-      cells.clear();
-      for (; cy0 < grid.windows_y() && cells.size() < kBatchWindows; cy0 += step)
-        for (int cx = 0; cx < grid.windows_x(); cx += step) cells.emplace_back(cx, cy0);
-      res.resize(cells.size());
-      evaluator_.EvaluateMany(grid, cells, res.data());
-      for (size_t j = 0; j < cells.size(); ++j) {
-        const cascade::WindowResult& r = res[j];
-        ++out.stats.windows;
-        if (!r.accepted) {
-          ++out.stats.rejected_at[r.stages_passed];
-          continue;
-        }
-        ++out.stats.accepted;
-        const int cx = cells[j].x, cy = cells[j].y;
-        Detection d;
+    auto emit = [&](int cx, int cy, float score, int stages_passed) {
+      Detection d;
+      if (person_box) {
+        // The window's centre in the original image, the person's box about it.
+        const double bh = h.window_height * options_.box_height_fraction / s;
+        const double bw = bh * options_.box_aspect;
+        const double x = (grid.origin().x + cx * h.cell_size) / s;
+        const double y = (grid.origin().y + cy * h.cell_size) / s;
+        const double cxw = x + h.window_width / (2 * s), cyw = y + h.window_height / (2 * s);
+        d.box = cv::Rect2d(cxw - bw / 2, cyw - bh / 2, bw, bh);
+      } else {
         d.box = cv::Rect2d(cx * h.cell_size * sx, cy * h.cell_size * sy, h.window_width * sx,
                            h.window_height * sy);
-        d.score = r.score;
-        d.scale = s;
-        d.stages_passed = r.stages_passed;
-        out.detections.push_back(d);
       }
+      d.score = score;
+      d.scale = s;
+      d.stages_passed = stages_passed;
+      out.detections.push_back(d);
+    };
+    if (cascade) {
+      // Windows are evaluated in batches of whole rows (cascade::CascadeEvaluator::
+      // EvaluateMany: stage by stage over the batch, vectorised gathers) and read back in
+      // row-major order, so detections come out in the same order as window by window.
+      auto& cells = scratch.cells;
+      auto& res = scratch.results;
+      for (int cy0 = 0; cy0 < grid.windows_y();) {
+        cells.clear();
+        for (; cy0 < grid.windows_y() && cells.size() < kBatchWindows; cy0 += step)
+          for (int cx = 0; cx < grid.windows_x(); cx += step) cells.emplace_back(cx, cy0);
+        res.resize(cells.size());
+        cascade->EvaluateMany(grid, cells, res.data());
+        for (size_t j = 0; j < cells.size(); ++j) {
+          const cascade::WindowResult& r = res[j];
+          ++out.stats.windows;
+          if (r.accepted) ++out.stats.accepted;
+          else ++out.stats.rejected_at[r.stages_passed];
+          // Without a floor of its own the cascade's decision counts (the score of a
+          // window rejected at the last stage may round up to the threshold in float).
+          const bool keep = options_.min_score ? r.score >= min_score_ : r.accepted;
+          if (keep) emit(cells[j].x, cells[j].y, r.score, r.stages_passed);
+        }
+      }
+    } else {
+      scorer_->ScoreWindows(grid, &scratch.scores);
+      for (int cy = 0; cy < grid.windows_y(); cy += step)
+        for (int cx = 0; cx < grid.windows_x(); cx += step) {
+          const float v = scratch.scores[size_t(cy) * grid.windows_x() + cx];
+          ++out.stats.windows;
+          if (v >= threshold) ++out.stats.accepted;
+          if (v >= min_score_) emit(cx, cy, v, 0);
+        }
     }
     if (timed) {
       out.stats.hog_seconds = t1 - t0;
@@ -176,13 +216,18 @@ std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, Detectio
 
   std::vector<Detection> all;
   DetectionStats total;
-  total.rejected_at.assign(evaluator_.num_stages(), 0);
+  total.rejected_at.assign(stages, 0);
   for (const auto& r : results) {
     all.insert(all.end(), r.detections.begin(), r.detections.end());
     total.Add(r.stats);
   }
   total.levels = int(scales.size());
   const double t_nms = options_.measure_phases ? ThreadSeconds() : 0.0;
+  if (options_.max_candidates > 0 && int(all.size()) > options_.max_candidates) {
+    std::nth_element(all.begin(), all.begin() + options_.max_candidates, all.end(),
+                     [](const Detection& a, const Detection& b) { return a.score > b.score; });
+    all.resize(size_t(options_.max_candidates));
+  }
   std::vector<Detection> kept = SuppressNonMaxima(std::move(all), options_.nms);
   if (options_.measure_phases) total.nms_seconds = ThreadSeconds() - t_nms;
   if (stats) *stats = total;

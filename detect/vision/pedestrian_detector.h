@@ -1,12 +1,17 @@
-// PedestrianDetector: the runtime sliding-window detector (SPEC §4, paper 3.2).
-// cv::Mat in, detections out. The image is scanned over a pyramid (scale step 1.05 by
-// default); the dense HOG grid of each level is computed once and every window reads its
-// features from it; each window is evaluated by the cascade's rule (classical or weighted)
-// with early rejection (a level's windows in one CascadeEvaluator::EvaluateMany batch,
-// bit-identical to window by window); accepted windows are mapped back and merged by NMS.
+// PedestrianDetector: the one sliding-window detector (SPEC §4, paper 3.2), over any
+// scoring::WindowScorer: the cascades, the linear SVM, OpenCV's peer. cv::Mat in,
+// detections out; used by `detect`, `eval` (image level), `run`, `demo` and `bench detect`.
+//
+// The image is scanned over a hog::ImagePyramid; the dense HOG grid of each level is
+// computed once and every window (every `stride` pixels) reads its features from it.
+// A cascade scorer's windows are evaluated by the cascade's rule with early rejection (a
+// level's windows in one CascadeEvaluator::EvaluateMany batch, bit-identical to window by
+// window); any other scorer scores the level's grid with ScoreWindows. Windows scoring at
+// least the score floor (default: the scorer's DecisionThreshold(), i.e. accepted windows)
+// become detections, mapped back to the image and merged by NMS.
 //
 // Object sizes: min_object_height < window height upsamples the image (small people);
-// 0 means "the window height" (no upsampling); max_object_height 0 means "any".
+// 0 means "first_scale" (1: no upsampling); max_object_height 0 means "any".
 // Threads: 1 runs on the caller's thread; more runs pyramid levels in parallel with TBB
 // (thread-local results merged in level order, so detections never depend on threads).
 //
@@ -17,21 +22,41 @@
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <vector>
 
-#include "cascade/cascade_evaluator.h"
-#include "detect/vision/detection.h"
+#include "cascade/scoring/window_scorer.h"
+#include "common/detection.h"
 #include "detect/vision/non_max_suppression.h"
 #include "hogcore/hog_extractor.h"
+#include "hogcore/image_pyramid.h"
 
 namespace lookout::vision {
 
+// What box a window reports.
+enum class BoxConvention {
+  kWindow,          // the window itself (the runtime's, OpenCV's)
+  kPersonInWindow,  // INRIA's H96 convention: the person is box_height_fraction of the
+                    // window's height, centred, box_aspect (width / height) wide
+};
+
 struct DetectorOptions {
-  double scale_step = 1.05;    // ratio between pyramid levels, > 1
+  double scale_step = 1.05;    // ratio between pyramid levels, in (1, 4)
   int stride = 8;              // window stride in pixels of a level; multiple of the cell size
-  int min_object_height = 0;   // pixels of the input image; 0: the window height
+  int min_object_height = 0;   // pixels of the input image; 0: first_scale gives the first level
   int max_object_height = 0;   // 0: no limit
+  double first_scale = 1.0;    // factor of the first level when min_object_height is 0
   int max_levels = 64;
+  hog::PyramidInterpolation interpolation = hog::PyramidInterpolation::kLinear;
+  // Windows scoring below this are not reported; unset: the scorer's DecisionThreshold().
+  // Evaluation lowers it (the DET curve needs the weak detections too).
+  std::optional<float> min_score;
+  int max_candidates = 0;      // > 0: only the highest-scoring this many go to NMS
+  BoxConvention box = BoxConvention::kWindow;
+  double box_height_fraction = 0.75;  // kPersonInWindow only
+  double box_aspect = 0.41;           // kPersonInWindow only
   int threads = 1;             // >= 1
   // Measure the thread CPU time of each phase into DetectionStats (two clock reads per
   // level and phase; off by default).
@@ -39,13 +64,15 @@ struct DetectorOptions {
   NmsOptions nms;
   // Throws std::invalid_argument naming the field; `hog` gives the window and cell size.
   void Validate(const hog::HogOptions& hog) const;
+  // The pyramid these options scan for windows of `hog`.
+  hog::PyramidOptions Pyramid(const hog::HogOptions& hog) const;
 };
 
 struct DetectionStats {
   int levels = 0;
   int64_t windows = 0;         // windows evaluated
-  int64_t accepted = 0;        // windows accepted before NMS
-  std::vector<int64_t> rejected_at;  // windows rejected at each stage (size: stages)
+  int64_t accepted = 0;        // windows at or above the scorer's decision threshold
+  std::vector<int64_t> rejected_at;  // cascades: windows rejected at each stage (size: stages)
   // Thread CPU seconds, summed over levels, when DetectorOptions::measure_phases is on:
   // pyramid resizing and HOG of the levels, window evaluation, and NMS.
   double hog_seconds = 0, evaluate_seconds = 0, nms_seconds = 0;
@@ -55,11 +82,14 @@ struct DetectionStats {
 
 class PedestrianDetector {
  public:
-  // Validates the options against the evaluator's HOG options (throws).
-  PedestrianDetector(cascade::CascadeEvaluator evaluator, DetectorOptions options);
+  // Validates the options against the scorer's HOG options (throws std::invalid_argument).
+  // Requires a non-null scorer, shared (not copied) by copies of the detector.
+  PedestrianDetector(std::shared_ptr<const scoring::WindowScorer> scorer, DetectorOptions options);
 
   const DetectorOptions& options() const { return options_; }
-  const cascade::CascadeEvaluator& evaluator() const { return evaluator_; }
+  const scoring::WindowScorer& scorer() const { return *scorer_; }
+  // The cascade behind the scorer, or null (scoring::WindowScorer::Cascade).
+  const cascade::CascadeEvaluator* cascade() const { return scorer_->Cascade(); }
 
   // `image`: CV_8UC3 (BGR) or CV_8UC1. Returns detections after NMS, best first.
   std::vector<Detection> Detect(const cv::Mat& image, DetectionStats* stats = nullptr) const;
@@ -68,8 +98,10 @@ class PedestrianDetector {
   std::vector<double> Scales(cv::Size image) const;
 
  private:
-  cascade::CascadeEvaluator evaluator_;
+  std::shared_ptr<const scoring::WindowScorer> scorer_;
   DetectorOptions options_;
+  hog::PyramidOptions pyramid_;
+  float min_score_;
   hog::HogExtractor hog_;
 };
 

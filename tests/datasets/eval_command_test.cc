@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "common/atomic_file.h"
@@ -49,15 +51,39 @@ TEST(EvalCommandTest, WindowLevelWritesJsonPlotAndCsv) {
   EXPECT_EQ(j["skipped_images"], 1);
   EXPECT_EQ(j["negative_windows"],
             2 * hog::CountPyramidWindows({200, 200}, hog::HogOptions::OpenCvCompatible(), kProtocolPyramid));
+  // A stricter FPPW never lowers the miss rate.
+  double previous = 0.0;
   for (const char* k : {"1e-2", "1e-3", "1e-4", "1e-5"}) {
     ASSERT_TRUE(j["miss_rate_at_fppw"][k].is_number()) << k;
-    EXPECT_GE(j["miss_rate_at_fppw"][k].get<double>(), 0.0);
-    EXPECT_LE(j["miss_rate_at_fppw"][k].get<double>(), 1.0);
+    const double mr = j["miss_rate_at_fppw"][k].get<double>();
+    EXPECT_GE(mr, previous) << k;
+    EXPECT_LE(mr, 1.0) << k;
+    previous = mr;
   }
   // 2 x 3,000-odd windows: 1e-2 and 1e-3 are reachable, 1e-4 and 1e-5 are not.
   EXPECT_EQ(j["unreachable_fppw"], nlohmann::json::array({"1e-4", "1e-5"}));
+  // The DET curve: FPPW rises, the miss rate falls, along the points; it starts at the
+  // strictest threshold and ends having accepted everything (miss rate 0).
+  const auto& curve = j["det_curve"];
+  ASSERT_GE(curve.size(), 2u);
+  for (size_t i = 1; i < curve.size(); ++i) {
+    EXPECT_GE(curve[i][0].get<double>(), curve[i - 1][0].get<double>()) << i;
+    EXPECT_LE(curve[i][1].get<double>(), curve[i - 1][1].get<double>()) << i;
+  }
+  EXPECT_EQ(curve.back()[1].get<double>(), 0.0);
   EXPECT_FALSE(cv::imread((d / "det.png").string()).empty());
   EXPECT_TRUE(std::filesystem::exists(d / "det.csv"));
+  // Exactly reproducible, whatever the thread count.
+  const auto again = testing::RunLookout(
+      "eval --peer opencv-default --pos-list " + (d / "pos.lst").string() + " --pos-root " +
+      d.string() + " --neg-list " + (d / "neg.lst").string() + " --neg-root " + d.string() +
+      " --json " + (d / "r1.json").string() + " --threads 1 --quiet");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
+  auto j2 = j;
+  j1.erase("seconds");
+  j2.erase("seconds");
+  EXPECT_EQ(j1, j2);
 }
 
 TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
@@ -73,9 +99,51 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
   EXPECT_EQ(j["images"], 1);  // b.png is missing: reported, counted, left out
   EXPECT_EQ(j["skipped_images"], 1);
   EXPECT_EQ(j["positives"], 1);
-  ASSERT_TRUE(j["log_average_miss_rate"].is_number());
-  EXPECT_GT(j["log_average_miss_rate"].get<double>(), 0.0);
-  EXPECT_LE(j["log_average_miss_rate"].get<double>(), 1.0);
+  EXPECT_EQ(j["detections"].get<int64_t>(), j["true_positives"].get<int64_t>() +
+                                                j["false_positives"].get<int64_t>() +
+                                                j["ignored_detections"].get<int64_t>());
+  EXPECT_LE(j["true_positives"].get<int64_t>(), 1);
+  // Noise has no person: the detections the curve counts raise FPPI and never the recall
+  // beyond the one person; FPPI is over 1 image.
+  const auto& curve = j["det_curve"];
+  ASSERT_FALSE(curve.empty());
+  for (size_t i = 1; i < curve.size(); ++i) {
+    EXPECT_GE(curve[i][0].get<double>(), curve[i - 1][0].get<double>()) << i;
+    EXPECT_LE(curve[i][1].get<double>(), curve[i - 1][1].get<double>()) << i;
+  }
+  EXPECT_DOUBLE_EQ(curve.back()[0].get<double>(), double(j["false_positives"].get<int64_t>()));
+  // The log-average miss rate is the geometric mean of the 9 reference points' miss rates.
+  const auto& ref = j["reference_points"];
+  ASSERT_EQ(ref.size(), 9u);
+  double log_sum = 0;
+  for (const auto& p : ref) log_sum += std::log(std::max(1e-10, p[1].get<double>()));
+  EXPECT_NEAR(j["log_average_miss_rate"].get<double>(), std::exp(log_sum / 9), 1e-12);
+  // Exactly reproducible, whatever the thread count.
+  const auto again = testing::RunLookout("eval --peer opencv-default --annotations " +
+                                         (d / "a.csv").string() + " --json " +
+                                         (d / "r1.json").string() + " --threads 1 --quiet");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
+  auto j2 = j;
+  j1.erase("seconds");
+  j2.erase("seconds");
+  EXPECT_EQ(j1, j2);
+}
+
+// A hand-computed case: one person, no detector output beyond a score floor above every
+// window: no detection, miss rate 1 everywhere, LAMR 1.
+TEST(EvalCommandTest, ImageLevelWithNoDetectionMissesEveryone) {
+  const auto d = testing::ScratchDir("none");
+  cv::imwrite((d / "a.png").string(), Noise(160, 200, 2));
+  std::ofstream(d / "a.csv") << "image,x,y,width,height,label\na.png,40,40,40,100,person\n";
+  const auto r = testing::RunLookout("eval --peer opencv-default --annotations " + (d / "a.csv").string() +
+                                     " --min-score 1e9 --json " + (d / "r.json").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(d / "r.json"));
+  EXPECT_EQ(j["detections"], 0);
+  EXPECT_EQ(j["true_positives"], 0);
+  EXPECT_EQ(j["log_average_miss_rate"].get<double>(), 1.0);
+  for (const auto& p : j["reference_points"]) EXPECT_EQ(p[1].get<double>(), 1.0);
 }
 
 // --weighted-score reaches the cascade's evaluator: the JSON names the score the scorer

@@ -89,16 +89,5 @@ TEST(ImageEvaluatorTest, StandardiseAspectKeepsCentreAndHeight) {
   EXPECT_DOUBLE_EQ(b.y, 20);
 }
 
-TEST(SlidingWindowDetectorTest, NmsKeepsBestOfOverlappingBoxes) {
-  const std::vector<Detection> d = {{{0, 0, 10, 10}, 1}, {{1, 0, 10, 10}, 2},
-                                    {{20, 0, 10, 10}, 0.5f}, {{5, 0, 10, 10}, 1.5f}};
-  const auto kept = NonMaximumSuppression(d, 0.5);
-  ASSERT_EQ(kept.size(), 3u);  // (1,0) kills (0,0) (IoU 0.82); (5,0) overlaps it by 0.43
-  EXPECT_EQ(kept[0].score, 2);
-  EXPECT_EQ(kept[1].score, 1.5f);
-  EXPECT_EQ(kept[2].score, 0.5f);
-  EXPECT_NEAR(IntersectionOverUnion({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0, 1e-12);
-}
-
 }  // namespace
 }  // namespace lookout::datasets

@@ -94,17 +94,24 @@ std::vector<float> OpenCvDescriptor(const cv::Mat& img, cv::Point tl) {
 }
 
 TEST(HogExtractorTest, OpenCvCompatibleModeMatchesOpenCvOnRealCrops) {
+  LOOKOUT_REQUIRE_DATA("inria-person/pos_val.lst");
   const HogExtractor hog(HogOptions::OpenCvCompatible());
-  std::vector<cv::Mat> images;
-  for (const auto& path : FirstCrops(10)) images.push_back(cv::imread(path, cv::IMREAD_COLOR));
-  if (images.empty()) {
-    // No shared crops on this machine: synthetic images stand in.
-    for (uint32_t s = 1; s <= 4; ++s) images.push_back(RandomImage(96, 160, CV_8UC3, s));
-  }
-  for (const auto& img : images) {
-    ASSERT_FALSE(img.empty());
+  const auto paths = FirstCrops(10);
+  ASSERT_EQ(paths.size(), 10u);
+  for (const auto& path : paths) {
+    const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty()) << path;
     EXPECT_LT(MaxAbsDiff(OpenCvDescriptor(img, {16, 16}), hog.ComputeWindow(img, {16, 16})),
               1e-3f);
+  }
+}
+
+TEST(HogExtractorTest, OpenCvCompatibleModeMatchesOpenCvOnRandomImages) {
+  const HogExtractor hog(HogOptions::OpenCvCompatible());
+  for (uint32_t s = 1; s <= 4; ++s) {
+    const cv::Mat img = RandomImage(96, 160, CV_8UC3, s);
+    EXPECT_LT(MaxAbsDiff(OpenCvDescriptor(img, {16, 16}), hog.ComputeWindow(img, {16, 16})), 1e-3f)
+        << "seed " << s;
   }
 }
 

@@ -62,17 +62,25 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
   std::istringstream lines(jsonl[0]);
   std::string line;
   int n = 0;
+  size_t detections = 0;
   while (std::getline(lines, line)) {
     const auto j = nlohmann::json::parse(line);
     EXPECT_EQ(j["frame"], n);
     EXPECT_EQ(j["width"], 320);
     for (const auto& d : j["detections"]) {
+      // The window itself (64 x 128 scaled): people from 100 px, the window's aspect.
       EXPECT_GE(d["h"].get<double>(), 100.0 * 0.99);
-      EXPECT_GT(d["w"].get<double>(), 0.0);
+      EXPECT_NEAR(d["w"].get<double>(), d["h"].get<double>() / 2, 1.0);
+      EXPECT_GE(d["x"].get<double>(), 0.0);
+      EXPECT_LE(d["x"].get<double>() + d["w"].get<double>(), 320.0 + 1e-6);
     }
+    detections += j["detections"].size();
     ++n;
   }
   EXPECT_EQ(n, 3);
+  // The loop above checks something: the upright bars of these frames draw detections
+  // (4 with this model and seed).
+  EXPECT_GT(detections, 0u);
 }
 
 // --weighted-score ranks the windows the weighted rule accepts; it never changes which

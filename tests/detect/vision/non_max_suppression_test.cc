@@ -12,12 +12,6 @@ Detection D(double x, double y, double w, double h, float score) {
   return d;
 }
 
-TEST(NonMaxSuppressionTest, IouOfKnownBoxes) {
-  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {0, 0, 10, 10}), 1.0);
-  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0);
-  EXPECT_DOUBLE_EQ(IntersectionOverUnion({0, 0, 10, 10}, {20, 20, 5, 5}), 0.0);
-}
-
 TEST(NonMaxSuppressionTest, GreedyKeepsTheBestOfEachOverlappingSet) {
   NmsOptions o;
   o.iou_threshold = 0.5;

@@ -5,9 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+
+#include "cascade/scoring/cascade_window_scorer.h"
+#include "cascade/scoring/linear_window_scorer.h"
 
 namespace lookout::vision {
 namespace {
+
+std::shared_ptr<const scoring::WindowScorer> Scorer(const cascade::ClassicalCascade& c) {
+  return std::make_shared<scoring::CascadeWindowScorer>(c, "test");
+}
 
 cv::Mat Scene(uint32_t seed) {
   cv::Mat img(300, 400, CV_8UC3);
@@ -35,7 +43,7 @@ cascade::ClassicalCascade MedianCascade(const cv::Mat& scene, int feature) {
 
 TEST(PedestrianDetectorTest, ScalesFollowTheStepUntilTheWindowNoLongerFits) {
   const cv::Mat scene = Scene(1);
-  const PedestrianDetector det(cascade::CascadeEvaluator(MedianCascade(scene, 100)), {});
+  const PedestrianDetector det(Scorer(MedianCascade(scene, 100)), {});
   const auto s = det.Scales({572, 434});
   ASSERT_FALSE(s.empty());
   EXPECT_DOUBLE_EQ(s.front(), 1.0);
@@ -45,7 +53,7 @@ TEST(PedestrianDetectorTest, ScalesFollowTheStepUntilTheWindowNoLongerFits) {
   DetectorOptions o;
   o.min_object_height = 64;  // people half the window height: upsample twice first
   o.max_object_height = 200;
-  const PedestrianDetector up(cascade::CascadeEvaluator(MedianCascade(scene, 100)), o);
+  const PedestrianDetector up(Scorer(MedianCascade(scene, 100)), o);
   const auto su = up.Scales({572, 434});
   EXPECT_DOUBLE_EQ(su.front(), 2.0);
   EXPECT_GE(su.back() * 200, 128 * 0.999);
@@ -57,7 +65,7 @@ TEST(PedestrianDetectorTest, FindsExactlyTheWindowsTheCascadeAccepts) {
   DetectorOptions o;
   o.nms.method = NmsMethod::kNone;
   o.scale_step = 1.3;
-  const PedestrianDetector det(cascade::CascadeEvaluator(cascade), o);
+  const PedestrianDetector det(Scorer(cascade), o);
   DetectionStats stats;
   const auto dets = det.Detect(scene, &stats);
   // Brute force: every window of every level, descriptor by descriptor.
@@ -90,6 +98,7 @@ TEST(PedestrianDetectorTest, FindsExactlyTheWindowsTheCascadeAccepts) {
   for (size_t i = 0; i < got.size(); ++i) {
     EXPECT_NEAR(got[i].x, expected[i].x, 1e-9);
     EXPECT_NEAR(got[i].y, expected[i].y, 1e-9);
+    EXPECT_NEAR(got[i].width, expected[i].width, 1e-9);
     EXPECT_NEAR(got[i].height, expected[i].height, 1e-9);
   }
 }
@@ -99,8 +108,8 @@ TEST(PedestrianDetectorTest, DetectionsDoNotDependOnThreadsOrRepetition) {
   const auto cascade = MedianCascade(scene, 2000);
   DetectorOptions one, two;
   two.threads = 2;
-  const PedestrianDetector a(cascade::CascadeEvaluator(cascade), one);
-  const PedestrianDetector b(cascade::CascadeEvaluator(cascade), two);
+  const PedestrianDetector a(Scorer(cascade), one);
+  const PedestrianDetector b(Scorer(cascade), two);
   const auto da = a.Detect(scene), db = b.Detect(scene), da2 = a.Detect(scene);
   ASSERT_FALSE(da.empty());
   ASSERT_EQ(da.size(), db.size());
@@ -117,13 +126,84 @@ TEST(PedestrianDetectorTest, ValidatesOptionsAndInput) {
   const auto cascade = MedianCascade(scene, 10);
   DetectorOptions o;
   o.stride = 12;
-  EXPECT_THROW(PedestrianDetector(cascade::CascadeEvaluator(cascade), o), std::invalid_argument);
+  EXPECT_THROW(PedestrianDetector(Scorer(cascade), o), std::invalid_argument);
   o = {};
   o.scale_step = 1.0;
-  EXPECT_THROW(PedestrianDetector(cascade::CascadeEvaluator(cascade), o), std::invalid_argument);
-  const PedestrianDetector det(cascade::CascadeEvaluator(cascade), {});
+  EXPECT_THROW(PedestrianDetector(Scorer(cascade), o), std::invalid_argument);
+  o = {};
+  o.min_object_height = 100;
+  o.first_scale = 1.5;  // two ways to give the first level
+  EXPECT_THROW(PedestrianDetector(Scorer(cascade), o), std::invalid_argument);
+  EXPECT_THROW(PedestrianDetector(nullptr, {}), std::invalid_argument);
+  const PedestrianDetector det(Scorer(cascade), {});
   EXPECT_THROW(det.Detect(cv::Mat()), std::invalid_argument);
   EXPECT_TRUE(det.Detect(cv::Mat(100, 50, CV_8UC3, cv::Scalar::all(0))).empty());
+}
+
+// Scores below the cascade's threshold: a floor under it reports rejected windows too,
+// with the same stage-ordered scores the scorer gives every window.
+TEST(PedestrianDetectorTest, AScoreFloorBelowTheThresholdReportsRejectedWindowsWithTheirScores) {
+  const cv::Mat scene = Scene(5);
+  const auto scorer = Scorer(MedianCascade(scene, 321));
+  DetectorOptions o;
+  o.nms.method = NmsMethod::kNone;
+  o.max_levels = 1;
+  o.min_score = -1.f;
+  DetectionStats stats;
+  const auto all = PedestrianDetector(scorer, o).Detect(scene, &stats);
+  std::vector<float> scores;
+  scorer->ScoreWindows(hog::HogExtractor().Compute(scene), &scores);
+  ASSERT_EQ(all.size(), scores.size());
+  EXPECT_EQ(stats.windows, int64_t(scores.size()));
+  ASSERT_EQ(stats.rejected_at.size(), 1u);
+  EXPECT_EQ(stats.accepted + stats.rejected_at[0], stats.windows);
+  std::vector<float> got;
+  for (const auto& d : all) got.push_back(d.score);
+  std::sort(got.begin(), got.end());
+  std::sort(scores.begin(), scores.end());
+  EXPECT_EQ(got, scores);
+  // The cap keeps the best.
+  o.max_candidates = 7;
+  const auto best = PedestrianDetector(scorer, o).Detect(scene);
+  ASSERT_EQ(best.size(), 7u);
+  EXPECT_EQ(best.back().score, scores[scores.size() - 7]);
+}
+
+// Any WindowScorer: a template scorer (its weights are the descriptor of one window of the
+// image) scores that window best; with the person-in-window convention its box is 0.75 of
+// the window's height (96 px), 0.41 of that wide, centred on the window.
+TEST(PedestrianDetectorTest, ALinearScorerFindsItsTemplateWindowAndReportsItsPersonBox) {
+  cv::Mat img(240, 200, CV_8UC1);
+  cv::RNG(4).fill(img, cv::RNG::UNIFORM, 0, 255);
+  const hog::HogOptions h;
+  const auto grid = hog::HogExtractor(h).Compute(img);
+  const int cx = 7, cy = 9;  // window at pixel (56, 72)
+  const auto scorer = std::make_shared<scoring::LinearWindowScorer>("template", grid.WindowDescriptor(cx, cy), 0.f, h);
+  DetectorOptions o;
+  o.max_levels = 1;  // scale 1
+  o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
+  o.box = BoxConvention::kPersonInWindow;
+  DetectionStats stats;
+  const auto found = PedestrianDetector(scorer, o).Detect(img, &stats);
+  ASSERT_FALSE(found.empty());
+  EXPECT_EQ(stats.windows, int64_t(grid.windows_x()) * grid.windows_y());
+  EXPECT_TRUE(stats.rejected_at.empty());  // not a cascade
+  const cv::Rect2d b = found[0].box;
+  EXPECT_NEAR(b.height, 96, 1e-9);
+  EXPECT_NEAR(b.width, 0.41 * 96, 1e-9);
+  EXPECT_NEAR(b.x + b.width / 2, 56 + 32, 1e-9);
+  EXPECT_NEAR(b.y + b.height / 2, 72 + 64, 1e-9);
+  EXPECT_EQ(found[0].stages_passed, 0);
+  // NMS left no two boxes overlapping by more than the threshold.
+  for (size_t i = 0; i < found.size(); ++i)
+    for (size_t j = i + 1; j < found.size(); ++j)
+      EXPECT_LE(IntersectionOverUnion(found[i].box, found[j].box), o.nms.iou_threshold);
+  // The window convention reports the window itself.
+  o.box = BoxConvention::kWindow;
+  EXPECT_EQ(PedestrianDetector(scorer, o).Detect(img)[0].box, cv::Rect2d(56, 72, 64, 128));
+  // A score floor above every score leaves nothing.
+  o.min_score = found[0].score + 1;
+  EXPECT_TRUE(PedestrianDetector(scorer, o).Detect(img).empty());
 }
 
 }  // namespace
