@@ -1,0 +1,290 @@
+#include "tools/run/robot_config.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+
+#include "common/atomic_file.h"
+#include "datasets/simulator.h"
+#include "detect/devices/emulation/hokuyo_emulator.h"
+#include "tools/run/robot_session.h"
+#include "tests/test_support.h"
+
+namespace lookout::run {
+namespace {
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseRobotConfig(yaml, "robot.yml");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobotConfigTest, ReadsEverySection) {
+  const RobotConfig c = ParseRobotConfig(
+      "laser: {source: simulator, scenario: moving, seed: 4, topic: /front_scan, mount: [0.25, 0, 180]}\n"
+      "camera: {source: simulated, width: 320, height: 240, fov_deg: 50}\n"
+      "detector: {peer: none}\n"
+      "ptu: {device: emulator, timeout_ms: 50}\n"
+      "pointing: {rule: predictive, column_model: pinhole, th_u_px: 25, mount: [0.1, 0, 90], walker_memory_s: 0}\n"
+      "output: {render_every: 5}\n",
+      "robot.yml");
+  EXPECT_EQ(c.simulator.scenario, datasets::ScenarioKind::kMoving);
+  EXPECT_EQ(c.simulator.seed, 4u);
+  EXPECT_EQ(c.log_read.ros_topic, "/front_scan");
+  EXPECT_DOUBLE_EQ(c.log_read.mount.x, 0.25);
+  EXPECT_NEAR(c.log_read.mount.theta, M_PI, 1e-12);  // degrees in the file, radians inside
+  EXPECT_EQ(c.camera.width, 320);
+  EXPECT_NEAR(c.camera.fov_rad, 50 * M_PI / 180, 1e-15);
+  EXPECT_EQ(c.detector_peer, "none");
+  EXPECT_EQ(c.ptu.timeout_ms, 50);
+  EXPECT_EQ(c.runtime.planner.rule, pointing::PointingRule::kPredictive);
+  EXPECT_EQ(c.runtime.camera.column_model, pointing::ColumnModel::kPinhole);
+  EXPECT_DOUBLE_EQ(c.runtime.th_u_px, 25);
+  EXPECT_NEAR(c.runtime.camera.mount.theta, 1.5707963, 1e-6);
+  EXPECT_FALSE(c.runtime.walker_memory);  // walker_memory_s 0: off
+  EXPECT_EQ(c.render_every, 5);
+}
+
+std::string ExampleFile() {
+  return ReadFile(std::filesystem::path(LOOKOUT_SOURCE_DIR) / "configs" / "robot.example.yml");
+}
+
+// configs/robot.example.yml is generated from the structs: `lookout run --print-config`
+// (DumpRobotConfig(RobotConfig{})). Regenerate it with that command when a default moves.
+TEST(RobotConfigTest, ExampleFileIsTheDumpOfTheDefaults) {
+  EXPECT_EQ(ExampleFile(), DumpRobotConfig(RobotConfig{}))
+      << "configs/robot.example.yml is stale: lookout run --print-config > configs/robot.example.yml";
+  const auto r = testing::RunLookout("run --print-config");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, ExampleFile());
+  // Every key of the table is in the file, once.
+  for (const auto& k : RobotConfigKeys())
+    EXPECT_EQ(ExampleFile().find("\n  " + k.key + ": ") != std::string::npos, !k.deprecated)
+        << k.section << "." << k.key;
+}
+
+// The example file read back gives the components' own defaults: each part of RobotConfig
+// is the component's options struct, and the run's presets differ from it only where named.
+TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
+  const RobotConfig c = ParseRobotConfig(ExampleFile(), "robot.example.yml");
+  // The simulator, the laser sources, the camera, the PTU driver, the runtime: their own.
+  const datasets::SimulatorOptions sim;
+  EXPECT_EQ(c.simulator.scenario, sim.scenario);
+  EXPECT_EQ(c.simulator.seed, sim.seed);
+  EXPECT_EQ(c.simulator.duration_s, sim.duration_s);
+  EXPECT_EQ(c.simulator.laser.rate_hz, sim.laser.rate_hz);
+  const datasets::LaserLogReadOptions read;
+  EXPECT_EQ(c.log_read.ros_topic, read.ros_topic);
+  EXPECT_EQ(c.log_read.mount.x, read.mount.x);
+  EXPECT_EQ(c.log_read.mount.y, read.mount.y);
+  EXPECT_EQ(c.log_read.mount.theta, read.mount.theta);
+  const devices::HokuyoDriverOptions hokuyo;
+  EXPECT_EQ(c.hokuyo.device, hokuyo.device);
+  EXPECT_EQ(c.hokuyo.timeout_ms, hokuyo.timeout_ms);
+  EXPECT_EQ(c.live.max_silence_s, LiveScanOptions{}.max_silence_s);
+  const SimulatedCameraOptions camera;
+  EXPECT_EQ(c.camera.width, camera.width);
+  EXPECT_EQ(c.camera.height, camera.height);
+  EXPECT_EQ(c.camera.fov_rad, camera.fov_rad);  // exactly: 60 deg writes and reads as 60
+  const devices::PtuDriverOptions ptu;
+  EXPECT_EQ(c.ptu.device, "emulator");  // EmulatedPtu(): the driver's defaults on the emulator
+  EXPECT_EQ(EmulatedPtu().device, "emulator");
+  EXPECT_EQ(c.ptu.timeout_ms, ptu.timeout_ms);
+  EXPECT_EQ(c.ptu.reconnect_interval_ms, ptu.reconnect_interval_ms);
+  EXPECT_EQ(c.ptu.resolution_arcsec, ptu.resolution_arcsec);
+  EXPECT_EQ(c.ptu.pan_speed_steps, ptu.pan_speed_steps);
+  EXPECT_EQ(c.ptu.pan_acceleration_steps, ptu.pan_acceleration_steps);
+  EXPECT_EQ(c.ptu.pan_base_speed_steps, ptu.pan_base_speed_steps);
+  const pointing::RuntimeOptions rt;
+  EXPECT_EQ(c.runtime.planner.rule, rt.planner.rule);
+  EXPECT_EQ(c.runtime.planner.deadband_fraction, rt.planner.deadband_fraction);
+  EXPECT_EQ(c.runtime.camera.column_model, rt.camera.column_model);
+  EXPECT_EQ(c.runtime.camera.mount.x, rt.camera.mount.x);
+  EXPECT_EQ(c.runtime.camera.mount.theta, rt.camera.mount.theta);
+  EXPECT_EQ(c.runtime.th_u_px, rt.th_u_px);
+  EXPECT_EQ(c.runtime.roi_detection, rt.roi_detection);
+  EXPECT_EQ(c.runtime.target_max_coast_s, rt.target_max_coast_s);
+  EXPECT_EQ(c.runtime.target_min_speed_mps, rt.target_min_speed_mps);
+  EXPECT_EQ(c.runtime.target_speed_min_span_s, rt.target_speed_min_span_s);
+  EXPECT_EQ(c.runtime.target_switch_margin_m, rt.target_switch_margin_m);
+  EXPECT_EQ(c.runtime.target_heir_gate_m, rt.target_heir_gate_m);
+  EXPECT_EQ(c.runtime.anticipation_s, rt.anticipation_s);
+  EXPECT_EQ(c.runtime.walker_memory, rt.walker_memory);
+  EXPECT_EQ(c.runtime.memory.hold_s, rt.memory.hold_s);
+  EXPECT_EQ(c.runtime.leave_for_next, rt.leave_for_next);
+  // The grid: the RuntimeGrid() preset, which is the grid's and the detector's own
+  // defaults but for the three measured runtime choices.
+  const GridLaserSourceOptions preset = RuntimeGrid();
+  EXPECT_EQ(c.grid.grid.resolution_m, preset.grid.resolution_m);
+  EXPECT_EQ(c.grid.objects.static_neighbour_radius, preset.objects.static_neighbour_radius);
+  EXPECT_EQ(c.grid.objects.track_gate_m, preset.objects.track_gate_m);
+  EXPECT_EQ(preset.grid.resolution_m, 0.03);
+  EXPECT_EQ(preset.objects.static_neighbour_radius, 1);
+  EXPECT_EQ(preset.objects.track_gate_m, 0.25);
+  const grid::OccupancyGridOptions g;
+  EXPECT_EQ(preset.grid.history_scans, g.history_scans);
+  EXPECT_EQ(preset.grid.p_occ, g.p_occ);
+  EXPECT_EQ(preset.objects.ratio_n, grid::MovingObjectOptions{}.ratio_n);
+  // And through the table: every key of the file writes as the default's.
+  const RobotConfig d;
+  for (const auto& k : RobotConfigKeys()) EXPECT_EQ(k.write(c), k.write(d)) << k.section << "." << k.key;
+}
+
+TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
+  RobotConfig c = ParseRobotConfig(
+      "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05}\n"
+      "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
+      "detector: {peer: dt-svm}\n"
+      "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false}\n"
+      "output: {json: \"c.jsonl\"}\n",  // the old spelling of output.jsonl still reads
+      "robot.yml");
+  const std::string dump = DumpRobotConfig(c);
+  const RobotConfig back = ParseRobotConfig(dump, "dump.yml");
+  EXPECT_EQ(DumpRobotConfig(back), dump);
+  EXPECT_EQ(back.log, "a b.log");
+  EXPECT_EQ(back.log_read.mount.theta, c.log_read.mount.theta);
+  EXPECT_EQ(back.camera.fov_rad, c.camera.fov_rad);
+  EXPECT_EQ(back.runtime.memory.hold_s, 3);
+  EXPECT_FALSE(back.runtime.leave_for_next);
+  EXPECT_NE(dump.find("  mount: [0.1, -0.2, 33.5]"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("  fov_deg: 72.5"), std::string::npos) << dump;
+  EXPECT_EQ(back.json, "c.jsonl");
+  EXPECT_NE(dump.find("  jsonl: c.jsonl"), std::string::npos) << dump;
+}
+
+// `run --scenario S` is RobotConfig{} with laser.scenario S: the same grid preset, the
+// same (shipped) detector as `run --config` with a file that names only the scenario.
+TEST(RobotConfigTest, ScenarioAndConfigStartFromTheSameDefaults) {
+  const auto dir = testing::ScratchDir("presets");
+  WriteFileAtomically(dir / "robot.yml", "laser: {scenario: moving}\n");
+  const auto scenario = testing::RunLookout("run --scenario moving --print-config");
+  const auto config = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --print-config");
+  ASSERT_EQ(scenario.exit_code, 0) << scenario.output;
+  ASSERT_EQ(config.exit_code, 0) << config.output;
+  EXPECT_EQ(scenario.output, config.output);
+  EXPECT_NE(scenario.output.find("  scenario: moving"), std::string::npos) << scenario.output;
+  EXPECT_NE(scenario.output.find("  resolution_m: 0.03"), std::string::npos) << scenario.output;
+  const RobotConfig s = SimulatedRobot("moving");
+  EXPECT_EQ(DumpRobotConfig(s), scenario.output);
+  EXPECT_TRUE(s.detector_model.empty() && s.detector_peer.empty());  // the shipped runtime model
+  // Flags override either: the printed config shows them.
+  const auto o = testing::RunLookout("run --scenario loop --rule predictive --no-roi --walker-memory 0 --print-config");
+  EXPECT_NE(o.output.find("  rule: predictive"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("  roi_detection: false"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("  walker_memory_s: 0"), std::string::npos) << o.output;
+}
+
+TEST(RobotConfigTest, UnknownKeysAreErrorsNamingTheKeyAndLine) {
+  EXPECT_NE(ErrorOf("laser: {source: simulator}\npointing:\n  th_u: 3\n").find("unknown key 'pointing.th_u'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: simulator}\npointing:\n  th_u: 3\n").find("robot.yml:3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("lazer: {}\n").find("unknown key 'lazer'"), std::string::npos);
+}
+
+TEST(RobotConfigTest, BadValuesNameTheField) {
+  EXPECT_NE(ErrorOf("pointing: {rule: sideways}\n").find("pointing.rule"), std::string::npos);
+  EXPECT_NE(ErrorOf("pointing: {th_u_px: -1}\n").find("pointing.th_u_px"), std::string::npos);
+  EXPECT_NE(ErrorOf("camera: {width: wide}\n").find("camera.width"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: log}\n").find("laser.log"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: hokuyo}\n").find("laser.device"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: lidar}\n").find("expected simulator, log or hokuyo"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {source: hokuyo, device: /dev/null, timeout_ms: 0}\n").find("laser.timeout_ms"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("laser: [1, 2\n").find("robot.yml"), std::string::npos);
+  // The scenario names are the simulator's own (datasets::ParseScenarioKind).
+  const std::string scenario = ErrorOf("laser: {scenario: corridor}\n");
+  EXPECT_NE(scenario.find("laser.scenario = corridor"), std::string::npos) << scenario;
+  EXPECT_NE(scenario.find("static, moving, crowded or loop"), std::string::npos) << scenario;
+  EXPECT_EQ(ErrorOf("laser: {scenario: loop}\n"), "");
+}
+
+TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
+  const auto dir = testing::ScratchDir("run");
+  const auto r = testing::RunLookout(
+      "run --scenario static --duration 2 --quiet --summary '" + (dir / "s.json").string() +
+      "' --jsonl '" + (dir / "c.jsonl").string() + "' --ptu emulator");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary = ReadFile(dir / "s.json");
+  for (const char* key : {"target_correct_fraction", "target_in_view_fraction",
+                          "identified_fraction", "cycles", "realtime_factor"})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
+}
+
+// A real log's scans carry the recording's epoch time: the loop (and the emulated unit on
+// the laser's clock) runs on it and ends with the log.
+TEST(RunCommandTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
+  const auto dir = testing::ScratchDir("log");
+  std::string log;
+  for (int k = 0; k < 30; ++k) {
+    log += "ROBOTLASER1 0 -1.570796 3.141593 0.017453 30.0 0.01 0 181";
+    for (int i = 0; i < 181; ++i) log += " " + std::to_string(4.0 + 0.01 * (i % 7) + (k > 15 && i == 90 ? -1.5 : 0.0));
+    log += " 0 0 0 0 0 0 0 0 0 0 0 0 " + std::to_string(1483992048.5 + 0.1 * k) + " host 0\n";
+  }
+  WriteFileAtomically(dir / "epoch.robotlaser1.log", log);
+  WriteFileAtomically(dir / "robot.yml", "laser: {source: log, log: '" + (dir / "epoch.robotlaser1.log").string() +
+                                             "', rate_hz: 10}\ncamera: {source: none}\ndetector: {peer: none}\n");
+  const auto r = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --quiet --summary '" +
+                                     (dir / "s.json").string() + "' --jsonl '" + (dir / "c.jsonl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(ReadFile(dir / "s.json").find("\"cycles\": 30"), std::string::npos) << ReadFile(dir / "s.json");
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 30);
+  EXPECT_NE(lines.find("\"t\":1483992048.5"), std::string::npos) << lines.substr(0, 300);
+}
+
+// laser.source hokuyo: the runtime on a live UTM-30LX, here the emulated one on a
+// pseudo-terminal serving the static scenario's scans in real time. The walker is tracked
+// from the streamed scans and the run ends after duration_s of laser time.
+TEST(RunCommandTest, HokuyoSourceRunsOnTheStreamedScans) {
+  datasets::SimulatorOptions so;
+  so.scenario = datasets::ScenarioKind::kStatic;
+  datasets::Simulator sim(so);
+  std::mutex mu;
+  devices::HokuyoEmulatorOptions eo;
+  eo.source = [&](double, LaserScan* scan) {
+    std::lock_guard lock(mu);
+    datasets::SimulatedScan s;
+    if (!sim.Next(&s)) return false;
+    *scan = s.scan;
+    return true;
+  };
+  devices::HokuyoEmulator emulator(eo);
+  emulator.Start();
+  RobotConfig c;
+  c.laser_source = "hokuyo";
+  c.hokuyo.device = emulator.slave_path();
+  c.simulator.duration_s = 2.0;
+  c.camera_source = "none";
+  c.detector_peer = "none";
+  const auto dir = testing::ScratchDir("hokuyo");
+  c.json = (dir / "c.jsonl").string();
+  const SessionResult r = RunRobotSession(c);
+  emulator.Stop();
+  // 2 s at 40 Hz, some dropped for newer ones if the loop falls behind.
+  EXPECT_GE(r.summary.cycles, 40);
+  EXPECT_LE(r.summary.cycles, 90);
+  const std::string lines = ReadFile(dir / "c.jsonl");
+  EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
+  std::string notes;
+  for (const auto& n : r.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.hokuyo.device), std::string::npos) << notes;
+  EXPECT_NE(notes.find(" 0 checksum errors"), std::string::npos) << notes;
+}
+
+TEST(RunCommandTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(testing::RunLookout("run").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --rule sideways").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --config x.yml").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace lookout::run
