@@ -1,4 +1,4 @@
-#include "detect/pointing/robot_session.h"
+#include "tools/run/robot_session.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -9,7 +9,7 @@
 #include "common/atomic_file.h"
 #include "tests/test_support.h"
 
-namespace lookout::pointing {
+namespace lookout::run {
 namespace {
 
 // `lookout run` and `lookout detect` construct the same detector class: on the same frame,
@@ -59,4 +59,4 @@ TEST(RobotSessionTest, NoModelAndPeerNoneMeansNoDetector) {
 }
 
 }  // namespace
-}  // namespace lookout::pointing
+}  // namespace lookout::run
