@@ -218,6 +218,24 @@ TEST(CommandTest, OldSpellingsStillWorkWithADeprecationLine) {
     EXPECT_TRUE(Contains(r.output, "use --no-leave-for-next")) << r.output;
     EXPECT_TRUE(std::filesystem::file_size(dir / "c.jsonl") > 0);
   }
+  // convert and train-svm --out FILE read as --output FILE: the missing inputs fail (1),
+  // not the spelling (2).
+  for (const std::string c : {"convert --model /nonexistent.lkm --pos-list /nonexistent.lst",
+                              "train-svm --pos-list /nonexistent.lst --pos-root / --neg-list /nonexistent.lst --neg-root /"}) {
+    const auto r = testing::RunLookout(c + " --out '" + (dir / "x").string() + "'");
+    EXPECT_EQ(r.exit_code, 1) << c << ": " << r.output;
+    EXPECT_TRUE(Contains(r.output, "use --output")) << c << ": " << r.output;
+  }
+  // detect --json FILE (JSON lines) reads as --jsonl FILE.
+  {
+    const auto r = testing::RunLookout("detect --input /nonexistent.png --json '" + (dir / "d.jsonl").string() + "'");
+    EXPECT_TRUE(Contains(r.output, "use --jsonl")) << r.output;
+    EXPECT_NE(r.exit_code, 2) << r.output;
+  }
+  // Switches that were --no-x only keep that spelling: --no-gamma, --no-mirror-negatives, --no-roi.
+  EXPECT_TRUE(Contains(testing::RunLookout("hog --help").output, "--no-gamma"));
+  EXPECT_TRUE(Contains(testing::RunLookout("train --help").output, "--no-mirror-negatives"));
+  EXPECT_TRUE(Contains(testing::RunLookout("run --help").output, "--no-roi"));
   // The help lists the old spellings.
   EXPECT_TRUE(Contains(testing::RunLookout("track --help").output, "--mount -> --mount-deg"));
 }
