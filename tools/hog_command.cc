@@ -1,6 +1,6 @@
 // `lookout hog`: HOG features as .npy float32 arrays (rows = samples) and pictures.
-//   --list FILE --root DIR --out F.npy   one row per crop (window at --offset, 16,16)
-//   --image FILE --out F.npy             one row per window of the dense grid (stride =
+//   --list FILE --root DIR --output F.npy one row per crop (window at --offset, 16,16)
+//   --image FILE --output F.npy          one row per window of the dense grid (stride =
 //                                        cell), row-major, or one row with --at X,Y
 //   --picture F.png                      the image's cell histograms as a picture
 #include <opencv2/imgcodecs.hpp>
