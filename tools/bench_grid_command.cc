@@ -57,12 +57,12 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   int repeat = 3;
   po::options_description opts("options");
   opts.add_options()
-      ("scenario", po::value(&scenario)->default_value(scenario), "simulated scenario: static | moving | crowded | loop")
-      ("seed", po::value(&sim.seed)->default_value(sim.seed), "simulation seed")
-      ("duration", po::value(&sim.duration_s)->default_value(sim.duration_s), "length of the log [s] (0: the scenario's own; loop: 40 s, 1600 scans)")
-      ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side [m]")
-      ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J: scans the counters remember [scans]")
-      ("repeat", po::value(&repeat)->default_value(repeat), "runs of each measurement, interleaved; the best counts");
+      ("scenario", lookout::tools::Defaulted(&scenario), "simulated scenario: static | moving | crowded | loop")
+      ("seed", lookout::tools::Defaulted(&sim.seed), "simulation seed")
+      ("duration", lookout::tools::Defaulted(&sim.duration_s), "length of the log [s] (0: the scenario's own; loop: 40 s, 1600 scans)")
+      ("resolution", lookout::tools::Defaulted(&g.resolution_m), "cell side [m]")
+      ("history", lookout::tools::Defaulted(&g.history_scans), "J: scans the counters remember [scans]")
+      ("repeat", lookout::tools::Defaulted(&repeat), "runs of each measurement, interleaved; the best counts");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "bench grid [options]", opts, vm)) return 0;
   try {

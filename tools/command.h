@@ -9,6 +9,7 @@
 #include <boost/program_options.hpp>
 
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,6 +52,15 @@ class UsageError : public std::runtime_error {
 //    own `--thread-counts`, docs/BENCHMARKS.md);
 //  - a spelling this dialect replaced keeps working for one release (DeprecatedFlag), with
 //    a deprecation line on stderr.
+
+// An option whose default is the options struct's own value, *field (the one place it is
+// written), shown in the help in its shortest form (0.04, not 0.040000000000000001).
+template <typename T>
+po::typed_value<T>* Defaulted(T* field) {
+  std::ostringstream text;
+  text << *field;
+  return po::value(field)->default_value(*field, text.str());
+}
 
 // A boolean option: `--name` sets it, `--no-name` clears it; giving both is a usage error.
 // With `value`, the result lands there and its current value is the default the help shows;

@@ -29,7 +29,7 @@ LOOKOUT_COMMAND(LaserEmulator, "laser-emulator",
   po::options_description opts("options");
   opts.add_options()
       ("scenario", po::value(&scenario)->default_value("moving"), "simulated scenario: static | moving | crowded | loop")
-      ("seed", po::value(&sim.seed)->default_value(sim.seed), "simulator seed")
+      ("seed", lookout::tools::Defaulted(&sim.seed), "simulator seed")
       ("link", po::value(&o.link_path), "PATH: create this symlink to the pseudo-terminal")
       ("path-file", po::value(&path_file), "FILE: write the pseudo-terminal's path to this file")
       ("duration", po::value(&duration)->default_value(0), "how long to run [s] (0: until SIGINT/SIGTERM)")

@@ -16,11 +16,11 @@ LOOKOUT_COMMAND(PtuEmulator, "ptu-emulator", "emulate a PTU-D46 on a pseudo-term
   opts.add_options()
       ("link", po::value(&o.link_path), "PATH: create this symlink to the pseudo-terminal")
       ("path-file", po::value(&path_file), "FILE: write the pseudo-terminal's path to this file")
-      ("resolution", po::value(&o.resolution_arcsec)->default_value(o.resolution_arcsec), "angle of one step [arcsec] (PR)")
-      ("speed", po::value(&o.pan.speed)->default_value(o.pan.speed), "pan speed [steps/s] (PS)")
-      ("acceleration", po::value(&o.pan.acceleration)->default_value(o.pan.acceleration), "pan acceleration [steps/s^2] (PA)")
-      ("pan-min", po::value(&o.pan.min_steps)->default_value(o.pan.min_steps), "pan limit [steps] (PN)")
-      ("pan-max", po::value(&o.pan.max_steps)->default_value(o.pan.max_steps), "pan limit [steps] (PX)")
+      ("resolution", lookout::tools::Defaulted(&o.resolution_arcsec), "angle of one step [arcsec] (PR)")
+      ("speed", lookout::tools::Defaulted(&o.pan.speed), "pan speed [steps/s] (PS)")
+      ("acceleration", lookout::tools::Defaulted(&o.pan.acceleration), "pan acceleration [steps/s^2] (PA)")
+      ("pan-min", lookout::tools::Defaulted(&o.pan.min_steps), "pan limit [steps] (PN)")
+      ("pan-max", lookout::tools::Defaulted(&o.pan.max_steps), "pan limit [steps] (PX)")
       ("duration", po::value(&duration)->default_value(0), "how long to run [s] (0: until SIGINT/SIGTERM)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "ptu-emulator [options]", opts, vm)) return 0;

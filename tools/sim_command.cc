@@ -17,13 +17,13 @@ LOOKOUT_COMMAND(Sim, "sim", "simulate a laser scenario: CARMEN log + ground-trut
   opts.add_options()
       ("scenario", po::value(&scenario)->required(), "static | moving | crowded | loop")
       ("out", po::value(&out)->required(), "DIR: output folder (created)")
-      ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (noise, crowded paths)")
-      ("duration", po::value(&o.duration_s)->default_value(o.duration_s), "length of the log [s] (0: the scenario's own)")
-      ("range-noise", po::value(&o.laser.range_noise_m)->default_value(o.laser.range_noise_m), "range noise std dev [m]")
-      ("dropout", po::value(&o.laser.dropout)->default_value(o.laser.dropout), "probability of an invalid reading")
-      ("odom-noise-trans", po::value(&o.odometry_noise_translation)->default_value(o.odometry_noise_translation), "odometry error std dev per metre driven [m/m]")
-      ("odom-noise-rot", po::value(&o.odometry_noise_rotation)->default_value(o.odometry_noise_rotation), "odometry error std dev per angle turned [deg/deg]")
-      ("min-visible-beams", po::value(&o.min_visible_beams)->default_value(o.min_visible_beams), "beams on a person to list it in the ground truth [beams]")
+      ("seed", lookout::tools::Defaulted(&o.seed), "random seed (noise, crowded paths)")
+      ("duration", lookout::tools::Defaulted(&o.duration_s), "length of the log [s] (0: the scenario's own)")
+      ("range-noise", lookout::tools::Defaulted(&o.laser.range_noise_m), "range noise std dev [m]")
+      ("dropout", lookout::tools::Defaulted(&o.laser.dropout), "probability of an invalid reading")
+      ("odom-noise-trans", lookout::tools::Defaulted(&o.odometry_noise_translation), "odometry error std dev per metre driven [m/m]")
+      ("odom-noise-rot", lookout::tools::Defaulted(&o.odometry_noise_rotation), "odometry error std dev per angle turned [deg/deg]")
+      ("min-visible-beams", lookout::tools::Defaulted(&o.min_visible_beams), "beams on a person to list it in the ground truth [beams]")
       ;
   lookout::tools::AddSwitch(opts, "plain", "write DIR/NAME.robotlaser1.log instead of .log.gz", &plain);
   po::variables_map vm;

@@ -34,19 +34,19 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
       ("neg-root", po::value(&neg_root), "DIR: folder the negative list is relative to (default: the list's folder)")
       ("out", po::value(&out), "DIR: output folder (cascade.lkm, stages.csv, checkpoint.json)")
       ("resume", po::value(&resume), "DIR: continue the run in this folder (same options and data required)")
-      ("stages", po::value(&o.num_stages)->default_value(o.num_stages), "number of stages")
-      ("min-hit-rate", po::value(&o.min_hit_rate)->default_value(o.min_hit_rate), "d: per-stage hit rate on its positives")
-      ("max-false-alarm", po::value(&o.max_false_alarm)->default_value(o.max_false_alarm), "f: per-stage false-alarm rate on its negatives")
-      ("max-weak", po::value(&o.max_weak_per_stage)->default_value(o.max_weak_per_stage), "max weak classifiers per stage")
-      ("positives", po::value(&o.num_positives)->default_value(o.num_positives), "use the first N positive files [files] (0: all)")
-      ("negatives", po::value(&o.num_negatives)->default_value(o.num_negatives), "negative windows per stage [windows]")
-      ("neg-scale-max", po::value(&o.neg_scale_max)->default_value(o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")
-      ("neg-scale-step", po::value(&o.neg_scale_step)->default_value(o.neg_scale_step), "negative pyramid scale step")
-      ("min-acceptance", po::value(&o.min_acceptance_ratio)->default_value(o.min_acceptance_ratio), "stop when the cascade accepts a smaller share of negative windows")
-      ("min-positives", po::value(&o.min_positives)->default_value(o.min_positives), "refuse to train on fewer usable positives")
-      ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (negative sampling)")
-      ("threads", po::value(&o.threads)->default_value(o.threads), "threads (0: all cores)")
-      ("checkpoint-pause-ms", po::value(&o.checkpoint_pause_ms)->default_value(o.checkpoint_pause_ms), "sleep after each checkpoint (for interruption tests) [ms]");
+      ("stages", lookout::tools::Defaulted(&o.num_stages), "number of stages")
+      ("min-hit-rate", lookout::tools::Defaulted(&o.min_hit_rate), "d: per-stage hit rate on its positives")
+      ("max-false-alarm", lookout::tools::Defaulted(&o.max_false_alarm), "f: per-stage false-alarm rate on its negatives")
+      ("max-weak", lookout::tools::Defaulted(&o.max_weak_per_stage), "max weak classifiers per stage")
+      ("positives", lookout::tools::Defaulted(&o.num_positives), "use the first N positive files [files] (0: all)")
+      ("negatives", lookout::tools::Defaulted(&o.num_negatives), "negative windows per stage [windows]")
+      ("neg-scale-max", lookout::tools::Defaulted(&o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")
+      ("neg-scale-step", lookout::tools::Defaulted(&o.neg_scale_step), "negative pyramid scale step")
+      ("min-acceptance", lookout::tools::Defaulted(&o.min_acceptance_ratio), "stop when the cascade accepts a smaller share of negative windows")
+      ("min-positives", lookout::tools::Defaulted(&o.min_positives), "refuse to train on fewer usable positives")
+      ("seed", lookout::tools::Defaulted(&o.seed), "random seed (negative sampling)")
+      ("threads", lookout::tools::Defaulted(&o.threads), "threads (0: all cores)")
+      ("checkpoint-pause-ms", lookout::tools::Defaulted(&o.checkpoint_pause_ms), "sleep after each checkpoint (for interruption tests) [ms]");
   lookout::tools::AddSwitch(opts, "mirror-positives", "add left-right mirrors of the positives", &o.mirror_positives);
   lookout::tools::AddSwitch(opts, "mirror-negatives", "mine the mirrored negative images too", &o.mirror_negatives);
   lookout::tools::AddSwitch(opts, "quiet", "no progress bar", &quiet);

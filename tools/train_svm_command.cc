@@ -20,17 +20,17 @@ LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM 
     ("neg-list", po::value<std::string>()->required(), "FILE: list of person-free images")
     ("neg-root", po::value<std::string>()->required(), "DIR: folder the negative list is relative to")
     ("output", po::value<std::string>()->required(), "FILE: weights file to write (.lsvm)")
-    ("name", po::value<std::string>(&o.name)->default_value(o.name), "scorer name")
-    ("seed", po::value<uint64_t>(&o.negatives.seed)->default_value(o.negatives.seed), "random seed (negatives, solver)")
-    ("c", po::value<double>(&o.svm.c)->default_value(o.svm.c), "SVM C")
-    ("negatives-per-image", po::value<int>(&o.negatives.windows_per_image)->default_value(o.negatives.windows_per_image),
+    ("name", lookout::tools::Defaulted(&o.name), "scorer name")
+    ("seed", lookout::tools::Defaulted(&o.negatives.seed), "random seed (negatives, solver)")
+    ("c", lookout::tools::Defaulted(&o.svm.c), "SVM C")
+    ("negatives-per-image", lookout::tools::Defaulted(&o.negatives.windows_per_image),
      "random negative windows per image")
-    ("hard-per-image", po::value<int>(&o.hard_per_image)->default_value(o.hard_per_image), "hard negatives kept per image")
-    ("max-hard", po::value<int>(&o.max_hard)->default_value(o.max_hard), "hard negatives in all")
-    ("hard-threshold", po::value<float>(&o.hard_threshold)->default_value(o.hard_threshold),
+    ("hard-per-image", lookout::tools::Defaulted(&o.hard_per_image), "hard negatives kept per image")
+    ("max-hard", lookout::tools::Defaulted(&o.max_hard), "hard negatives in all")
+    ("hard-threshold", lookout::tools::Defaulted(&o.hard_threshold),
      "windows scoring above this are hard")
-    ("scale-step", po::value<double>(&o.negatives.pyramid.scale_step)->default_value(o.negatives.pyramid.scale_step), "pyramid scale step")
-    ("max-upscale", po::value<double>(&o.negatives.pyramid.max_upscale)->default_value(o.negatives.pyramid.max_upscale),
+    ("scale-step", lookout::tools::Defaulted(&o.negatives.pyramid.scale_step), "pyramid scale step")
+    ("max-upscale", lookout::tools::Defaulted(&o.negatives.pyramid.max_upscale),
      "largest pyramid factor")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)")
     ;
