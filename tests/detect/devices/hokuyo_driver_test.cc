@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -135,7 +136,15 @@ TEST(HokuyoDriverTest, StreamedScansEqualTheSourceWithinOneMillimetre) {
 
 TEST(HokuyoDriverTest, NewestOnlySkipsTheBacklogElseEveryScanInOrder) {
   for (const bool newest : {true, false}) {
-    HokuyoEmulator emu(Sequence());
+    // Counts the scans the emulator made (its thread), so the test waits for them rather
+    // than for a time.
+    auto made = std::make_shared<std::atomic<int>>(0);
+    HokuyoEmulatorOptions eo;
+    eo.source = [made](double, LaserScan* s) {
+      MakeScan(made->fetch_add(1) % 1000, s);
+      return true;
+    };
+    HokuyoEmulator emu(eo);
     emu.Start();
     HokuyoDriverOptions o = DriverFor(emu.slave_path());
     o.newest_only = newest;
@@ -144,8 +153,12 @@ TEST(HokuyoDriverTest, NewestOnlySkipsTheBacklogElseEveryScanInOrder) {
     LaserScan scan;
     ASSERT_TRUE(laser.ReadScan(&scan)) << laser.last_error();
     const int first = CheckScan(scan);
-    // A slow caller: several scans (40 Hz) arrive meanwhile.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // A slow caller: several scans (40 Hz) arrive meanwhile. Once the emulator has made
+    // scan first + 5, scans first + 1 to first + 4 are on the line behind the one read.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (made->load() <= first + 5 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ASSERT_GT(made->load(), first + 5) << "the emulator stopped making scans";
     ASSERT_TRUE(laser.ReadScan(&scan)) << laser.last_error();
     const int second = CheckScan(scan);
     if (newest) {

@@ -182,10 +182,12 @@ TEST(RobotRuntimeTest, TargetIsTheWalkerNotFlickeringStructureOrACoastingGhost) 
     ClutterLaser laser;
     ModelUnit unit;
     RuntimeOptions o = Options(PointingRule::kPaper);
-    if (literal) {  // every confirmed track, nearest first
+    if (literal) {  // SPEC §5 literally: every confirmed track, nearest first
       o.target_max_coast_s = 1e9;
       o.target_min_speed_mps = 0;
       o.target_switch_margin_m = 0;
+      o.target_heir_gate_m = 0;   // no heir of a lost candidate skips the speed test
+      o.walker_memory = false;    // no remembered walker does either
     }
     RobotRuntime rt(o, laser, nullptr, {}, unit, [&](double t) { unit.SetTime(t); });
     const RuntimeSummary s = rt.Run();
