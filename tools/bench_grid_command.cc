@@ -14,6 +14,7 @@
 
 #include "datasets/simulator.h"
 #include "tools/bench/bare_log_odds_grid.h"
+#include "detect/grid/laser_pipeline.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
 #include "tools/command.h"
@@ -83,23 +84,24 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   const auto seconds = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
-  std::unique_ptr<lg::OccupancyGrid> grid;
+  std::unique_ptr<lg::LaserPipeline> grid;  // the first run's, for its memory figures
   int64_t cells = 0, objects = 0, bare_cells = 0, queued = 0, jumped = 0;
   double huge_alone_mib = 0;
   double ours_s = 1e300, grid_s = 1e300, bare_s = 1e300, rss_ours = 0, huge_mib = 0, bare_mib = 0;
   for (int rep = 0; rep < repeat; ++rep) {
     {
-      auto pipeline = std::make_unique<lg::OccupancyGrid>(g);
-      lg::MovingObjectDetector detector(m);
+      lg::LaserPipelineOptions pipeline_options;
+      pipeline_options.grid = g;
+      pipeline_options.objects = m;
+      auto pipeline = std::make_unique<lg::LaserPipeline>(pipeline_options);
       cells = objects = queued = jumped = 0;
       const auto t0 = Clock::now();
       for (const auto& s : scans) {
-        const lg::ScanInsertStats st = pipeline->InsertScan(s);
+        objects += static_cast<int64_t>(pipeline->Process(s).objects.size());
+        const lg::ScanInsertStats& st = pipeline->insert_stats();
         cells += st.cells_visited;
         queued += st.cells_queued;
         jumped += st.tiles_jumped;
-        const Eigen::Vector2d laser(s.laser_pose.x, s.laser_pose.y);
-        objects += static_cast<int64_t>(detector.Detect(*pipeline, laser).objects.size());
       }
       ours_s = std::min(ours_s, seconds(t0));
       if (rep == 0) {
@@ -147,13 +149,13 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
             << " scans/s  (" << std::setprecision(2) << bare_cells / n / 1e6 << " M cells/scan, "
             << bare_s * 1e9 / bare_cells << " ns/cell)\n"
             << "ratio pipeline / ceiling: " << ours / ceiling << "\n"
-            << "allocated cells: " << grid->AllocatedCells() << " (" << grid->AllocatedTiles()
-            << " tiles), bytes per allocated cell: " << static_cast<double>(grid->BytesAllocated()) / grid->AllocatedCells()
-            << ", grid heap " << std::setprecision(1) << grid->BytesAllocated() / 1048576.0 << " MiB\n"
+            << "allocated cells: " << grid->grid().AllocatedCells() << " (" << grid->grid().AllocatedTiles()
+            << " tiles), bytes per allocated cell: " << static_cast<double>(grid->grid().BytesAllocated()) / grid->grid().AllocatedCells()
+            << ", grid heap " << std::setprecision(1) << grid->grid().BytesAllocated() / 1048576.0 << " MiB\n"
             << "peak RSS: " << rss_before << " MiB after simulating, " << rss_ours
             << " MiB after the pipeline (before the ceiling's dense "
             << bare_mib << " MiB array); grid tiles reserved "
-            << grid->BytesReserved() / 1048576.0 << " MiB, on huge pages (whole process) "
+            << grid->grid().BytesReserved() / 1048576.0 << " MiB, on huge pages (whole process) "
             << huge_mib << " MiB (+" << huge_alone_mib << " MiB with the second grid)\n";
   return 0;
 }

@@ -21,6 +21,7 @@
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
 #include "detect/grid/grid_renderer.h"
+#include "detect/grid/laser_pipeline.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
 #include "tools/command.h"
@@ -188,8 +189,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   }
   const ds::LaserStaticMap static_map = ds::LaserStaticMap::Build(log.scans);
 
-  lg::OccupancyGrid grid(g);
-  lg::MovingObjectDetector detector(m);
+  lg::LaserPipelineOptions pipeline_options;
+  pipeline_options.grid = g;
+  pipeline_options.objects = m;
+  lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   std::ofstream objects_file;
   std::ostream* objects = nullptr;
@@ -207,8 +210,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   for (size_t k = 0; k < log.scans.size(); ++k) {
     const auto& scan = log.scans[k];
     const auto t0 = std::chrono::steady_clock::now();
-    const auto stats = grid.InsertScan(scan);
-    const auto det = detector.Detect(grid, {scan.laser_pose.x, scan.laser_pose.y});
+    const lg::MovingDetection& det = pipeline.Process(scan);
+    const lg::ScanInsertStats& stats = pipeline.insert_stats();
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
     total_objects += static_cast<int64_t>(det.objects.size());
@@ -241,7 +244,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     }
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
       ro.center = {scan.robot_pose.x, scan.robot_pose.y};
-      const cv::Mat img = lg::RenderGrid(grid, det, scan.robot_pose, ro);
+      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, scan.robot_pose, ro);
       if (!render_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06zu.png", k);

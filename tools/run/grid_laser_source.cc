@@ -53,23 +53,29 @@ ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptio
   };
 }
 
+namespace {
+
+grid::LaserPipelineOptions PipelineOptions(const GridLaserSourceOptions& options) {
+  grid::LaserPipelineOptions p;
+  p.grid = options.grid;
+  p.objects = options.objects;
+  return p;
+}
+
+}  // namespace
+
 GridLaserSource::GridLaserSource(const GridLaserSourceOptions& options, ScanProvider provider)
-    : options_(options),
-      provider_(std::move(provider)),
-      grid_(options.grid),
-      detector_(options.objects) {}
+    : options_(options), provider_(std::move(provider)), pipeline_(PipelineOptions(options)) {}
 
 bool GridLaserSource::Next(pointing::LaserFrame* frame) {
   std::vector<pointing::TruthPerson> truth;
   bool has_truth = false;
   if (!provider_(&scan_, &truth, &has_truth)) return false;
-  grid_.InsertScan(scan_);
-  // With the laser position: the line-of-sight shape test needs it (moving_object_detector.h).
-  detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
+  const grid::MovingDetection& detection = pipeline_.Process(scan_);
   frame->t = scan_.timestamp;
   frame->robot = scan_.robot_pose;
   frame->objects.clear();
-  for (const auto& o : detection_.objects) frame->objects.push_back(o.centroid);
+  for (const auto& o : detection.objects) frame->objects.push_back(o.centroid);
   frame->has_truth = has_truth;
   frame->truth = std::move(truth);
   return true;
@@ -81,7 +87,7 @@ cv::Mat GridLaserSource::RenderView(const Pose2D& robot,
   r.center = {robot.x, robot.y};
   r.width_m = r.height_m = options_.view_width_m;
   r.metres_per_pixel = options_.view_metres_per_pixel;
-  cv::Mat img = grid::RenderGrid(grid_, detection_, robot, r);
+  cv::Mat img = grid::RenderGrid(pipeline_.grid(), pipeline_.detection(), robot, r);
   if (target) {
     // The tracked target (magenta cross), on top of the grid renderer's nearest object.
     const double s = 1.0 / r.metres_per_pixel;

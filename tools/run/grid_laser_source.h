@@ -13,9 +13,8 @@
 #include "datasets/laser_log_reader.h"
 #include "datasets/simulator.h"
 #include "detect/grid/grid_renderer.h"
-#include "detect/grid/moving_object_detector.h"
-#include "detect/grid/occupancy_grid.h"
-#include "detect/pointing/robot_runtime.h"
+#include "detect/grid/laser_pipeline.h"
+#include "detect/pointing/sources.h"
 
 namespace lookout::run {
 
@@ -52,14 +51,12 @@ class GridLaserSource : public pointing::LaserSource {
   bool Next(pointing::LaserFrame* frame) override;
   cv::Mat RenderView(const Pose2D& robot, const std::optional<Eigen::Vector2d>& target) override;
 
-  const grid::OccupancyGrid& grid() const { return grid_; }
+  const grid::OccupancyGrid& grid() const { return pipeline_.grid(); }
 
  private:
   GridLaserSourceOptions options_;
   ScanProvider provider_;
-  grid::OccupancyGrid grid_;
-  grid::MovingObjectDetector detector_;
-  grid::MovingDetection detection_;
+  grid::LaserPipeline pipeline_;  // insert and detect; the runtime tracks
   LaserScan scan_;
 };
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "datasets/list_file.h"
+#include "detect/pointing/camera_geometry.h"
 
 namespace lookout::run {
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "datasets/scenario.h"
-#include "detect/pointing/robot_runtime.h"
+#include "detect/pointing/sources.h"
 
 namespace lookout::run {
 

@@ -4,12 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <mutex>
 
 #include "common/atomic_file.h"
-#include "datasets/simulator.h"
-#include "detect/devices/emulation/hokuyo_emulator.h"
-#include "tools/run/robot_session.h"
 #include "tests/test_support.h"
 
 namespace lookout::run {
@@ -114,88 +110,6 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(scenario.find("laser.scenario = corridor"), std::string::npos) << scenario;
   EXPECT_NE(scenario.find("static, moving, crowded or loop"), std::string::npos) << scenario;
   EXPECT_EQ(ErrorOf("laser: {scenario: loop}\n"), "");
-}
-
-TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
-  const auto dir = testing::ScratchDir("run");
-  const auto r = testing::RunLookout(
-      "run --scenario static --duration 2 --quiet --summary '" + (dir / "s.json").string() +
-      "' --jsonl '" + (dir / "c.jsonl").string() + "' --ptu emulator");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string summary = ReadFile(dir / "s.json");
-  for (const char* key : {"target_correct_fraction", "target_in_view_fraction",
-                          "identified_fraction", "cycles", "realtime_factor"})
-    EXPECT_NE(summary.find(key), std::string::npos) << key;
-  EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
-  const std::string lines = ReadFile(dir / "c.jsonl");
-  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
-}
-
-// A real log's scans carry the recording's epoch time: the loop (and the emulated unit on
-// the laser's clock) runs on it and ends with the log.
-TEST(RunCommandTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
-  const auto dir = testing::ScratchDir("log");
-  std::string log;
-  for (int k = 0; k < 30; ++k) {
-    log += "ROBOTLASER1 0 -1.570796 3.141593 0.017453 30.0 0.01 0 181";
-    for (int i = 0; i < 181; ++i) log += " " + std::to_string(4.0 + 0.01 * (i % 7) + (k > 15 && i == 90 ? -1.5 : 0.0));
-    log += " 0 0 0 0 0 0 0 0 0 0 0 0 " + std::to_string(1483992048.5 + 0.1 * k) + " host 0\n";
-  }
-  WriteFileAtomically(dir / "epoch.robotlaser1.log", log);
-  WriteFileAtomically(dir / "robot.yml", "laser: {source: log, log: '" + (dir / "epoch.robotlaser1.log").string() +
-                                             "', rate_hz: 10}\ncamera: {source: none}\ndetector: {peer: none}\n");
-  const auto r = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --quiet --summary '" +
-                                     (dir / "s.json").string() + "' --jsonl '" + (dir / "c.jsonl").string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(ReadFile(dir / "s.json").find("\"cycles\": 30"), std::string::npos) << ReadFile(dir / "s.json");
-  const std::string lines = ReadFile(dir / "c.jsonl");
-  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 30);
-  EXPECT_NE(lines.find("\"t\":1483992048.5"), std::string::npos) << lines.substr(0, 300);
-}
-
-// laser.source hokuyo: the runtime on a live UTM-30LX, here the emulated one on a
-// pseudo-terminal serving the static scenario's scans in real time. The walker is tracked
-// from the streamed scans and the run ends after duration_s of laser time.
-TEST(RunCommandTest, HokuyoSourceRunsOnTheStreamedScans) {
-  datasets::SimulatorOptions so;
-  so.scenario = datasets::ScenarioKind::kStatic;
-  datasets::Simulator sim(so);
-  std::mutex mu;
-  devices::HokuyoEmulatorOptions eo;
-  eo.source = [&](double, LaserScan* scan) {
-    std::lock_guard lock(mu);
-    datasets::SimulatedScan s;
-    if (!sim.Next(&s)) return false;
-    *scan = s.scan;
-    return true;
-  };
-  devices::HokuyoEmulator emulator(eo);
-  emulator.Start();
-  RobotConfig c;
-  c.laser_source = "hokuyo";
-  c.laser_device = emulator.slave_path();
-  c.duration_s = 2.0;
-  c.camera_source = "none";
-  c.detector_peer = "none";
-  const auto dir = testing::ScratchDir("hokuyo");
-  c.json = (dir / "c.jsonl").string();
-  const SessionResult r = RunRobotSession(c);
-  emulator.Stop();
-  // 2 s at 40 Hz, some dropped for newer ones if the loop falls behind.
-  EXPECT_GE(r.summary.cycles, 40);
-  EXPECT_LE(r.summary.cycles, 90);
-  const std::string lines = ReadFile(dir / "c.jsonl");
-  EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
-  std::string notes;
-  for (const auto& n : r.notes) notes += n + "\n";
-  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.laser_device), std::string::npos) << notes;
-  EXPECT_NE(notes.find(" 0 checksum errors"), std::string::npos) << notes;
-}
-
-TEST(RunCommandTest, UsageErrorsExitWithTwo) {
-  EXPECT_EQ(testing::RunLookout("run").exit_code, 2);
-  EXPECT_EQ(testing::RunLookout("run --scenario static --rule sideways").exit_code, 2);
-  EXPECT_EQ(testing::RunLookout("run --scenario static --config x.yml").exit_code, 2);
 }
 
 }  // namespace

@@ -1,0 +1,87 @@
+#include "detect/grid/laser_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "datasets/simulator.h"
+
+namespace lookout::grid {
+namespace {
+
+std::vector<datasets::SimulatedScan> StaticScenario(double seconds) {
+  datasets::SimulatorOptions so;
+  so.scenario = datasets::ScenarioKind::kStatic;
+  so.duration_s = seconds;
+  return datasets::Simulate(so);
+}
+
+LaserPipelineOptions Options() {
+  LaserPipelineOptions o;
+  o.grid.resolution_m = 0.03;  // the runtime's grid: quick
+  return o;
+}
+
+// The pipeline is the grid and the detector in that order, from the laser's position:
+// the same objects, counters and insert statistics as driving the two by hand.
+TEST(LaserPipelineTest, IsTheGridThenTheDetectorFromTheLaserPosition) {
+  const auto scans = StaticScenario(3.0);
+  ASSERT_GT(scans.size(), 100u);
+  LaserPipeline pipeline(Options());
+  OccupancyGrid grid(Options().grid);
+  MovingObjectDetector detector(Options().objects);
+  int with_objects = 0;
+  for (const auto& s : scans) {
+    const MovingDetection& got = pipeline.Process(s.scan);
+    const ScanInsertStats want_stats = grid.InsertScan(s.scan);
+    const MovingDetection want =
+        detector.Detect(grid, {s.scan.laser_pose.x, s.scan.laser_pose.y});
+    EXPECT_EQ(pipeline.insert_stats().cells_visited, want_stats.cells_visited);
+    EXPECT_EQ(pipeline.insert_stats().hits, want_stats.hits);
+    ASSERT_EQ(got.objects.size(), want.objects.size());
+    for (size_t i = 0; i < want.objects.size(); ++i) {
+      EXPECT_EQ(got.objects[i].centroid, want.objects[i].centroid);
+      EXPECT_EQ(got.objects[i].cells, want.objects[i].cells);
+    }
+    EXPECT_EQ(got.eq3_moving, want.eq3_moving);
+    EXPECT_EQ(got.lost, want.lost);
+    EXPECT_EQ(pipeline.Centroids().size(), got.objects.size());
+    with_objects += !got.objects.empty();
+  }
+  EXPECT_GT(with_objects, static_cast<int>(scans.size()) / 2) << "the walkers were not found";
+  // Tracking is off by default: the runtime tracks in its own loop.
+  EXPECT_TRUE(pipeline.tracks().empty());
+}
+
+// With tracking on, the walkers of the static scenario become confirmed tracks near the
+// simulator's truth.
+TEST(LaserPipelineTest, TracksTheWalkersWhenAsked) {
+  const auto scans = StaticScenario(3.0);
+  LaserPipelineOptions o = Options();
+  o.track = true;
+  LaserPipeline pipeline(o);
+  for (const auto& s : scans) pipeline.Process(s.scan);
+  const auto& last = scans.back();
+  ASSERT_FALSE(last.people.empty());
+  int near_truth = 0;
+  for (const Track& t : pipeline.tracks()) {
+    if (!t.confirmed) continue;
+    for (const auto& p : last.people) near_truth += (t.position - p.odom).norm() < 0.5;
+  }
+  EXPECT_GE(near_truth, 1);
+}
+
+TEST(LaserPipelineTest, ValidateNamesTheComponentsField) {
+  LaserPipelineOptions o;
+  o.grid.resolution_m = -1;
+  try {
+    o.Validate();
+    FAIL() << "a negative resolution passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LaserPipeline{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout::grid
