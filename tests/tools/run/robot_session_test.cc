@@ -56,8 +56,8 @@ TEST(RobotSessionTest, HokuyoSourceRunsOnTheStreamedScans) {
   emulator.Start();
   RobotConfig c;
   c.laser_source = "hokuyo";
-  c.laser_device = emulator.slave_path();
-  c.duration_s = 2.0;
+  c.hokuyo.device = emulator.slave_path();
+  c.simulator.duration_s = 2.0;
   c.camera_source = "none";
   c.detector_peer = "none";
   const auto dir = testing::ScratchDir("hokuyo");
@@ -71,7 +71,7 @@ TEST(RobotSessionTest, HokuyoSourceRunsOnTheStreamedScans) {
   EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
   std::string notes;
   for (const auto& n : r.notes) notes += n + "\n";
-  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.laser_device), std::string::npos) << notes;
+  EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.hokuyo.device), std::string::npos) << notes;
   EXPECT_NE(notes.find(" 0 checksum errors"), std::string::npos) << notes;
 }
 
