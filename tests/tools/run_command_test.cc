@@ -11,7 +11,7 @@
 namespace lookout {
 namespace {
 
-EST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
+TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   const auto dir = testing::ScratchDir("run");
   const auto r = testing::RunLookout(
       "run --scenario static --duration 2 --quiet --summary '" + (dir / "s.json").string() +
