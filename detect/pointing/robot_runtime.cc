@@ -9,7 +9,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "detect/pointing/heir_gate.h"
 #include "detect/pointing/pedestrian_fusion.h"
+#include "detect/pointing/robot_motion_window.h"
 
 namespace lookout::pointing {
 namespace {
@@ -195,13 +197,11 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
   LaserFrame lf;
   CameraFrame cf;
   std::map<int, std::deque<TrackSample>> history;  // measured positions per track id
-  std::deque<std::pair<double, Pose2D>> poses;     // the robot's, over the motion window
+  RobotMotionWindow robot_motion(options_.robot_motion_window_s);
   int target_id = -1;
   WalkerMemory memory(memory_options_);
   std::map<int, Eigen::Vector2d> walkers;  // the previous cycle's candidate targets, velocity
-  // Candidates that stopped being measured: where they were last measured, and when.
-  std::map<int, TrackSample> lost_walkers;
-  std::set<int> heirs;  // tracks born on a lost candidate: known walkers
+  HeirGate heirs(options_.target_heir_gate_m, options_.target_max_coast_s);
   int leaving_for = -1;   // the camera left the target for this coming one last cycle
 
   for (;;) {
@@ -218,14 +218,7 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
     rec.robot = lf.robot;
     tracker.Update(lf.t, lf.objects);
     // The robot's twist from its poses over the last robot_motion_window_s.
-    poses.push_back({lf.t, lf.robot});
-    while (poses.size() > 2 && lf.t - poses[1].first >= options_.robot_motion_window_s) poses.pop_front();
-    RobotMotion motion;
-    if (const double span = lf.t - poses.front().first; span > 0) {
-      const Pose2D& p0 = poses.front().second;
-      motion.velocity = Eigen::Vector2d(lf.robot.x - p0.x, lf.robot.y - p0.y) / span;
-      motion.yaw_rate = WrapAngle(lf.robot.theta - p0.theta) / span;
-    }
+    const RobotMotion motion = robot_motion.Update(lf.t, lf.robot);
 
     if (set_time_) set_time_(lf.t);
     if (const auto pan = ptu_.ReadPan()) {
@@ -252,34 +245,15 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
                           [&](const grid::Track& tr) { return tr.id == kv.first; });
     });
     if (options_.walker_memory) memory.Update(lf.t, lf.robot, tracker.tracks(), walkers);
-    // A candidate of the last cycle that is not measured now is a lost walker for a while
-    // (the tracker's coasting time); a track born since, near where it was last measured,
-    // is its heir: the tracker started a new track on the same walker (turning round,
-    // Eq. 3 loses it for a moment), which need not prove again that it walks.
-    if (options_.target_heir_gate_m > 0) {
-      for (const auto& [id, v] : walkers) {
-        const auto it = std::find_if(tracker.tracks().begin(), tracker.tracks().end(),
-                                     [&](const grid::Track& tr) { return tr.id == id; });
-        const bool measured = it != tracker.tracks().end() &&
-                              lf.t - it->last_measurement <= options_.target_max_coast_s;
-        const auto h = history.find(id);
-        if (!measured && h != history.end() && !h->second.empty()) lost_walkers[id] = h->second.back();
-      }
-      std::erase_if(lost_walkers, [&](const auto& kv) { return lf.t - kv.second.t > 1.0; });
-      for (const grid::Track& tr : tracker.tracks()) {
-        if (!tr.confirmed || heirs.count(tr.id) || lf.t - tr.last_measurement > options_.target_max_coast_s)
-          continue;
-        for (const auto& [id, last] : lost_walkers)
-          if (tr.id > id && (tr.position - last.position).norm() <= options_.target_heir_gate_m) {
-            heirs.insert(tr.id);
-            break;
-          }
-      }
-      std::erase_if(heirs, [&](int id) {
-        return std::none_of(tracker.tracks().begin(), tracker.tracks().end(),
-                            [&](const grid::Track& tr) { return tr.id == id; });
-      });
-    }
+    // A track born on a lost candidate is its heir, a known walker (heir_gate.h).
+    std::vector<int> previous_candidates;
+    for (const auto& [id, v] : walkers) previous_candidates.push_back(id);
+    heirs.Update(lf.t, tracker.tracks(), previous_candidates,
+                 [&history](int id) -> std::optional<HeirGate::Sample> {
+                   const auto h = history.find(id);
+                   if (h == history.end() || h->second.empty()) return std::nullopt;
+                   return HeirGate::Sample{h->second.back().t, h->second.back().position};
+                 });
     walkers.clear();
     const grid::Track* target = nullptr;
     const grid::Track* previous = nullptr;
@@ -291,7 +265,7 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       if (!tr.confirmed) continue;
       rec.tracks.push_back(tr);
       const bool measured = lf.t - tr.last_measurement <= options_.target_max_coast_s;
-      const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id) || heirs.count(tr.id) > 0,
+      const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id) || heirs.IsHeir(tr.id),
                                      history[tr.id]);
       // A measured track too young for the speed test may be the coming target: framing
       // it early keeps the current target in view and costs nothing if it is structure.
