@@ -10,15 +10,14 @@
 
 #include "common/progress.h"
 #include "datasets/det_plot.h"
-#include "datasets/image_pyramid.h"
 #include "datasets/list_file.h"
 #include "datasets/window_sampler.h"
-#include "datasets/window_scorer.h"
+#include "cascade/scoring/window_scorer.h"
 
 namespace lookout::datasets {
 
 struct WindowEvalOptions {
-  PyramidOptions pyramid;  // levels of the negative images
+  hog::PyramidOptions pyramid = kProtocolPyramid;  // levels of the negative images
   CropOptions crops;       // where the window lies in a positive crop; mirror adds one
   void Validate() const { pyramid.Validate(); crops.Validate(); }
 };
@@ -37,7 +36,7 @@ struct WindowEvalResult {
 
 // Scores everything; parallel over images (TBB, the caller's arena decides threads).
 // Progress is reported from the calling thread. Throws only for bad options.
-WindowEvalResult EvaluateWindows(const WindowScorer& scorer,
+WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
                                  const std::vector<ListEntry>& positives,
                                  const std::vector<ListEntry>& negatives,
                                  const WindowEvalOptions& options,

@@ -11,7 +11,7 @@
 lookout_module(NAME grid DIR ${CMAKE_CURRENT_SOURCE_DIR}/grid
   DEPS lookout::common Eigen3::Eigen ${OpenCV_LIBS})
 lookout_module(NAME vision DIR ${CMAKE_CURRENT_SOURCE_DIR}/vision
-  DEPS lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS} TBB::tbb)
+  DEPS lookout::scoring lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS} TBB::tbb)
 lookout_module(NAME devices DIR ${CMAKE_CURRENT_SOURCE_DIR}/devices
   DEPS lookout::common Threads::Threads ${OpenCV_LIBS})
 lookout_module(NAME emulation DIR ${CMAKE_CURRENT_SOURCE_DIR}/devices/emulation

@@ -15,7 +15,8 @@
 #include "cascade/model_file.h"
 #include "common/atomic_file.h"
 #include "common/image_file.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/cascade_window_scorer.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "tools/run/robot_config.h"
 #include "tools/run/robot_session.h"
 #include "detect/vision/pedestrian_detector.h"
@@ -51,7 +52,7 @@ void HogStage(const std::string& video, const std::filesystem::path& out) {
 // Stage 2: the shipped model on the first frames of the video at the paper's 572x434,
 // one thread: an annotated video, a few annotated stills and the rate.
 nlohmann::json DetectStage(const std::string& video, const std::filesystem::path& out, int frames) {
-  const auto model_path = lookout::datasets::FindShippedModel(lookout::tools::kDefaultModelFile);
+  const auto model_path = lookout::scoring::FindShippedModel(lookout::tools::kDefaultModelFile);
   const lookout::cascade::Model model = lookout::cascade::LoadModel(model_path);
   // vtest.avi's people are 60-90 px tall at 572x434, below the 128-px window: look for
   // people from 72 px (the first level is upsampled 1.78x). The classical rule and
@@ -61,7 +62,8 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
   options.min_object_height = 72;
   options.nms.method = lookout::vision::NmsMethod::kOpenCvGrouping;
   const lookout::vision::PedestrianDetector detector(
-      lookout::cascade::CascadeEvaluator(model.classical), options);
+      std::make_shared<lookout::scoring::CascadeWindowScorer>(model.classical, model_path.stem().string()),
+      options);
   cv::VideoCapture cap(video);
   cv::VideoWriter writer;
   const auto avi = (out / "detections.avi").string();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -19,10 +20,9 @@
 #include "datasets/image_evaluator.h"
 #include "datasets/inria_dataset.h"
 #include "datasets/list_file.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "datasets/window_evaluator.h"
-#include "train/cascade_model_loader.h"
-#include "train/cascade_window_scorer.h"
+#include "detect/vision/pedestrian_detector.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 
@@ -33,19 +33,17 @@ namespace po = lookout::tools::po;
 using nlohmann::json;
 
 // The weighted rule's score of a cascade scorer; nothing for a classical cascade or a peer.
-std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const ds::WindowScorer& s) {
-  const auto* c = dynamic_cast<const lookout::train::CascadeWindowScorer*>(&s);
-  if (!c || c->evaluator().rule() != lookout::cascade::CascadeRule::kWeighted) return std::nullopt;
-  return c->evaluator().weighted_score();
+std::optional<lookout::cascade::WeightedScore> WeightedScoreOf(const lookout::scoring::WindowScorer& s) {
+  const auto* c = s.Cascade();
+  if (!c || c->rule() != lookout::cascade::CascadeRule::kWeighted) return std::nullopt;
+  return c->weighted_score();
 }
 
-// The single place that builds the scorer under evaluation. A cascade file is loaded
-// here directly (not through ds::MakeModelScorer) because --weighted-score is a choice
-// of the cascade adapter.
-std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
+// The single place that builds the scorer under evaluation (through the scorer factory).
+std::unique_ptr<lookout::scoring::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (vm.count("model")) {
     const std::string file = vm["model"].as<std::string>();
-    auto scorer = lookout::train::LoadCascadeScorer(file, lookout::tools::ParseWeightedScoreFlag(vm));
+    auto scorer = lookout::scoring::MakeModelScorer(file, lookout::tools::ParseWeightedScoreFlag(vm));
     if (!vm["weighted-score"].defaulted() && !WeightedScoreOf(*scorer))
       throw lookout::tools::UsageError("--weighted-score " + vm["weighted-score"].as<std::string>() + ": " + file +
                                        " holds a classical cascade, which has one score");
@@ -54,10 +52,10 @@ std::unique_ptr<ds::WindowScorer> MakeScorer(const po::variables_map& vm) {
   if (!vm["weighted-score"].defaulted())
     throw lookout::tools::UsageError("--weighted-score goes with --model (a weighted cascade)");
   const std::string peer = vm["peer"].as<std::string>();
-  const auto known = ds::PeerNames();
+  const auto known = lookout::scoring::PeerNames();
   if (std::find(known.begin(), known.end(), peer) == known.end())
     throw lookout::tools::UsageError("unknown peer '" + peer + "' (known: opencv-default, dt-svm)");
-  return ds::MakePeerScorer(peer, vm.count("peer-model") ? vm["peer-model"].as<std::string>() : "");
+  return lookout::scoring::MakePeerScorer(peer, vm.count("peer-model") ? vm["peer-model"].as<std::string>() : "");
 }
 
 std::string Fmt(const char* f, double v) {
@@ -147,16 +145,16 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   std::optional<tbb::global_control> limit;
   if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
 
-  ds::PyramidOptions pyramid;
+  lookout::hog::PyramidOptions pyramid = ds::kProtocolPyramid;
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);
-  pyramid.max_upscale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
+  pyramid.first_scale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
   try {
     pyramid.Validate();
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
 
-  const auto scorer = MakeScorer(vm);
+  const std::shared_ptr<const lookout::scoring::WindowScorer> scorer = MakeScorer(vm);
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
   json out;
   out["scorer"] = scorer->Name();
@@ -167,7 +165,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   const std::string curve_name =
       scorer->Name() + (weighted_score == lookout::cascade::WeightedScore::kConfidence ? ", paper score" : "");
   out["hog"] = scorer->Hog().ToString();
-  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.max_upscale}};
+  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale}};
   ds::DetCurve curve;
   ds::DetPlotOptions plot;
   plot.title = vm["title"].as<std::string>();
@@ -225,16 +223,29 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
       truth = ds::ReadAnnotationFile(vm["annotations"].as<std::string>(),
                                      vm.count("image-root") ? vm["image-root"].as<std::string>() : "");
     }
-    ds::DetectorOptions d;
-    d.pyramid = pyramid;
-    d.nms_iou = vm["nms-iou"].as<double>();
-    if (vm.count("min-score")) d.min_score = vm["min-score"].as<float>();
+    // The one detector, set as the image-level protocol was measured: INTER_AREA levels,
+    // every window down to --min-score (the DET curve needs the weak detections too), the
+    // 5000 best per image to NMS, and the person's box inside the window (INRIA's H96).
+    namespace vision = lookout::vision;
+    vision::DetectorOptions d;
+    d.scale_step = pyramid.scale_step;
+    d.first_scale = pyramid.first_scale;
+    d.max_levels = pyramid.max_levels;
+    d.interpolation = pyramid.interpolation;
+    d.min_score = vm.count("min-score") ? vm["min-score"].as<float>() : -std::numeric_limits<float>::infinity();
+    d.max_candidates = 5000;
+    d.box = vision::BoxConvention::kPersonInWindow;
+    d.nms.method = vision::NmsMethod::kGreedyIoU;
+    d.nms.iou_threshold = vm["nms-iou"].as<double>();
+    std::optional<vision::PedestrianDetector> detector;
     try {
-      d.Validate();
+      detector.emplace(scorer, d);
     } catch (const std::invalid_argument& e) {
       throw lookout::tools::UsageError(e.what());
     }
-    const auto r = ds::EvaluateImages(*scorer, truth, d, {}, console.Callback());
+    const auto r = ds::EvaluateImages(
+        scorer->Name(), [&](const cv::Mat& image) { return detector->Detect(image); }, truth, {},
+        console.Callback());
     console.Finish();
     skipped = problems;
     skipped.insert(skipped.end(), r.skipped.begin(), r.skipped.end());

@@ -21,6 +21,7 @@
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
 #include "detect/grid/grid_renderer.h"
+#include "detect/grid/laser_pipeline.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
 #include "tools/command.h"
@@ -71,47 +72,47 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("jsonl", po::value(&objects_path), "FILE: write per-scan moving objects as JSON lines ('-': stdout)")
       ("render", po::value(&render_dir), "DIR: write PNG frames of the grid into this folder")
       ("video", po::value(&video_path), "FILE: write the rendered frames as an MJPG .avi")
-      ("render-every", po::value(&render_every)->default_value(render_every), "render every Nth scan [scans]")
-      ("render-size", po::value(&render_size)->default_value(render_size), "rendered window side [m] (centred on the robot)")
-      ("render-mpp", po::value(&render_mpp)->default_value(render_mpp), "rendered scale [m/px]")
-      ("match-radius", po::value(&score.match_radius_m)->default_value(score.match_radius_m), "match radius [m]")
+      ("render-every", lookout::tools::Defaulted(&render_every), "render every Nth scan [scans]")
+      ("render-size", lookout::tools::Defaulted(&render_size), "rendered window side [m] (centred on the robot)")
+      ("render-mpp", lookout::tools::Defaulted(&render_mpp), "rendered scale [m/px]")
+      ("match-radius", lookout::tools::Defaulted(&score.match_radius_m), "match radius [m]")
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
-      ("max-range", po::value(&score.max_range_m)->default_value(score.max_range_m), "score only within this range of the laser [m] (0: all)")
-      ("static-radius", po::value(&static_radius)->default_value(static_radius), "an object this close to static structure counts as false [m]")
+      ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
+      ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags [m, m, deg]")
       ("origin", po::value(&origin_text), "x0,y0: grid corner [m] (default: the first laser pose minus half the size)")
-      ("width", po::value(&g.width_m)->default_value(g.width_m), "grid width [m]")
-      ("height", po::value(&g.height_m)->default_value(g.height_m), "grid height [m]")
-      ("resolution", po::value(&g.resolution_m)->default_value(g.resolution_m), "cell side [m]")
-      ("p-occ", po::value(&g.p_occ)->default_value(g.p_occ), "inverse sensor model, hit")
-      ("p-free", po::value(&g.p_free)->default_value(g.p_free), "inverse sensor model, miss")
-      ("p-min", po::value(&g.p_min)->default_value(g.p_min), "lower clamp (probability)")
-      ("p-max", po::value(&g.p_max)->default_value(g.p_max), "upper clamp (probability)")
-      ("clearing", po::value(&g.no_return_clearing_m)->default_value(g.no_return_clearing_m), "free ray length of no-return beams [m]")
-      ("history", po::value(&g.history_scans)->default_value(g.history_scans), "J: scans the counters remember (1-16) [scans]")
-      ("ratio", po::value(&m.ratio_n)->default_value(m.ratio_n), "N of Eq. 3")
-      ("candidates", po::value(&candidates)->default_value(candidates), "hit | all: candidate cells for Eq. 3")
-      ("neighbour-radius", po::value(&m.static_neighbour_radius)->default_value(m.static_neighbour_radius), "static-neighbour filter radius [cells] (0: off)")
-      ("static-min-p", po::value(&m.static_min_probability)->default_value(m.static_min_probability), "OG a neighbour needs to count as static (0.5: SPEC literal)")
-      ("static-rule", po::value(&static_rule)->default_value(static_rule), "either | persistent | confident: what counts as a static neighbour (confident + --static-min-p 0.5: SPEC literal)")
-      ("static-min-occupied", po::value(&m.static_min_occupied)->default_value(m.static_min_occupied), "persistent rule: scans (of J) a static neighbour was hit in [scans]")
-      ("static-max-free", po::value(&m.static_max_free)->default_value(m.static_max_free), "free observations (of J) a static neighbour may have [scans] (-1: any, SPEC literal)")
-      ("cluster-distance", po::value(&m.cluster_distance_m)->default_value(m.cluster_distance_m), "clustering distance [m]")
-      ("min-cells", po::value(&m.min_cells)->default_value(m.min_cells), "smallest object [cells]")
-      ("track-gate", po::value(&m.track_gate_m)->default_value(m.track_gate_m), "hysteresis: keep smaller objects this close to one of the previous scan [m] (0: off)")
-      ("track-min-cells", po::value(&m.track_min_cells)->default_value(m.track_min_cells), "hysteresis: smallest object kept by the gate [cells]")
-      ("continue-gate", po::value(&m.continue_gate_m)->default_value(m.continue_gate_m), "continuation: hit, non-static cells this close to an object's predicted position continue it [m] (0: off)")
-      ("continue-max-scans", po::value(&m.continue_max_scans)->default_value(m.continue_max_scans), "continuation: most consecutive scans an object is continued without Eq. 3 [scans]")
-      ("continue-min-free", po::value(&m.continue_min_free)->default_value(m.continue_min_free), "continuation: free observations (of J) a continued cell needs [scans] (0: any)")
-      ("continue-min-step", po::value(&m.continue_min_step_m)->default_value(m.continue_min_step_m), "continuation: smallest per-scan displacement of an object that is continued [m] (0: any)")
-      ("still-min-age", po::value(&m.still_min_age)->default_value(m.still_min_age), "an object must be tracked this long before the step rule applies [scans] (0: at once)")
-      ("max-step", po::value(&m.max_step_m)->default_value(m.max_step_m), "largest predicted displacement per scan [m]")
-      ("max-depth", po::value(&m.max_depth_m)->default_value(m.max_depth_m), "line-of-sight test: a cluster deeper than this along the line of sight is a grazing surface [m] (0: off)")
-      ("depth-ratio", po::value(&m.depth_ratio)->default_value(m.depth_ratio), "line-of-sight test: ... and deeper than this times its width across it")
-      ("lost-max-scans", po::value(&m.lost_max_scans)->default_value(m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
-      ("lost-gate-growth", po::value(&m.lost_gate_growth_m)->default_value(m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
-      ("min-support", po::value(&m.min_support_cells)->default_value(m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
-      ("split-separation", po::value(&m.split_min_separation_m)->default_value(m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
+      ("width", lookout::tools::Defaulted(&g.width_m), "grid width [m]")
+      ("height", lookout::tools::Defaulted(&g.height_m), "grid height [m]")
+      ("resolution", lookout::tools::Defaulted(&g.resolution_m), "cell side [m]")
+      ("p-occ", lookout::tools::Defaulted(&g.p_occ), "inverse sensor model, hit")
+      ("p-free", lookout::tools::Defaulted(&g.p_free), "inverse sensor model, miss")
+      ("p-min", lookout::tools::Defaulted(&g.p_min), "lower clamp (probability)")
+      ("p-max", lookout::tools::Defaulted(&g.p_max), "upper clamp (probability)")
+      ("clearing", lookout::tools::Defaulted(&g.no_return_clearing_m), "free ray length of no-return beams [m]")
+      ("history", lookout::tools::Defaulted(&g.history_scans), "J: scans the counters remember (1-16) [scans]")
+      ("ratio", lookout::tools::Defaulted(&m.ratio_n), "N of Eq. 3")
+      ("candidates", lookout::tools::Defaulted(&candidates), "hit | all: candidate cells for Eq. 3")
+      ("neighbour-radius", lookout::tools::Defaulted(&m.static_neighbour_radius), "static-neighbour filter radius [cells] (0: off)")
+      ("static-min-p", lookout::tools::Defaulted(&m.static_min_probability), "OG a neighbour needs to count as static (0.5: SPEC literal)")
+      ("static-rule", lookout::tools::Defaulted(&static_rule), "either | persistent | confident: what counts as a static neighbour (confident + --static-min-p 0.5: SPEC literal)")
+      ("static-min-occupied", lookout::tools::Defaulted(&m.static_min_occupied), "persistent rule: scans (of J) a static neighbour was hit in [scans]")
+      ("static-max-free", lookout::tools::Defaulted(&m.static_max_free), "free observations (of J) a static neighbour may have [scans] (-1: any, SPEC literal)")
+      ("cluster-distance", lookout::tools::Defaulted(&m.cluster_distance_m), "clustering distance [m]")
+      ("min-cells", lookout::tools::Defaulted(&m.min_cells), "smallest object [cells]")
+      ("track-gate", lookout::tools::Defaulted(&m.track_gate_m), "hysteresis: keep smaller objects this close to one of the previous scan [m] (0: off)")
+      ("track-min-cells", lookout::tools::Defaulted(&m.track_min_cells), "hysteresis: smallest object kept by the gate [cells]")
+      ("continue-gate", lookout::tools::Defaulted(&m.continue_gate_m), "continuation: hit, non-static cells this close to an object's predicted position continue it [m] (0: off)")
+      ("continue-max-scans", lookout::tools::Defaulted(&m.continue_max_scans), "continuation: most consecutive scans an object is continued without Eq. 3 [scans]")
+      ("continue-min-free", lookout::tools::Defaulted(&m.continue_min_free), "continuation: free observations (of J) a continued cell needs [scans] (0: any)")
+      ("continue-min-step", lookout::tools::Defaulted(&m.continue_min_step_m), "continuation: smallest per-scan displacement of an object that is continued [m] (0: any)")
+      ("still-min-age", lookout::tools::Defaulted(&m.still_min_age), "an object must be tracked this long before the step rule applies [scans] (0: at once)")
+      ("max-step", lookout::tools::Defaulted(&m.max_step_m), "largest predicted displacement per scan [m]")
+      ("max-depth", lookout::tools::Defaulted(&m.max_depth_m), "line-of-sight test: a cluster deeper than this along the line of sight is a grazing surface [m] (0: off)")
+      ("depth-ratio", lookout::tools::Defaulted(&m.depth_ratio), "line-of-sight test: ... and deeper than this times its width across it")
+      ("lost-max-scans", lookout::tools::Defaulted(&m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
+      ("lost-gate-growth", lookout::tools::Defaulted(&m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
+      ("min-support", lookout::tools::Defaulted(&m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
+      ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
@@ -188,8 +189,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   }
   const ds::LaserStaticMap static_map = ds::LaserStaticMap::Build(log.scans);
 
-  lg::OccupancyGrid grid(g);
-  lg::MovingObjectDetector detector(m);
+  lg::LaserPipelineOptions pipeline_options;
+  pipeline_options.grid = g;
+  pipeline_options.objects = m;
+  lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   std::ofstream objects_file;
   std::ostream* objects = nullptr;
@@ -207,8 +210,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   for (size_t k = 0; k < log.scans.size(); ++k) {
     const auto& scan = log.scans[k];
     const auto t0 = std::chrono::steady_clock::now();
-    const auto stats = grid.InsertScan(scan);
-    const auto det = detector.Detect(grid, {scan.laser_pose.x, scan.laser_pose.y});
+    const lg::MovingDetection& det = pipeline.Process(scan);
+    const lg::ScanInsertStats& stats = pipeline.insert_stats();
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
     total_objects += static_cast<int64_t>(det.objects.size());
@@ -241,7 +244,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     }
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
       ro.center = {scan.robot_pose.x, scan.robot_pose.y};
-      const cv::Mat img = lg::RenderGrid(grid, det, scan.robot_pose, ro);
+      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, scan.robot_pose, ro);
       if (!render_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06zu.png", k);

@@ -6,7 +6,7 @@
 //
 // The loop sees its inputs through small interfaces so that each side can be the
 // simulator, a log, a camera or a fake in tests: LaserSource, CameraSource and
-// PedestrianDetector (detect/pointing/sources.h), and the PTU as a devices::PanUnit
+// FrameDetector (detect/pointing/sources.h), and the PTU as a devices::PanUnit
 // (detect/devices/pan_unit.h).
 // The loop never stops because the PTU does not answer: the cycle goes on with the last
 // known pan and records ptu_ok = false.
@@ -163,7 +163,7 @@ class RobotRuntime {
   // given, is called with each scan's time before the PTU is talked to (an emulated unit
   // on a simulated clock). The sources must outlive the runtime.
   RobotRuntime(const RuntimeOptions& options, LaserSource& laser, CameraSource* camera,
-               PedestrianDetector detector, devices::PanUnit& ptu,
+               FrameDetector detector, devices::PanUnit& ptu,
                std::function<void(double)> set_time = {});
 
   RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
@@ -205,7 +205,7 @@ class RobotRuntime {
   WalkerMemoryOptions memory_options_;
   LaserSource& laser_;
   CameraSource* camera_;
-  PedestrianDetector detector_;
+  FrameDetector detector_;
   devices::PanUnit& ptu_;
   std::function<void(double)> set_time_;
 };

@@ -4,7 +4,7 @@
 //    the global frame, and ground truth when known);
 //  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
 //    known, for scoring);
-//  - PedestrianDetector: boxes in an image.
+//  - FrameDetector: pedestrian boxes in an image (tools/run wraps vision::PedestrianDetector).
 // The PTU is a devices::PanUnit (detect/devices/pan_unit.h). Implementations live with what
 // they wrap: the grid laser source and the cameras in tools/run/, fakes in tests.
 //
@@ -67,6 +67,6 @@ class CameraSource {
   virtual bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* frame) = 0;
 };
 
-using PedestrianDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
+using FrameDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
 
 }  // namespace lookout::pointing

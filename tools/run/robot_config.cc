@@ -13,7 +13,7 @@
 
 #include "common/atomic_file.h"
 #include "datasets/scenario.h"
-#include "datasets/scorer_factory.h"
+#include "cascade/scoring/scorer_factory.h"
 
 namespace lookout::run {
 namespace {
@@ -235,7 +235,7 @@ devices::PtuDriverOptions EmulatedPtu() {
   return o;
 }
 
-std::filesystem::path ShippedRuntimeModel() { return datasets::FindShippedModel(kRuntimeModelFile); }
+std::filesystem::path ShippedRuntimeModel() { return scoring::FindShippedModel(kRuntimeModelFile); }
 
 RobotConfig SimulatedRobot(const std::string& scenario) {
   RobotConfig c;

@@ -42,7 +42,7 @@ GridLaserSourceOptions RuntimeGrid();
 // (device "emulator", which the session starts on the run's clock).
 devices::PtuDriverOptions EmulatedPtu();
 
-// The runtime's fusion model, in models/ (found by datasets::FindShippedModel): the
+// The runtime's fusion model, in models/ (found by scoring::FindShippedModel): the
 // detector of a run whose detector.model and detector.peer are both empty. The same
 // cascade as the detector default with beta calibrated to the classical hit rate (SPEC
 // §4's default), a higher-recall operating point: in `lookout run` the laser has already

@@ -11,8 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
-#include "datasets/scorer_factory.h"
-#include "datasets/sliding_window_detector.h"
+#include "cascade/scoring/scorer_factory.h"
 #include "tools/run/grid_laser_source.h"
 #include "detect/devices/hokuyo_driver.h"
 #include "detect/devices/ptu_driver.h"
@@ -33,7 +32,7 @@ using devices::PtuEmulatorOptions;
 using pointing::CameraFrame;
 using pointing::CameraSource;
 using pointing::CycleRecord;
-using pointing::PedestrianDetector;
+using pointing::FrameDetector;
 using pointing::RobotRuntime;
 using pointing::RuntimeOptions;
 using pointing::RuntimeSummary;
@@ -112,6 +111,26 @@ nlohmann::json CycleJson(const CycleRecord& r) {
 
 }  // namespace
 
+vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config) {
+  vision::DetectorOptions o;
+  o.scale_step = config.scale_step;
+  o.min_object_height = kRuntimeMinObjectHeight;
+  return o;
+}
+
+std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config) {
+  std::shared_ptr<const scoring::WindowScorer> scorer;
+  if (!config.detector_model.empty() || config.detector_peer.empty()) {
+    // Neither a model nor a peer named: the shipped runtime model.
+    scorer = scoring::MakeModelScorer(
+        config.detector_model.empty() ? ShippedRuntimeModel() : std::filesystem::path(config.detector_model));
+  } else if (config.detector_peer != "none") {
+    scorer = scoring::MakePeerScorer(config.detector_peer);
+  }
+  if (!scorer) return std::nullopt;
+  return vision::PedestrianDetector(std::move(scorer), RuntimeDetectorOptions(config));
+}
+
 SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress) {
   config.Validate();
   SessionResult result;
@@ -170,28 +189,16 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     camera = std::make_unique<VideoCameraSource>(config.camera_index, config.camera.width, config.camera.height);
   }
 
-  // Detector.
-  std::unique_ptr<datasets::WindowScorer> scorer;
-  std::unique_ptr<datasets::SlidingWindowDetector> sliding;
-  PedestrianDetector detector;
-  if (!config.detector_model.empty() || config.detector_peer.empty()) {
-    // Neither a model nor a peer named: the shipped runtime model.
-    scorer = datasets::MakeModelScorer(
-        config.detector_model.empty() ? ShippedRuntimeModel().string() : config.detector_model);
-  } else if (config.detector_peer != "none") {
-    scorer = datasets::MakePeerScorer(config.detector_peer);
-  }
-  if (scorer) {
-    datasets::DetectorOptions dopt;
-    dopt.pyramid = {config.scale_step, 1.3, 64};
-    dopt.min_score = scorer->DecisionThreshold();
-    sliding = std::make_unique<datasets::SlidingWindowDetector>(*scorer, dopt);
-    detector = [&sliding](const cv::Mat& img) {
+  // Detector: the one sliding-window detector, handed to the loop as a FrameDetector.
+  const std::optional<vision::PedestrianDetector> pedestrians = MakeRuntimeDetector(config);
+  FrameDetector detector;
+  if (pedestrians) {
+    detector = [&pedestrians](const cv::Mat& img) {
       std::vector<cv::Rect> boxes;
-      for (const auto& d : sliding->Detect(img)) boxes.push_back(cv::Rect(d.box));
+      for (const auto& d : pedestrians->Detect(img)) boxes.push_back(cv::Rect(d.box));
       return boxes;
     };
-    result.notes.push_back("detector: " + scorer->Name());
+    result.notes.push_back("detector: " + pedestrians->scorer().Name());
   }
 
   // PTU: the emulator runs on the laser's clock so that the unit moves in simulated time
