@@ -25,6 +25,14 @@ void AddDetectorFlags(po::options_description& options) {
       ("min-size", po::value<int>()->default_value(vision::DetectorOptions{}.min_object_height),
        "smallest person height [px] (0: the window height; smaller upsamples)")
       ("max-size", po::value<int>()->default_value(vision::DetectorOptions{}.max_object_height), "largest person height [px] (0: any)")
+      ("first-scale", po::value<double>()->default_value(vision::DetectorOptions{}.first_scale),
+       "factor of the first pyramid level when --min-size is 0 (> 1 upsamples)")
+      ("interpolation", po::value<std::string>()->default_value("linear"),
+       "pyramid levels: linear (bilinear, fused into the HOG) | area (INTER_AREA when shrinking)")
+      ("box", po::value<std::string>()->default_value("window"),
+       "reported box: window | person (INRIA H96: the middle 0.75 of the window's height, 0.41 wide)")
+      ("max-candidates", po::value<int>()->default_value(vision::DetectorOptions{}.max_candidates),
+       "only the highest-scoring this many windows go to NMS (0: all)")
       ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")
       ("nms-iou", po::value<double>()->default_value(vision::NmsOptions{}.iou_threshold), "greedy NMS: suppress above this IoU")
       ("group-threshold", po::value<int>()->default_value(vision::NmsOptions{}.group_threshold),
@@ -44,6 +52,16 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   o.stride = vm["stride"].as<int>();
   o.min_object_height = vm["min-size"].as<int>();
   o.max_object_height = vm["max-size"].as<int>();
+  o.first_scale = vm["first-scale"].as<double>();
+  const std::string interpolation = vm["interpolation"].as<std::string>();
+  if (interpolation == "linear") o.interpolation = hog::PyramidInterpolation::kLinear;
+  else if (interpolation == "area") o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
+  else throw UsageError("--interpolation '" + interpolation + "': expected linear or area");
+  const std::string box = vm["box"].as<std::string>();
+  if (box == "window") o.box = vision::BoxConvention::kWindow;
+  else if (box == "person") o.box = vision::BoxConvention::kPersonInWindow;
+  else throw UsageError("--box '" + box + "': expected window or person");
+  o.max_candidates = vm["max-candidates"].as<int>();
   const int threads = vm["threads"].as<int>();
   if (threads < 0) throw UsageError("--threads must be >= 0 (0: all cores)");
   o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -114,7 +114,11 @@ nlohmann::json CycleJson(const CycleRecord& r) {
 vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config) {
   vision::DetectorOptions o;
   o.scale_step = config.scale_step;
-  o.min_object_height = kRuntimeMinObjectHeight;
+  o.min_object_height = 0;
+  o.first_scale = 1.3;
+  o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
+  o.max_candidates = 5000;
+  o.box = vision::BoxConvention::kPersonInWindow;
   return o;
 }
 

@@ -27,14 +27,15 @@ struct SessionResult {
   int renders = 0;
 };
 
-// People from this height (pixels of the frame) up: the first pyramid level enlarges the
-// frame 128 / 98 = 1.31x, about the 1.3 of the earlier runtime detector, so that the
-// laser-guided search's patches (a person scaled to 96 px, H96) are seen at scale ~1.
-inline constexpr int kRuntimeMinObjectHeight = 98;
-
-// The options of the runtime's detector: scale step detector.scale_step, people from
-// kRuntimeMinObjectHeight, every other option the detector's default (windows the scorer
-// accepts, the window as the box, greedy NMS at IoU 0.5, one thread).
+// The options of the runtime's detector: scale step detector.scale_step, and the pyramid
+// and boxes of the runtime's detector before the one-detector redesign, so that `run`
+// decides exactly as before (issue 13: identical run fractions): levels from 1.3x (people
+// from 128 / 1.3 = 98 px, so that the laser-guided search's patches, a person scaled to
+// 96 px, are seen at scale ~1), INTER_AREA when shrinking, the 5000 best windows to NMS,
+// the INRIA person box (its centre column is what fusion compares). Every other option is
+// the detector's default (windows the scorer accepts, early rejection, greedy NMS at IoU
+// 0.5, one thread). `lookout detect --scale-step S --first-scale 1.3 --interpolation area
+// --max-candidates 5000 --box person` gives the same boxes (RobotSessionTest).
 vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config);
 
 // The detector `run` uses: vision::PedestrianDetector over the scorer of detector.model

@@ -95,7 +95,7 @@ TEST(RobotSessionTest, RuntimeDetectorFindsTheBoxesOfLookoutDetect) {
 
   const auto dir = testing::ScratchDir("detect");
   const auto r = testing::RunLookout("detect --input " + frame_path.string() + " --model " + model.string() +
-                                     " --scale-step 1.1 --min-size " + std::to_string(kRuntimeMinObjectHeight) +
+                                     " --scale-step 1.1 --first-scale 1.3 --interpolation area --max-candidates 5000 --box person" +
                                      " --threads 1 --jsonl " + (dir / "d.jsonl").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto line = nlohmann::json::parse(ReadFile(dir / "d.jsonl"));
@@ -118,7 +118,8 @@ TEST(RobotSessionTest, NoModelAndPeerNoneMeansNoDetector) {
   const auto peer = MakeRuntimeDetector(config);
   ASSERT_TRUE(peer.has_value());
   EXPECT_EQ(peer->scorer().Name(), "opencv-default");
-  EXPECT_EQ(peer->options().min_object_height, kRuntimeMinObjectHeight);
+  EXPECT_EQ(peer->options().first_scale, 1.3);
+  EXPECT_EQ(peer->options().box, vision::BoxConvention::kPersonInWindow);
   config.detector_model = (testing::ScratchDir("m") / "absent.lkm").string();
   EXPECT_THROW(MakeRuntimeDetector(config), std::exception);
 }
