@@ -1,5 +1,7 @@
 #include "train/checkpoint.h"
 
+#include <cstdint>
+
 #include <nlohmann/json.hpp>
 
 #include <stdexcept>
@@ -37,28 +39,44 @@ Checkpoint Checkpoint::Load(const std::filesystem::path& dir) {
   const std::string text = ReadFile(path);
   Checkpoint c;
   try {
+    // Integers must be JSON integers in range: nlohmann's get<int>() of 4.9e61 is an
+    // out-of-range float conversion, undefined behaviour (fuzz finding).
+    auto integer = [](const json& o, const char* key) -> int64_t {
+      const json& v = o.at(key);
+      if (!v.is_number_integer())
+        throw std::runtime_error(std::string("\"") + key + "\" is not an integer: " + v.dump());
+      if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
+        throw std::runtime_error(std::string("\"") + key + "\" is out of range: " + v.dump());
+      return v.get<int64_t>();
+    };
+    auto small = [&](const json& o, const char* key) -> int {
+      const int64_t v = integer(o, key);
+      if (v < INT32_MIN || v > INT32_MAX)
+        throw std::runtime_error(std::string("\"") + key + "\" is out of range: " + std::to_string(v));
+      return static_cast<int>(v);
+    };
     const json j = json::parse(text);
-    if (j.at("format").get<int>() != 1)
+    if (small(j, "format") != 1)
       throw std::runtime_error("unknown checkpoint format " + j.at("format").dump());
     c.options = j.at("options").get<std::string>();
     c.options_hash = std::stoull(j.at("options_hash").get<std::string>());
     c.data_hash = std::stoull(j.at("data_hash").get<std::string>());
-    c.stages_done = j.at("stages_done").get<int>();
+    c.stages_done = small(j, "stages_done");
     c.expected_acceptance = j.at("expected_acceptance").get<double>();
     c.finished = j.at("finished").get<bool>();
     c.stop_message = j.at("stop_message").get<std::string>();
     for (const json& s : j.at("stats")) {
       StageStats t;
-      t.stage = s.at("stage");
-      t.weak = s.at("weak");
+      t.stage = small(s, "stage");
+      t.weak = small(s, "weak");
       t.reached_false_alarm = s.at("reached_f");
-      t.positives = s.at("positives");
-      t.negatives = s.at("negatives");
+      t.positives = small(s, "positives");
+      t.negatives = small(s, "negatives");
       t.hit_rate = s.at("hit_rate");
       t.false_alarm = s.at("false_alarm");
       t.cumulative_hit_rate = s.at("cumulative_hit_rate");
-      t.windows_scanned = s.at("windows_scanned");
-      t.windows_accepted = s.at("windows_accepted");
+      t.windows_scanned = integer(s, "windows_scanned");
+      t.windows_accepted = integer(s, "windows_accepted");
       t.acceptance_ratio = s.at("acceptance_ratio");
       t.mining_seconds = s.at("mining_s");
       t.boosting_seconds = s.at("boosting_s");
