@@ -27,8 +27,23 @@ camera:
   fov_deg: 60                     # horizontal field of view [deg]
 detector:
   model: ""                       # cascade model (.lkm); empty: the shipped models/inria_scene15_weighted_h992.lkm
+  bundle: ""                      # instead of the model: a bundle (lookout export): its model, and its settings replace the bundled keys
   peer: ""                        # instead of the model: opencv-default | dt-svm | none (no detector)
   scale_step: 1.1                 # pyramid scale step
+  stride: 8                       # window stride [px] (a multiple of the cell size)
+  first_scale: 1.3                # factor of the first pyramid level (> 1 upsamples; with min_height_px 0)
+  min_height_px: 0                # smallest person height [px] (0: first_scale gives the first level)
+  max_height_px: 0                # largest person height [px] (0: any)
+  max_levels: 64                  # pyramid levels at most
+  interpolation: area             # pyramid levels: linear | area (INTER_AREA when shrinking)
+  max_candidates: 5000            # only the best this many windows go to NMS (0: all)
+  box: person                     # reported box: window | person (INRIA H96 person in the window)
+  box_height_fraction: 0.75       # box person: the person's share of the window height
+  box_aspect: 0.41                # box person: width / height of the person box
+  nms: greedy                     # greedy | opencv | none
+  nms_iou: 0.5                    # greedy NMS: suppress above this IoU
+  nms_group_threshold: 1          # opencv NMS: minimum neighbours of a group
+  nms_group_eps: 0.2              # opencv NMS: relative difference of similar boxes
 ptu:
   device: emulator                # emulator, or a serial device, e.g. /dev/ttyUSB0
   timeout_ms: 200                 # per reply [ms]
@@ -37,6 +52,10 @@ ptu:
   speed_steps: 1800               # pan speed [steps/s] (PS)
   acceleration_steps: 4000        # pan acceleration [steps/s^2] (PA)
   base_speed_steps: 1000          # pan base speed [steps/s] (PB, the D46's default; 0: leave the unit's)
+  query_limits: true              # read the pan limits from the unit (PN/PX) on connect (false: the two keys below)
+  pan_min_steps: -3090            # pan limit [steps] (query_limits false)
+  pan_max_steps: 3090             # pan limit [steps] (query_limits false)
+  pan_direction: 1                # +1: positive steps turn counter-clockwise; -1: clockwise
 pointing:
   rule: paper                     # paper | predictive
   column_model: linear            # linear | pinhole

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "common/progress.h"
+#include "tools/run/bundle.h"
 #include "tools/run/robot_config.h"
 #include "tools/run/robot_session.h"
 #include "tools/command.h"
@@ -30,6 +31,7 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("ptu", po::value(&ptu), "PTU device, or 'emulator'")
       ("model", po::value<std::string>(), "FILE: pedestrian cascade model (.lkm; default: the shipped runtime model)")
       ("peer", po::value<std::string>(), "use a peer detector instead: opencv-default | dt-svm")
+      ("bundle", po::value<std::string>(), "FILE: a bundle (lookout export): its model, and its settings replace the configuration's bundled keys (the flags below still override)")
       ("target-max-coast", po::value(&max_coast), "a track unmeasured longer is no target [s] (overrides the config)")
       ("target-min-speed", po::value(&min_speed), "slower tracks are no target [m/s] (overrides the config)")
       ("target-min-span", po::value(&min_span), "a new track must have moved this long to be a target [s] (overrides the config)")
@@ -62,12 +64,18 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     // --scenario and --config start from the same defaults, RobotConfig{}.
     if (vm.count("config")) c = lr::ReadRobotConfig(config_file);
     if (vm.count("scenario")) c = lr::SimulatedRobot(scenario);
-    lookout::tools::RequireOneOf(vm, {"model", "peer"}, /*allow_none=*/true);
-    if (vm.count("model")) c.detector_model = vm["model"].as<std::string>();
-    if (vm.count("peer")) {
+    lookout::tools::RequireOneOf(vm, {"model", "peer", "bundle"}, /*allow_none=*/true);
+    if (vm.count("model") || vm.count("peer") || vm.count("bundle")) {
       c.detector_model.clear();
-      c.detector_peer = vm["peer"].as<std::string>();
+      c.detector_peer.clear();
+      c.detector_bundle.clear();
     }
+    if (vm.count("model")) c.detector_model = vm["model"].as<std::string>();
+    if (vm.count("peer")) c.detector_peer = vm["peer"].as<std::string>();
+    if (vm.count("bundle")) c.detector_bundle = vm["bundle"].as<std::string>();
+    // A bundle (--bundle or detector.bundle) sets the settings it was evaluated with,
+    // over the configuration's; the flags below override it.
+    for (const auto& n : lr::ResolveBundle(&c)) std::cerr << "note: bundle " << c.detector_bundle << ": " << n << "\n";
     if (vm.count("seed")) c.simulator.seed = seed;
     if (vm.count("duration")) c.simulator.duration_s = duration;
     if (vm.count("people-crops")) c.people_crops = crops;

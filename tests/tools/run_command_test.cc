@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "common/atomic_file.h"
 #include "tests/test_support.h"
 
@@ -26,10 +28,55 @@ TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
 }
 
+// A bundle carries the settings a model was evaluated with: `run --bundle` decides exactly
+// as the same model and settings given separately (a --config file and --model).
+TEST(RunCommandTest, BundleGivesTheSameOutputsAsItsSettingsGivenSeparately) {
+  const auto dir = testing::ScratchDir("bundle");
+  const std::string settings =
+      "laser: {resolution_m: 0.05, track_gate_m: 0.3}\n"
+      "camera: {width: 480, fov_deg: 55}\n"
+      "detector: {scale_step: 1.15, max_candidates: 2000}\n"
+      "ptu: {speed_steps: 1500, acceleration_steps: 3000}\n"
+      "pointing: {rule: predictive, th_u_px: 30, anticipation_s: 0.5}\n";
+  WriteFileAtomically(dir / "settings.yml", settings);
+  WriteFileAtomically(dir / "robot.yml", settings + "laser: {scenario: moving}\n");
+  const std::string model =
+      (std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "inria_scene15_weighted_h992.lkm").string();
+  ASSERT_EQ(testing::RunLookout("export --quiet --model '" + model + "' --config '" + (dir / "settings.yml").string() +
+                                "' --output '" + (dir / "b.lkb").string() + "'").exit_code, 0);
+  // With people in the frames when the crops are there, so that the detector's boxes count.
+  const auto crops = testing::DataRoot() / "inria-person/pos_val.lst";
+  const std::string common = " --duration 4 --quiet" +
+      (std::filesystem::exists(crops) ? " --people-crops '" + crops.string() + "'" : std::string());
+  const auto bundled = testing::RunLookout("run --scenario moving --bundle '" + (dir / "b.lkb").string() + "'" + common +
+                                           " --jsonl '" + (dir / "a.jsonl").string() + "' --summary '" +
+                                           (dir / "a.json").string() + "'");
+  ASSERT_EQ(bundled.exit_code, 0) << bundled.output;
+  EXPECT_NE(bundled.output.find("note: bundle " + (dir / "b.lkb").string() + ": pointing.rule = predictive (was paper)"),
+            std::string::npos) << bundled.output;
+  const auto separate = testing::RunLookout("run --config '" + (dir / "robot.yml").string() + "' --model '" + model +
+                                            "'" + common + " --jsonl '" + (dir / "b.jsonl").string() +
+                                            "' --summary '" + (dir / "b.json").string() + "'");
+  ASSERT_EQ(separate.exit_code, 0) << separate.output;
+  EXPECT_EQ(ReadFile(dir / "a.jsonl"), ReadFile(dir / "b.jsonl"));  // every cycle, boxes included
+  auto a = nlohmann::json::parse(ReadFile(dir / "a.json")), b = nlohmann::json::parse(ReadFile(dir / "b.json"));
+  for (auto* s : {&a, &b})
+    for (const char* k : {"wall_seconds", "laser_seconds", "camera_seconds", "detect_seconds", "realtime_factor", "notes"})
+      s->erase(k);  // timings and the emulator's pseudo-terminal
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a["rule"], "predictive");
+  // The settings it printed are the bundle's, over the scenario's defaults.
+  const auto printed = testing::RunLookout("run --scenario moving --print-config --bundle '" + (dir / "b.lkb").string() + "'");
+  EXPECT_NE(printed.output.find("  th_u_px: 30 "), std::string::npos) << printed.output;
+  EXPECT_NE(printed.output.find("  max_candidates: 2000 "), std::string::npos);
+}
+
 TEST(RunCommandTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(testing::RunLookout("run").exit_code, 2);
   EXPECT_EQ(testing::RunLookout("run --scenario static --rule sideways").exit_code, 2);
   EXPECT_EQ(testing::RunLookout("run --scenario static --config x.yml").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --bundle b.lkb --peer dt-svm").exit_code, 2);
+  EXPECT_EQ(testing::RunLookout("run --scenario static --bundle absent.lkb").exit_code, 1);
 }
 
 }  // namespace

@@ -107,6 +107,35 @@ RobotConfigKey Choice(const char* section, const char* key, F field, Parse parse
           [field, name](const RobotConfig& c) { return std::string(name(field(c))); }};
 }
 
+hog::PyramidInterpolation ParseInterpolation(const std::string& s) {
+  if (s == "linear") return hog::PyramidInterpolation::kLinear;
+  if (s == "area") return hog::PyramidInterpolation::kAreaWhenShrinking;
+  throw std::invalid_argument("expected linear or area");
+}
+std::string InterpolationName(hog::PyramidInterpolation i) {
+  return i == hog::PyramidInterpolation::kLinear ? "linear" : "area";
+}
+vision::BoxConvention ParseBox(const std::string& s) {
+  if (s == "window") return vision::BoxConvention::kWindow;
+  if (s == "person") return vision::BoxConvention::kPersonInWindow;
+  throw std::invalid_argument("expected window or person");
+}
+std::string BoxName(vision::BoxConvention b) { return b == vision::BoxConvention::kWindow ? "window" : "person"; }
+vision::NmsMethod ParseNms(const std::string& s) {
+  if (s == "greedy") return vision::NmsMethod::kGreedyIoU;
+  if (s == "opencv") return vision::NmsMethod::kOpenCvGrouping;
+  if (s == "none") return vision::NmsMethod::kNone;
+  throw std::invalid_argument("expected greedy, opencv or none");
+}
+std::string NmsName(vision::NmsMethod m) {
+  switch (m) {
+    case vision::NmsMethod::kGreedyIoU: return "greedy";
+    case vision::NmsMethod::kOpenCvGrouping: return "opencv";
+    case vision::NmsMethod::kNone: return "none";
+  }
+  return "greedy";
+}
+
 std::string RuleName(pointing::PointingRule r) { return pointing::ToString(r); }
 std::string ColumnModelName(pointing::ColumnModel m) { return pointing::ToString(m); }
 
@@ -157,9 +186,38 @@ std::vector<RobotConfigKey> MakeKeys() {
   // detector
   k.push_back(Field("detector", "model", [](auto& c) -> auto& { return c.detector_model; },
                     "cascade model (.lkm); empty: the shipped models/inria_scene15_weighted_h992.lkm"));
+  k.push_back(Field("detector", "bundle", [](auto& c) -> auto& { return c.detector_bundle; },
+                    "instead of the model: a bundle (lookout export): its model, and its settings replace the bundled keys"));
   k.push_back(Field("detector", "peer", [](auto& c) -> auto& { return c.detector_peer; },
                     "instead of the model: opencv-default | dt-svm | none (no detector)"));
-  k.push_back(Field("detector", "scale_step", [](auto& c) -> auto& { return c.scale_step; }, "pyramid scale step"));
+  k.push_back(Field("detector", "scale_step", [](auto& c) -> auto& { return c.detector.scale_step; }, "pyramid scale step"));
+  k.push_back(Field("detector", "stride", [](auto& c) -> auto& { return c.detector.stride; },
+                    "window stride [px] (a multiple of the cell size)"));
+  k.push_back(Field("detector", "first_scale", [](auto& c) -> auto& { return c.detector.first_scale; },
+                    "factor of the first pyramid level (> 1 upsamples; with min_height_px 0)"));
+  k.push_back(Field("detector", "min_height_px", [](auto& c) -> auto& { return c.detector.min_object_height; },
+                    "smallest person height [px] (0: first_scale gives the first level)"));
+  k.push_back(Field("detector", "max_height_px", [](auto& c) -> auto& { return c.detector.max_object_height; },
+                    "largest person height [px] (0: any)"));
+  k.push_back(Field("detector", "max_levels", [](auto& c) -> auto& { return c.detector.max_levels; }, "pyramid levels at most"));
+  k.push_back(Choice("detector", "interpolation", [](auto& c) -> auto& { return c.detector.interpolation; },
+                     ParseInterpolation, InterpolationName, "pyramid levels: linear | area (INTER_AREA when shrinking)"));
+  k.push_back(Field("detector", "max_candidates", [](auto& c) -> auto& { return c.detector.max_candidates; },
+                    "only the best this many windows go to NMS (0: all)"));
+  k.push_back(Choice("detector", "box", [](auto& c) -> auto& { return c.detector.box; }, ParseBox, BoxName,
+                     "reported box: window | person (INRIA H96 person in the window)"));
+  k.push_back(Field("detector", "box_height_fraction", [](auto& c) -> auto& { return c.detector.box_height_fraction; },
+                    "box person: the person's share of the window height"));
+  k.push_back(Field("detector", "box_aspect", [](auto& c) -> auto& { return c.detector.box_aspect; },
+                    "box person: width / height of the person box"));
+  k.push_back(Choice("detector", "nms", [](auto& c) -> auto& { return c.detector.nms.method; }, ParseNms, NmsName,
+                     "greedy | opencv | none"));
+  k.push_back(Field("detector", "nms_iou", [](auto& c) -> auto& { return c.detector.nms.iou_threshold; },
+                    "greedy NMS: suppress above this IoU"));
+  k.push_back(Field("detector", "nms_group_threshold", [](auto& c) -> auto& { return c.detector.nms.group_threshold; },
+                    "opencv NMS: minimum neighbours of a group"));
+  k.push_back(Field("detector", "nms_group_eps", [](auto& c) -> auto& { return c.detector.nms.group_eps; },
+                    "opencv NMS: relative difference of similar boxes"));
   // ptu
   k.push_back(Field("ptu", "device", [](auto& c) -> auto& { return c.ptu.device; },
                     "emulator, or a serial device, e.g. /dev/ttyUSB0"));
@@ -173,6 +231,14 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "pan acceleration [steps/s^2] (PA)"));
   k.push_back(Field("ptu", "base_speed_steps", [](auto& c) -> auto& { return c.ptu.pan_base_speed_steps; },
                     "pan base speed [steps/s] (PB, the D46's default; 0: leave the unit's)"));
+  k.push_back(Field("ptu", "query_limits", [](auto& c) -> auto& { return c.ptu.query_limits; },
+                    "read the pan limits from the unit (PN/PX) on connect (false: the two keys below)"));
+  k.push_back(Field("ptu", "pan_min_steps", [](auto& c) -> auto& { return c.ptu.pan_min_steps; },
+                    "pan limit [steps] (query_limits false)"));
+  k.push_back(Field("ptu", "pan_max_steps", [](auto& c) -> auto& { return c.ptu.pan_max_steps; },
+                    "pan limit [steps] (query_limits false)"));
+  k.push_back(Field("ptu", "pan_direction", [](auto& c) -> auto& { return c.ptu.pan_direction; },
+                    "+1: positive steps turn counter-clockwise; -1: clockwise"));
   // pointing
   k.push_back(Choice("pointing", "rule", [](auto& c) -> auto& { return c.runtime.planner.rule; },
                      pointing::ParsePointingRule, RuleName, "paper | predictive"));
@@ -216,6 +282,16 @@ std::vector<RobotConfigKey> MakeKeys() {
   k.push_back(Field("output", "render", [](auto& c) -> auto& { return c.render; }, "folder of side-by-side PNG renders (DIR)"));
   k.push_back(Field("output", "render_every", [](auto& c) -> auto& { return c.render_every; },
                     "render every Nth camera frame [frames]"));
+  // The settings a model is evaluated with (RobotConfigKey::bundled).
+  for (auto& key : k) {
+    const std::string id = key.section + "." + key.key;
+    key.bundled = key.section == "pointing" ||
+                  (key.section == "detector" && key.key != "model" && key.key != "bundle" && key.key != "peer") ||
+                  id == "laser.resolution_m" || id == "laser.neighbour_radius" || id == "laser.track_gate_m" ||
+                  id == "camera.width" || id == "camera.height" || id == "camera.fov_deg" ||
+                  (key.section == "ptu" && key.key != "device" && key.key != "timeout_ms" &&
+                   key.key != "reconnect_interval_ms");
+  }
   return k;
 }
 
@@ -232,6 +308,17 @@ GridLaserSourceOptions RuntimeGrid() {
 devices::PtuDriverOptions EmulatedPtu() {
   devices::PtuDriverOptions o;
   o.device = "emulator";
+  return o;
+}
+
+vision::DetectorOptions RuntimeDetector() {
+  vision::DetectorOptions o;
+  o.scale_step = 1.1;
+  o.min_object_height = 0;
+  o.first_scale = 1.3;
+  o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
+  o.max_candidates = 5000;
+  o.box = vision::BoxConvention::kPersonInWindow;
   return o;
 }
 
@@ -281,7 +368,31 @@ void RobotConfig::Validate() const {
   if (!detector_peer.empty() && detector_peer != "opencv-default" && detector_peer != "dt-svm" &&
       detector_peer != "none")
     bad("detector.peer", detector_peer);
-  if (!(scale_step > 1)) bad("detector.scale_step", num(scale_step));
+  if (!detector_model.empty() + !detector_bundle.empty() + !detector_peer.empty() > 1)
+    bad("detector.model, detector.bundle, detector.peer", "(give at most one)");
+  {
+    // The HOG options come with the model; the default window and cell show every other
+    // mistake here, at the boundary (the detector checks the stride against its model's).
+    const std::map<std::string, std::string> keys = {
+        {"scale_step", "scale_step"}, {"stride", "stride"}, {"min_object_height", "min_height_px"},
+        {"max_object_height", "max_height_px"}, {"first_scale", "first_scale"}, {"max_levels", "max_levels"},
+        {"max_candidates", "max_candidates"}, {"box_height_fraction", "box_height_fraction"},
+        {"box_aspect", "box_aspect"}, {"iou_threshold", "nms_iou"}, {"group_threshold", "nms_group_threshold"},
+        {"group_eps", "nms_group_eps"}};
+    try {
+      detector.Validate(hog::HogOptions{});
+    } catch (const std::invalid_argument& e) {
+      // "detector option FIELD = ..." / "NMS option FIELD = ...": the key of FIELD.
+      const std::string what = e.what();
+      const size_t at = what.find("option ");
+      std::string key = "detector";
+      if (at != std::string::npos) {
+        const std::string field = what.substr(at + 7, what.find(' ', at + 7) - at - 7);
+        if (const auto it = keys.find(field); it != keys.end()) key = "detector." + it->second;
+      }
+      throw std::invalid_argument("robot config: " + key + ": " + what);
+    }
+  }
   if (ptu.device.empty()) bad("ptu.device", "''");
   if (ptu.timeout_ms < 1) bad("ptu.timeout_ms", std::to_string(ptu.timeout_ms));
   if (!(ptu.resolution_arcsec > 0)) bad("ptu.resolution_arcsec", num(ptu.resolution_arcsec));
@@ -289,6 +400,10 @@ void RobotConfig::Validate() const {
   if (!(ptu.pan_acceleration_steps > 0)) bad("ptu.acceleration_steps", num(ptu.pan_acceleration_steps));
   if (!(ptu.pan_base_speed_steps >= 0 && ptu.pan_base_speed_steps <= ptu.pan_speed_steps))
     bad("ptu.base_speed_steps", num(ptu.pan_base_speed_steps) + " (must be in [0, speed_steps])");
+  if (ptu.pan_direction != 1 && ptu.pan_direction != -1) bad("ptu.pan_direction", std::to_string(ptu.pan_direction) + " (must be 1 or -1)");
+  if (ptu.pan_min_steps > 0 || ptu.pan_max_steps < 0)
+    bad("ptu.pan_min_steps, ptu.pan_max_steps",
+        std::to_string(ptu.pan_min_steps) + ", " + std::to_string(ptu.pan_max_steps) + " (must be <= 0 and >= 0)");
   const auto& r = runtime;
   if (!(r.th_u_px > 0)) bad("pointing.th_u_px", num(r.th_u_px));
   if (!(r.planner.deadband_fraction >= 0 && r.planner.deadband_fraction < 1))

@@ -24,6 +24,7 @@
 #include "detect/devices/hokuyo_driver.h"
 #include "detect/devices/ptu_driver.h"
 #include "detect/pointing/robot_runtime.h"
+#include "detect/vision/pedestrian_detector.h"
 #include "tools/run/grid_laser_source.h"
 #include "tools/run/simulated_camera.h"
 
@@ -41,6 +42,13 @@ GridLaserSourceOptions RuntimeGrid();
 // The PTU of a run without hardware: the driver's defaults on the emulated unit
 // (device "emulator", which the session starts on the run's clock).
 devices::PtuDriverOptions EmulatedPtu();
+// The runtime's detector: the pyramid and boxes of the runtime's detector before the
+// one-detector redesign, so that `run` decides exactly as before (issue 13): scale step
+// 1.1, levels from 1.3x (people from 128 / 1.3 = 98 px, so that the laser-guided search's
+// patches, a person scaled to 96 px, are seen at scale ~1), INTER_AREA when shrinking, the
+// 5000 best windows to NMS, the INRIA person box (its centre column is what fusion
+// compares). Every other field is the detector's default (greedy NMS at IoU 0.5, one thread).
+vision::DetectorOptions RuntimeDetector();
 
 // The runtime's fusion model, in models/ (found by scoring::FindShippedModel): the
 // detector of a run whose detector.model and detector.peer are both empty. The same
@@ -75,11 +83,15 @@ struct RobotConfig {
   std::string people_crops;
   SimulatedCameraOptions camera;            // width, height, fov_deg (mount: pointing.mount)
   // detector: a cascade model (empty: the shipped runtime model, models/
-  // inria_scene15_weighted_h992.lkm, that `lookout run` resolves) or a peer instead
-  // (opencv-default | dt-svm; none: no detector).
+  // inria_scene15_weighted_h992.lkm, that `lookout run` resolves), a bundle's model
+  // (`lookout export`, tools/run/bundle.h; ApplyBundle also sets the bundled keys), or a
+  // peer instead (opencv-default | dt-svm; none: no detector). At most one of the three.
   std::string detector_model;
+  std::string detector_bundle;
   std::string detector_peer;
-  double scale_step = 1.1;                  // the runtime detector's pyramid step
+  // The detector's options (scale_step, stride, first_scale, ..., nms); threads is not a
+  // key (the runtime's detector runs on one thread, beside the laser loop).
+  vision::DetectorOptions detector = RuntimeDetector();
   // ptu: device (emulator: the emulated unit on the run's clock) and the driver's options
   devices::PtuDriverOptions ptu = EmulatedPtu();
   // pointing: the runtime's own options (rule, column model, Th_u, target choice, mount...)
@@ -107,6 +119,10 @@ struct RobotConfigKey {
   std::function<std::string(const RobotConfig&)> write;       // YAML flow text of the value
   // An old spelling, read for one release and never written (output.json: output.jsonl).
   bool deprecated = false;
+  // A setting a model is evaluated with, which `lookout export` writes into a bundle and
+  // ApplyBundle sets (grid, camera geometry, detector options, PTU, pointing and fusion);
+  // the others name the site (sources, devices, outputs) and stay the run's own.
+  bool bundled = false;
 };
 const std::vector<RobotConfigKey>& RobotConfigKeys();
 

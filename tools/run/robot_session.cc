@@ -11,7 +11,9 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/scorer_factory.h"
+#include "tools/run/bundle.h"
 #include "tools/run/grid_laser_source.h"
 #include "detect/devices/hokuyo_driver.h"
 #include "detect/devices/ptu_driver.h"
@@ -112,19 +114,19 @@ nlohmann::json CycleJson(const CycleRecord& r) {
 }  // namespace
 
 vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config) {
-  vision::DetectorOptions o;
-  o.scale_step = config.scale_step;
-  o.min_object_height = 0;
-  o.first_scale = 1.3;
-  o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
-  o.max_candidates = 5000;
-  o.box = vision::BoxConvention::kPersonInWindow;
+  vision::DetectorOptions o = config.detector;
+  o.threads = 1;
   return o;
 }
 
 std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config) {
   std::shared_ptr<const scoring::WindowScorer> scorer;
-  if (!config.detector_model.empty() || config.detector_peer.empty()) {
+  if (!config.detector_bundle.empty()) {
+    // The model inside the bundle, by the name it had when it was exported.
+    const Bundle b = LoadBundle(config.detector_bundle);
+    if (b.model.weighted) scorer = std::make_shared<scoring::CascadeWindowScorer>(*b.model.weighted, b.model_name);
+    else scorer = std::make_shared<scoring::CascadeWindowScorer>(b.model.classical, b.model_name);
+  } else if (!config.detector_model.empty() || config.detector_peer.empty()) {
     // Neither a model nor a peer named: the shipped runtime model.
     scorer = scoring::MakeModelScorer(
         config.detector_model.empty() ? ShippedRuntimeModel() : std::filesystem::path(config.detector_model));

@@ -27,20 +27,16 @@ struct SessionResult {
   int renders = 0;
 };
 
-// The options of the runtime's detector: scale step detector.scale_step, and the pyramid
-// and boxes of the runtime's detector before the one-detector redesign, so that `run`
-// decides exactly as before (issue 13: identical run fractions): levels from 1.3x (people
-// from 128 / 1.3 = 98 px, so that the laser-guided search's patches, a person scaled to
-// 96 px, are seen at scale ~1), INTER_AREA when shrinking, the 5000 best windows to NMS,
-// the INRIA person box (its centre column is what fusion compares). Every other option is
-// the detector's default (windows the scorer accepts, early rejection, greedy NMS at IoU
-// 0.5, one thread). `lookout detect --scale-step S --first-scale 1.3 --interpolation area
-// --max-candidates 5000 --box person` gives the same boxes (RobotSessionTest).
+// The options of the runtime's detector: config.detector (RuntimeDetector() unless the
+// configuration or a bundle says otherwise) on one thread. With the defaults, `lookout
+// detect --scale-step 1.1 --first-scale 1.3 --interpolation area --max-candidates 5000
+// --box person` gives the same boxes (RobotSessionTest).
 vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config);
 
 // The detector `run` uses: vision::PedestrianDetector over the scorer of detector.model
-// (scoring::MakeModelScorer), else detector.peer, else (both empty) the shipped runtime
-// model; nullopt for peer "none" and no model.
+// (scoring::MakeModelScorer), else the model of detector.bundle (its settings are
+// ResolveBundle's), else detector.peer, else (all empty) the shipped runtime model;
+// nullopt for peer "none" and no model.
 // Throws what the scorer factory throws for a missing or damaged model file.
 std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config);
 

@@ -85,7 +85,7 @@ TEST(RobotSessionTest, RuntimeDetectorFindsTheBoxesOfLookoutDetect) {
   const auto model = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "inria_scene15_weighted_h992.lkm";
   RobotConfig config;
   config.detector_model = model.string();
-  config.scale_step = 1.1;
+  config.detector.scale_step = 1.1;
   const auto detector = MakeRuntimeDetector(config);
   ASSERT_TRUE(detector.has_value());
   const cv::Mat frame = cv::imread(frame_path.string(), cv::IMREAD_COLOR);

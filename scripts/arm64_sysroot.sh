@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# An arm64 Debian 12 sysroot for the cross build (scripts/cross_arm64.sh): the -dev packages
+# of scripts/setup.sh's list for arm64, with their dependencies, unpacked (mmdebstrap's
+# extract variant: no maintainer script runs, so no emulation is needed), then fixed up as
+# a compiler's --sysroot and qemu's -L need it: absolute symlinks made relative to the
+# root, and the BLAS/LAPACK alternatives that dpkg would have set pointed at the reference
+# libraries. Needs root (apt, mmdebstrap) and the network to deb.debian.org.
+#   bash scripts/arm64_sysroot.sh [DIR]     (default: /var/tmp/lookout-sysroot-arm64)
+set -euo pipefail
+root="${1:-/var/tmp/lookout-sysroot-arm64}"
+mirror="${LOOKOUT_DEBIAN_MIRROR:-http://deb.debian.org/debian}"
+
+need=()
+for p in mmdebstrap; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if ((${#need[@]})); then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
+fi
+
+if [ ! -f "$root/.lookout-sysroot-done" ]; then
+  rm -rf "$root"
+  pkgs=libc6-dev,libstdc++-12-dev,libgcc-12-dev,libopencv-dev,libeigen3-dev,libtbb-dev
+  pkgs+=,libboost-program-options-dev,libboost-iostreams-dev,libboost-dev,nlohmann-json3-dev
+  pkgs+=,libyaml-cpp-dev,zlib1g-dev,libbz2-dev,liblz4-dev
+  mmdebstrap --variant=extract --arch=arm64 --mode=root --include="$pkgs" bookworm "$root" "$mirror"
+fi
+
+# Absolute links (libz.so -> /lib/aarch64-linux-gnu/libz.so.1.2.13) would point into the
+# build machine's own root: make each relative to where it lies in the sysroot.
+python3 - "$root" <<'PY'
+import os, sys
+root = os.path.abspath(sys.argv[1])
+for d, dirs, files in os.walk(root):
+    for n in dirs + files:
+        p = os.path.join(d, n)
+        if os.path.islink(p) and os.readlink(p).startswith("/"):
+            t = root + os.readlink(p)
+            os.remove(p)
+            os.symlink(os.path.relpath(t, d), p)
+PY
+# update-alternatives never ran: OpenCV's libopencv_core needs libblas.so.3 and liblapack.so.3.
+lib="$root/usr/lib/aarch64-linux-gnu"
+for a in blas lapack; do
+  [ -e "$lib/lib$a.so.3" ] || ln -s "$a/lib$a.so.3" "$lib/lib$a.so.3"
+done
+touch "$root/.lookout-sysroot-done"
+echo "arm64 sysroot: $root"
