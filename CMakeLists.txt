@@ -93,5 +93,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lookoutConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/lookoutConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lookout)
-install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lookout/models
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lookout/models COMPONENT runtime
         FILES_MATCHING PATTERN "*.lkm" PATTERN "*.lsvm" PATTERN "*.md")
+include(cmake/Packaging.cmake)

@@ -18,4 +18,4 @@ target_link_libraries(lookout PRIVATE
   lookout::detect lookout::emulation lookout::run lookout::bench Boost::program_options
   ${OpenCV_LIBS} TBB::tbb yaml-cpp nlohmann_json::nlohmann_json)
 add_dependencies(lookout check_layers)
-install(TARGETS lookout EXPORT lookoutTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS lookout EXPORT lookoutTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

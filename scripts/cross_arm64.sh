@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# arm64 (issue 18): cross-builds lookout with Debian's cross toolchain against an arm64
+# sysroot, packages it as lookout_*_arm64.deb (CPack, the same rules as the amd64 one),
+# and checks the cross-built program under qemu-user against the native portable build on
+# the same inputs:
+#   - `lookout run` on the simulated static and moving scenarios (with the shared person
+#     crops when they are there): per-cycle JSON lines and the summary (less timings);
+#   - `lookout detect` on frames of Debian's vtest.avi: the boxes and scores.
+# Root and the network to deb.debian.org are needed (apt, mmdebstrap); installs what it
+# needs with apt.
+#   bash scripts/cross_arm64.sh
+# Env: LOOKOUT_SYSROOT (/var/tmp/lookout-sysroot-arm64), LOOKOUT_JOBS (2),
+#      LOOKOUT_DEB_BUILD_DIR (build-deb: the native portable build, also
+#      scripts/package_check.sh's), LOOKOUT_ARM64_BUILD_DIR (build-arm64),
+#      LOOKOUT_COMPARE_DURATION_S (10: laser time of each compared run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src="$(pwd)"
+sysroot="${LOOKOUT_SYSROOT:-/var/tmp/lookout-sysroot-arm64}"
+native="${LOOKOUT_DEB_BUILD_DIR:-build-deb}"
+cross="${LOOKOUT_ARM64_BUILD_DIR:-build-arm64}"
+jobs="${LOOKOUT_JOBS:-2}"
+duration="${LOOKOUT_COMPARE_DURATION_S:-10}"
+say() { echo "cross_arm64: $*"; }
+
+need=()
+for p in g++-aarch64-linux-gnu qemu-user-static mmdebstrap dpkg-dev file python3; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if ((${#need[@]})); then
+  say "installing ${need[*]}"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
+fi
+bash scripts/arm64_sysroot.sh "$sysroot"
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# The native portable build: the reference outputs, and the Depends of its package (the
+# Debian package names are the same on arm64; dpkg-shlibdeps cannot read the sysroot).
+cmake -S . -B "$native" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_NATIVE=OFF -DLOOKOUT_BUILD_TESTS=OFF \
+      "${launcher[@]}" >/dev/null
+cmake --build "$native" -j "$jobs" --target lookout
+rm -f "$native"/lookout_*.deb
+(cd "$native" && cpack -G DEB >/dev/null)
+native_deb="$(ls "$native"/lookout_*_amd64.deb | head -1)"
+depends="$(dpkg-deb -f "$native_deb" Depends)"
+say "native package $native_deb; Depends: $depends"
+
+cmake -S . -B "$cross" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_NATIVE=OFF -DLOOKOUT_BUILD_TESTS=OFF \
+      -DCMAKE_TOOLCHAIN_FILE="$src/cmake/toolchains/aarch64-linux-gnu.cmake" -DLOOKOUT_SYSROOT="$sysroot" \
+      -DLOOKOUT_DEB_DEPENDS="$depends" "${launcher[@]}" >/dev/null
+cmake --build "$cross" -j "$jobs" --target lookout
+rm -f "$cross"/lookout_*.deb
+(cd "$cross" && cpack -G DEB >/dev/null)
+deb="$(ls "$cross"/lookout_*_arm64.deb | head -1)"
+say "arm64 package $deb"
+dpkg-deb --info "$deb" | grep -E "^ (Package|Version|Architecture|Depends):"
+[ "$(dpkg-deb -f "$deb" Architecture)" = arm64 ]
+file "$cross/tools/lookout" | grep -q "ARM aarch64"
+# The package's program, as installed, is the one compared below.
+x="$(mktemp -d)"; trap 'rm -rf "$x"' EXIT
+dpkg-deb -x "$deb" "$x"
+file "$x/usr/bin/lookout" | cut -d, -f1-2
+
+out="$cross/compare"
+rm -rf "$out"; mkdir -p "$out"
+crops=()
+[ -f ../shared/datasets/inria-person/pos_val.lst ] && crops=(--people-crops ../shared/datasets/inria-person/pos_val.lst)
+vtest=/usr/share/doc/opencv-doc/examples/data/vtest.avi
+[ -f "$vtest" ] || { apt-get install -y -qq --no-install-recommends opencv-doc >/dev/null; }
+run_both() {  # NAME ARGS...: the same command with each program (@SIDE@: native | arm64)
+  local name="$1"; shift
+  local a=() b=()
+  for arg in "$@"; do a+=("${arg//@SIDE@/native}"); b+=("${arg//@SIDE@/arm64}"); done
+  "$native/tools/lookout" "${a[@]}" --jsonl "$out/native.$name.jsonl" >"$out/native.$name.out" 2>&1
+  LOOKOUT_MODELS="$x/usr/share/lookout/models" qemu-aarch64-static -L "$sysroot" "$x/usr/bin/lookout" "${b[@]}" \
+    --jsonl "$out/arm64.$name.jsonl" >"$out/arm64.$name.out" 2>&1
+}
+"$native/tools/lookout" version | head -1
+qemu-aarch64-static -L "$sysroot" "$x/usr/bin/lookout" version | head -1
+for s in static moving; do
+  say "run --scenario $s --duration $duration (native, then arm64 under qemu)"
+  run_both "run-$s" run --scenario "$s" --duration "$duration" --quiet "${crops[@]}" \
+    --summary "$out/@SIDE@.run-$s.json"
+done
+say "detect on 5 frames of vtest.avi at 572x434"
+run_both detect detect --input "$vtest" --max-frames 5 --size 572x434 --threads 1
+
+python3 - "$out" <<'PY'
+import json, sys, re
+out = sys.argv[1]
+ok = True
+def summary(path):
+    s = json.load(open(path))
+    for k in ("wall_seconds", "laser_seconds", "camera_seconds", "detect_seconds", "realtime_factor", "notes"):
+        s.pop(k, None)  # timings, and the notes' emulator pseudo-terminal
+    return s
+for s in ("static", "moving"):
+    a, b = summary(f"{out}/native.run-{s}.json"), summary(f"{out}/arm64.run-{s}.json")
+    same_lines = open(f"{out}/native.run-{s}.jsonl").read() == open(f"{out}/arm64.run-{s}.jsonl").read()
+    print(f"run {s}: summary {'identical' if a == b else 'DIFFERENT'}; per-cycle JSON lines "
+          f"{'identical' if same_lines else 'DIFFERENT'} ({a['cycles']} cycles, {a['camera_frames']} frames, "
+          f"target_correct {a['target_correct_fraction']}, identified {a['identified_fraction']})")
+    if a != b:
+        for k in a:
+            if a[k] != b.get(k): print(f"  {k}: native {a[k]} arm64 {b.get(k)}")
+    ok &= a == b and same_lines
+na = [json.loads(l) for l in open(f"{out}/native.detect.jsonl")]
+nb = [json.loads(l) for l in open(f"{out}/arm64.detect.jsonl")]
+boxes = sum(len(f["detections"]) for f in na)
+same = na == nb
+print(f"detect: {len(na)} frames, {boxes} boxes: {'identical (boxes and scores)' if same else 'DIFFERENT'}")
+if not same:
+    for fa, fb in zip(na, nb):
+        if fa != fb: print("  native", fa, "\n  arm64 ", fb)
+ok &= same
+print("cross_arm64: " + ("OK: the arm64 build gives the native outputs" if ok else "FAILED: outputs differ"))
+sys.exit(0 if ok else 1)
+PY
