@@ -196,8 +196,18 @@ void HokuyoDriver::EnsureConnected() {
   if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
     throw HokuyoTimeout("Hokuyo: " + options_.device + " not connected (waiting to reconnect)");
   line_.MarkAttempt();
+  const auto attempt = SerialLine::Clock::now();
   const bool again = ever_connected_;
-  Connect();
+  try {
+    Connect();
+  } catch (...) {
+    // A failed reconnect counts the interval from its start, so that a unit that came
+    // back while the attempt waited out its timeout is tried again one interval after the
+    // last try (not one interval plus one timeout). Still at most one timeout per
+    // interval, since the timeout is shorter; when it is not, from the failure.
+    if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(attempt);
+    throw;
+  }
   if (again) ++stats_.reconnects;
 }
 

@@ -11,7 +11,8 @@
 // Every wait is bounded by `timeout_ms`. After a timeout or an I/O error the connection is
 // closed; the next call reconnects, but no more often than every `reconnect_interval_ms`,
 // and fails fast in between, so a dead sensor costs a caller at most one timeout per
-// interval (the PtuDriver policy). A scan whose sums do not match (or that is malformed)
+// interval (the PtuDriver policy; a failed reconnect counts the interval from its start).
+// A scan whose sums do not match (or that is malformed)
 // is skipped and counted, and the read goes on with the next one within the same timeout.
 //
 // Output: LaserScan with start_angle = (start_step - AFRT) * 2 pi / ARES (the first

@@ -7,7 +7,9 @@
 // Every exchange writes one command and waits at most `timeout_ms` for its reply line.
 // After a timeout or an I/O error the connection is closed; the next call reconnects,
 // but no more often than every `reconnect_interval_ms`, and fails fast in between, so a
-// dead unit costs a caller at most one timeout per interval.
+// dead unit costs a caller at most one timeout per interval. The interval counts from the
+// failure, or for a failed reconnect from its start (when timeout_ms is shorter): a unit
+// that comes back is in use again within one interval (plus the caller's next call).
 //
 // Thread safety: none; one thread uses a driver.
 #pragma once

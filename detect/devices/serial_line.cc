@@ -87,6 +87,11 @@ void SerialLine::MarkAttempt() {
   last_attempt_ = Clock::now();
 }
 
+void SerialLine::RetryFrom(Clock::time_point t) {
+  attempted_ = true;
+  last_attempt_ = t;
+}
+
 void SerialLine::Fail() {
   // The retry interval counts from the failure.
   MarkAttempt();

@@ -49,6 +49,8 @@ class SerialLine {
   bool MayRetry(std::chrono::milliseconds interval) const;
   void MarkAttempt();
   void Fail();
+  // Makes the last attempt `t` (e.g. the start of a connect that failed later).
+  void RetryFrom(Clock::time_point t);
 
  private:
   boost::asio::io_context io_;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <numbers>
 #include <stdexcept>
 
@@ -52,11 +53,16 @@ void HokuyoEmulatorOptions::Validate() const {
     bad("max_range_mm", std::to_string(max_range_mm), "must be below 65533 (the no-return code)");
   if (!(scan_rate_hz > 0 && scan_rate_hz <= 1000))
     bad("scan_rate_hz", std::to_string(scan_rate_hz), "must be in (0, 1000]");
+  if (!(poll_interval_s > 0 && poll_interval_s <= 0.1))
+    bad("poll_interval_s", std::to_string(poll_interval_s), "must be in (0, 0.1]");
+  if (faults && link_path.empty() && faults->MayInject(FaultKind::kDisconnect, FaultDevice::kLaser))
+    bad("link_path", "''", "must be set when the fault schedule disconnects the laser (the client finds the new terminal through it)");
   if (max_queued_bytes < 16 * 1024)
     bad("max_queued_bytes", std::to_string(max_queued_bytes), "must be >= 16384 (a few scans)");
 }
 
-HokuyoEmulator::HokuyoEmulator(const HokuyoEmulatorOptions& options) : options_(options) {
+HokuyoEmulator::HokuyoEmulator(const HokuyoEmulatorOptions& options)
+    : options_(options), injector_(options.faults, FaultDevice::kLaser) {
   options_.Validate();
   t0_ = Now();
 }
@@ -153,7 +159,7 @@ std::string HokuyoEmulator::ScanDataLocked(double now, const std::vector<uint32_
   const double ms = std::max(0.0, (now - t0_) * 1000.0);
   const auto stamp = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(ms)) & 0xFFFFFF);
   std::string data = FormatScipScanData(stamp, values);
-  const int every = corrupt_every_;
+  const int every = fault_corrupt_ ? 1 : corrupt_every_.load();
   if (every <= 0) {
     data_lines_ += static_cast<long>((values.size() * 3 + kScipLineChars - 1) / kScipLineChars);
     return data;
@@ -263,7 +269,7 @@ std::string HokuyoEmulator::ExecuteLocked(const std::string& line) {
 std::string HokuyoEmulator::Feed(std::string_view bytes) {
   std::lock_guard lock(mu_);
   std::string out;
-  if (silent_) {
+  if (silent_ || fault_silent_) {
     line_.clear();
     return out;
   }
@@ -282,7 +288,7 @@ std::string HokuyoEmulator::Feed(std::string_view bytes) {
 
 std::string HokuyoEmulator::Poll() {
   std::lock_guard lock(mu_);
-  if (silent_ || !md_active_) return "";
+  if (silent_ || fault_silent_ || !md_active_) return "";
   const double now = Now();
   if (now < next_scan_) return "";
   const double period = (md_interval_ + 1) / options_.scan_rate_hz;
@@ -329,12 +335,42 @@ void HokuyoEmulator::Stop() {
 void HokuyoEmulator::Run() {
   char buf[512];
   std::string queued;  // bytes not yet accepted by the terminal
+  const timespec wait{0, static_cast<long>(options_.poll_interval_s * 1e9)};
   while (!stop_) {
+    const double now = Now();
+    const Fault* fault = injector_.Update(now);
+    const FaultKind kind = fault ? fault->kind : FaultKind::kSilence;
+    fault_silent_ = fault && kind == FaultKind::kSilence;
+    fault_corrupt_ = fault && kind == FaultKind::kChecksum;
+    if (fault && kind == FaultKind::kDisconnect) {
+      // Unplugged: the terminal goes away (the client's reads fail) until the fault ends.
+      if (pty_.master_fd >= 0) {
+        std::lock_guard lock(mu_);
+        ClosePseudoTerminal(&pty_, options_.link_path);
+        ResetLocked();
+        queued.clear();
+        injector_.Clear();
+      }
+      nanosleep(&wait, nullptr);
+      continue;
+    }
+    if (pty_.master_fd < 0) {
+      // Plugged in again: a new terminal behind the same link (retried until it opens).
+      try {
+        PseudoTerminal pty = OpenPseudoTerminal("Hokuyo emulator", options_.link_path);
+        std::lock_guard lock(mu_);
+        pty_ = std::move(pty);
+        ResetLocked();
+      } catch (const std::runtime_error&) {
+        nanosleep(&wait, nullptr);
+        continue;
+      }
+    }
     pollfd p{pty_.master_fd, static_cast<short>(POLLIN | (queued.empty() ? 0 : POLLOUT)), 0};
-    const int r = poll(&p, 1, 2);
+    const int r = ppoll(&p, 1, &wait, nullptr);
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
-      if (n > 0) queued += Feed(std::string_view(buf, static_cast<size_t>(n)));
+      if (n > 0) queued += injector_.Outgoing(now, Feed(std::string_view(buf, static_cast<size_t>(n))));
     }
     std::string scan = Poll();
     if (!scan.empty()) {
@@ -342,10 +378,11 @@ void HokuyoEmulator::Run() {
         std::lock_guard lock(mu_);
         ++scans_dropped_;
       } else {
-        queued += scan;
+        queued += injector_.Outgoing(now, std::move(scan));
       }
     }
-    if (silent_) queued.clear();
+    queued += injector_.Due(now);
+    if (silent_ || fault_silent_) queued.clear();
     if (!queued.empty()) {
       const ssize_t w = write(pty_.master_fd, queued.data(), queued.size());
       if (w > 0) queued.erase(0, static_cast<size_t>(w));

@@ -30,6 +30,13 @@
 // thread, closes the terminal and removes the link; a later Start() is a power cycle
 // (laser off, no MD).
 //
+// Faults: with `faults` (fault_schedule.h) the thread carries out the schedule's faults on
+// FaultDevice::kLaser at the emulator clock's times: silence (as SetSilent), garbage,
+// partial and slow output (FaultInjector), checksum (every scan data line gets a wrong
+// sum), disconnect (the terminal is closed and the link removed; at the fault's end a
+// new terminal is opened behind the same link and the sensor's state is reset, as after
+// a USB replug; needs link_path).
+//
 // Thread safety: Start/Stop from one thread; the accessors, SetSilent, SetCorruptEvery,
 // Feed and Poll may be called from any thread (one mutex guards the state). `source` and
 // `clock` are called with that mutex held, from the emulator's thread (or Feed/Poll's
@@ -39,6 +46,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -46,6 +54,7 @@
 #include <vector>
 
 #include "common/laser_scan.h"
+#include "detect/devices/emulation/fault_injector.h"
 #include "detect/devices/pseudo_terminal.h"
 
 namespace lookout::devices {
@@ -64,6 +73,10 @@ struct HokuyoEmulatorOptions {
   std::function<double()> clock;  // seconds, monotonic; empty: steady_clock
   std::function<bool(double t, LaserScan* scan)> source;  // empty: 1000 + step mm
   size_t max_queued_bytes = 64 * 1024;
+  std::shared_ptr<const FaultSchedule> faults;  // null: none
+  // The longest the thread sleeps between looks at the clock [s, real time]: below the
+  // scan period when the clock runs faster than real time (a soak).
+  double poll_interval_s = 0.002;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
@@ -97,6 +110,8 @@ class HokuyoEmulator {
   long commands() const;    // command lines executed
   long scans_sent() const;  // GD and MD scan blocks produced
   long scans_dropped() const;  // MD scans dropped because the terminal was full
+  // Faults of the schedule begun so far, per kind (FaultKind's order).
+  std::array<long, kFaultKindCount> faults_injected() const { return injector_.injected(); }
 
   // The protocol core: consumes bytes from the host and returns what the sensor sends
   // back. MD scan blocks come from Poll().
@@ -133,10 +148,13 @@ class HokuyoEmulator {
   LaserScan scan_;  // scratch
 
   std::atomic<bool> silent_{false};
+  std::atomic<bool> fault_silent_{false};   // a scheduled silence
+  std::atomic<bool> fault_corrupt_{false};  // a scheduled checksum fault
   std::atomic<int> corrupt_every_{0};
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_{false};
   PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
+  FaultInjector injector_;
   std::thread thread_;
 };
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,11 +39,18 @@ void PtuEmulatorOptions::Validate() const {
                                 std::to_string(resolution_arcsec) + " must be > 0");
   pan.Validate();
   tilt.Validate();
+  if (!(poll_interval_s > 0 && poll_interval_s <= 0.1))
+    throw std::invalid_argument("PTU emulator: poll_interval_s = " + std::to_string(poll_interval_s) +
+                                " must be in (0, 0.1]");
+  if (faults && link_path.empty() && faults->MayInject(FaultKind::kDisconnect, FaultDevice::kPtu))
+    throw std::invalid_argument(
+        "PTU emulator: link_path = '' must be set when the fault schedule disconnects the PTU "
+        "(the client finds the new terminal through it)");
 }
 
 PtuEmulator::PtuEmulator(const PtuEmulatorOptions& options)
     : options_(options), pan_(options.pan), tilt_(options.tilt),
-      echo_(options.echo), verbose_(options.verbose) {
+      echo_(options.echo), verbose_(options.verbose), injector_(options.faults, FaultDevice::kPtu) {
   options_.Validate();
 }
 
@@ -207,7 +215,7 @@ std::string PtuEmulator::Feed(std::string_view bytes) {
   std::lock_guard lock(mu_);
   AdvanceLocked(Now());
   std::string out;
-  if (silent_) {
+  if (silent_ || fault_silent_) {
     token_.clear();
     return out;
   }
@@ -233,7 +241,7 @@ std::string PtuEmulator::Feed(std::string_view bytes) {
 std::string PtuEmulator::Poll() {
   std::lock_guard lock(mu_);
   AdvanceLocked(Now());
-  if (silent_) return "";
+  if (silent_ || fault_silent_) return "";
   return DrainLocked();
 }
 
@@ -261,15 +269,48 @@ void PtuEmulator::Stop() {
 
 void PtuEmulator::Run() {
   char buf[512];
+  const timespec wait{0, static_cast<long>(options_.poll_interval_s * 1e9)};
   while (!stop_) {
+    const double now = Now();
+    const Fault* fault = injector_.Update(now);
+    fault_silent_ = fault && fault->kind == FaultKind::kSilence;
+    if (fault && fault->kind == FaultKind::kDisconnect) {
+      // Unplugged: the terminal goes away (the client's reads fail) until the fault ends.
+      if (pty_.master_fd >= 0) {
+        std::lock_guard lock(mu_);
+        ClosePseudoTerminal(&pty_, options_.link_path);
+        token_.clear();
+        queued_.clear();
+        awaiting_ = false;
+        injector_.Clear();
+      }
+      nanosleep(&wait, nullptr);
+      continue;
+    }
+    if (pty_.master_fd < 0) {
+      // Plugged in again: a new terminal behind the same link, the controller's serial
+      // settings back at their power-up defaults.
+      try {
+        PseudoTerminal pty = OpenPseudoTerminal("PTU emulator", options_.link_path);
+        std::lock_guard lock(mu_);
+        pty_ = std::move(pty);
+        echo_ = options_.echo;
+        verbose_ = options_.verbose;
+      } catch (const std::runtime_error&) {
+        nanosleep(&wait, nullptr);
+        continue;
+      }
+    }
     pollfd p{pty_.master_fd, POLLIN, 0};
-    const int r = poll(&p, 1, 2);
+    const int r = ppoll(&p, 1, &wait, nullptr);
     std::string out;
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
       if (n > 0) out = Feed(std::string_view(buf, static_cast<size_t>(n)));
     }
     out += Poll();
+    out = injector_.Outgoing(now, std::move(out));
+    out += injector_.Due(now);
     if (!out.empty()) {
       // Non-blocking: with no reader the output is dropped, as a real unit's would be lost.
       const ssize_t w = write(pty_.master_fd, out.data(), out.size());

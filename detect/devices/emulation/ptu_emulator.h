@@ -9,6 +9,13 @@
 // that the unit moves in simulated time). Stop() (or the destructor) ends the thread,
 // closes the terminal and removes the link.
 //
+// Faults: with `faults` (fault_schedule.h) the thread carries out the schedule's faults on
+// FaultDevice::kPtu at the emulator clock's times: silence (as SetSilent), garbage,
+// partial, damaged ("checksum") and slow replies (FaultInjector), disconnect (the
+// terminal is closed and the link removed; at the fault's end a new terminal is opened
+// behind the same link, echo and feedback back at their power-up defaults, the axes
+// where they were; needs link_path).
+//
 // Thread safety: Start/Stop from one thread; the accessors, SetSilent and Feed may be
 // called from any thread (one mutex guards the state).
 #pragma once
@@ -16,11 +23,13 @@
 #include <atomic>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
 #include <thread>
 
+#include "detect/devices/emulation/fault_injector.h"
 #include "detect/devices/ptu_motion_model.h"
 #include "detect/devices/pseudo_terminal.h"
 
@@ -34,6 +43,9 @@ struct PtuEmulatorOptions {
   bool verbose = true;                  // verbose feedback ("FV"), the power-up default
   std::string link_path;                // when set, a symlink to the slave device
   std::function<double()> clock;        // seconds; empty: steady_clock
+  std::shared_ptr<const FaultSchedule> faults;  // null: none
+  // The longest the thread sleeps between looks at the clock [s, real time].
+  double poll_interval_s = 0.002;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
@@ -60,6 +72,8 @@ class PtuEmulator {
   double tilt_steps() const;
   double pan_target_steps() const;
   long commands() const;  // commands executed so far
+  // Faults of the schedule begun so far, per kind (FaultKind's order).
+  std::array<long, kFaultKindCount> faults_injected() const { return injector_.injected(); }
 
   // The protocol core: consumes bytes from the host and returns the bytes the unit sends
   // back (echo and replies). Deferred replies ("A" waiting for motion) come from Poll().
@@ -88,9 +102,11 @@ class PtuEmulator {
   long commands_ = 0;
 
   std::atomic<bool> silent_{false};
+  std::atomic<bool> fault_silent_{false};  // a scheduled silence
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_{false};
   PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
+  FaultInjector injector_;
   std::thread thread_;
 };
 
