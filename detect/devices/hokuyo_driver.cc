@@ -43,6 +43,7 @@ void HokuyoDriverOptions::Validate() const {
 
 HokuyoDriver::HokuyoDriver(const HokuyoDriverOptions& options) : options_(options) {
   options_.Validate();
+  line_.set_clock(options_.clock);
 }
 
 HokuyoDriver::~HokuyoDriver() { Close(); }
@@ -108,7 +109,7 @@ std::vector<std::string> HokuyoDriver::Exchange(const std::string& command,
                                                 const std::vector<std::string>& ok_status,
                                                 std::string* status_out) {
   const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.timeout_ms);
+      line_.Now() + std::chrono::milliseconds(options_.timeout_ms);
   std::string error;
   if (!line_.Write(command + "\n", &error)) {
     Drop();
@@ -196,7 +197,7 @@ void HokuyoDriver::EnsureConnected() {
   if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
     throw HokuyoTimeout("Hokuyo: " + options_.device + " not connected (waiting to reconnect)");
   line_.MarkAttempt();
-  const auto attempt = SerialLine::Clock::now();
+  const auto attempt = line_.Now();
   const bool again = ever_connected_;
   try {
     Connect();
@@ -257,7 +258,7 @@ bool HokuyoDriver::ParseScanBlock(const std::vector<std::string>& lines, LaserSc
   }
   ConvertScan(scan.values, out);
   out->timestamp =
-      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+      std::chrono::duration<double>(line_.Now().time_since_epoch()).count();
   sensor_ms_ = scan.timestamp_ms;
   return true;
 }
@@ -281,7 +282,7 @@ bool HokuyoDriver::ReadScan(LaserScan* out) {
   try {
     EnsureConnected();
     const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.timeout_ms);
+        line_.Now() + std::chrono::milliseconds(options_.timeout_ms);
     while (!ParseScanBlock(ReadBlock(deadline, "scan"), out)) {
     }
     if (options_.newest_only) {

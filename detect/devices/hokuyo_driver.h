@@ -19,7 +19,7 @@
 // step of the first cluster; start_step is AMIN by default), angle_increment =
 // cluster * 2 pi / ARES, counter-clockwise; min_range / max_range = DMIN / DMAX in metres;
 // ranges in metres, NaN for the sensor's error codes (values below DMIN), +inf for values
-// above DMAX (no return); timestamp = the host's steady clock in seconds when the scan was
+// above DMAX (no return); timestamp = the driver clock (steady_clock by default) in seconds when the scan was
 // received (the sensor's own ms timer is last_sensor_timestamp_ms()); laser_pose and
 // robot_pose are zero: the caller composes the mount and the odometry.
 //
@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "common/laser_scan.h"
+#include "detect/devices/device_clock.h"
 #include "detect/devices/serial_line.h"
 
 namespace lookout::devices {
@@ -51,6 +52,9 @@ struct HokuyoDriverOptions {
   // (counted as stale), so that a caller slower than 40 Hz gets fresh scans instead of
   // an ever older backlog. false: every scan, in order.
   bool newest_only = true;
+
+  // Timeouts, reconnect intervals (and scan stamps) on this clock; null: steady_clock.
+  std::shared_ptr<const DeviceClock> clock;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;

@@ -37,6 +37,7 @@ PtuDriver::PtuDriver(const PtuDriverOptions& options)
       speed_steps_(options.pan_speed_steps),
       accel_steps_(options.pan_acceleration_steps) {
   options_.Validate();
+  line_.set_clock(options_.clock);
 }
 
 PtuDriver::~PtuDriver() { Close(); }
@@ -87,7 +88,7 @@ void PtuDriver::EnsureConnected() {
   if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
     throw PtuTimeout("PTU: " + options_.device + " not connected (waiting to reconnect)");
   line_.MarkAttempt();
-  const auto attempt = SerialLine::Clock::now();
+  const auto attempt = line_.Now();
   const bool again = ever_connected_;
   try {
     Connect();
@@ -103,7 +104,7 @@ void PtuDriver::EnsureConnected() {
 }
 
 std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  const auto deadline = line_.Now() + std::chrono::milliseconds(timeout_ms);
   // A reply that arrived after an earlier timeout must not answer this command.
   line_.DiscardInput();
   std::string error;

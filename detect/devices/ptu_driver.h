@@ -21,6 +21,7 @@
 #include <string>
 
 #include "detect/devices/pan_unit.h"
+#include "detect/devices/device_clock.h"
 #include "detect/devices/serial_line.h"
 
 namespace lookout::devices {
@@ -38,6 +39,9 @@ struct PtuDriverOptions {
   double pan_speed_steps = 1800;        // PS written on connect when > 0
   double pan_acceleration_steps = 4000; // PA written on connect when > 0
   double pan_base_speed_steps = 1000;   // PB written on connect when > 0 (the D46 default)
+
+  // Timeouts, reconnect intervals (and scan stamps) on this clock; null: steady_clock.
+  std::shared_ptr<const DeviceClock> clock;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;

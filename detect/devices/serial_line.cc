@@ -53,7 +53,7 @@ bool SerialLine::Write(std::string_view bytes, std::string* error) {
 
 SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time_point deadline,
                                        std::string* error) {
-  const auto left = deadline - Clock::now();
+  const auto left = deadline - Now();
   if (left <= Clock::duration::zero()) return Wait::kTimeout;
   bool done = false;
   boost::system::error_code read_ec;
@@ -62,7 +62,10 @@ SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time
     read_ec = e;
     done = true;
   });
-  io_.run_for(left);
+  // On a clock of its own (device_clock.h) the deadline is that clock's: wait again
+  // until it has passed there (a simulated clock may run slower than it promised).
+  for (auto wait = left; !done && wait > Clock::duration::zero(); wait = deadline - Now())
+    io_.run_for(clock_ ? clock_->RealFor(wait) : wait);
   if (!done) {
     // Cancel and let the aborted handler run before its captures go out of scope.
     boost::system::error_code ec;
@@ -79,12 +82,12 @@ SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time
 }
 
 bool SerialLine::MayRetry(std::chrono::milliseconds interval) const {
-  return !attempted_ || Clock::now() - last_attempt_ >= interval;
+  return !attempted_ || Now() - last_attempt_ >= interval;
 }
 
 void SerialLine::MarkAttempt() {
   attempted_ = true;
-  last_attempt_ = Clock::now();
+  last_attempt_ = Now();
 }
 
 void SerialLine::RetryFrom(Clock::time_point t) {

@@ -20,12 +20,18 @@
 #include <string>
 #include <string_view>
 
+#include "detect/devices/device_clock.h"
+
 namespace lookout::devices {
 
 class SerialLine {
  public:
   using Clock = std::chrono::steady_clock;
   enum class Wait { kReady, kTimeout, kError };
+
+  // The clock of deadlines and the retry gate (null: steady_clock), see device_clock.h.
+  void set_clock(std::shared_ptr<const DeviceClock> clock) { clock_ = std::move(clock); }
+  Clock::time_point Now() const { return clock_ ? clock_->Now() : Clock::now(); }
 
   // Opens `device` (closing an open one) and drops anything pending in both directions.
   // Throws std::runtime_error "cannot open DEVICE: why".
@@ -56,6 +62,7 @@ class SerialLine {
   boost::asio::io_context io_;
   std::unique_ptr<boost::asio::serial_port> port_;
   boost::asio::streambuf buffer_;
+  std::shared_ptr<const DeviceClock> clock_;
   bool attempted_ = false;
   Clock::time_point last_attempt_{};
 };

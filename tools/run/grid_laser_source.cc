@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <thread>
 
 namespace lookout::run {
 
@@ -47,6 +48,7 @@ ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptio
       if (std::chrono::duration<double>(std::chrono::steady_clock::now() - silent_since).count() >=
           options.max_silence_s)
         return false;
+      std::this_thread::sleep_for(std::chrono::duration<double>(options.retry_pause_s));
     }
     if (*first_t < 0) *first_t = scan->timestamp;
     return !(options.duration_s > 0 && scan->timestamp - *first_t > options.duration_s);

@@ -64,7 +64,7 @@ struct FaultScheduleOptions {
   uint64_t seed = 1;
   double every_s = 5;          // a fault starts every every_s seconds
   double first_s = 5;          // the first one (gives the devices time to start)
-  double min_duration_s = 0.2;
+  double min_duration_s = 0.5;
   double max_duration_s = 2.0;
   double min_delay_s = 0.05;   // slow replies
   double max_delay_s = 0.4;

@@ -13,7 +13,9 @@
 #include <random>
 #include <thread>
 
+#include "detect/devices/emulation/fault_schedule.h"
 #include "detect/devices/emulation/hokuyo_emulator.h"
+#include "tests/detect/devices/emulator_test_support.h"
 
 namespace lookout::devices {
 namespace {
@@ -274,6 +276,51 @@ TEST(HokuyoDriverTest, ReconnectsAfterEmulatorRestart) {
   CheckScan(scan);
   EXPECT_GE(laser.stats().reconnects, 1);
   EXPECT_TRUE(emu->streaming());  // the driver restarted MD on the fresh sensor
+}
+
+// Each scheduled fault kind (fault_schedule.h) in turn: the driver notices it (the kind's
+// mark in the stats) and reads good scans again once the fault is over.
+TEST(HokuyoDriverTest, RecoversFromEachScheduledFaultKind) {
+  const std::string link = (std::filesystem::temp_directory_path() /
+                            ("lookout-hokuyo-fault-test-link-" + std::to_string(::getpid())))
+                               .string();
+  for (const FaultKind kind : kAllFaultKinds) {
+    SCOPED_TRACE(ToString(kind));
+    FaultScheduleOptions fo;
+    fo.faults = {{1000, 1000, kind, FaultDevice::kLaser, /*delay_s=*/0.4, /*seed=*/3}};
+    JumpClock clock;
+    HokuyoEmulatorOptions eo = Sequence();
+    eo.link_path = link;
+    eo.clock = clock.fn();
+    eo.faults = std::make_shared<const FaultSchedule>(fo);
+    HokuyoEmulator emu(eo);
+    emu.Start();
+    HokuyoDriverOptions o = DriverFor(link);
+    o.timeout_ms = 100;
+    HokuyoDriver laser(o);
+    LaserScan scan;
+    ASSERT_TRUE(laser.ReadScan(&scan)) << laser.last_error();
+    clock.JumpTo(1000);  // the fault begins
+    int failed = 0;
+    for (int n = 0; n < 6; ++n) failed += !laser.ReadScan(&scan);
+    if (kind != FaultKind::kGarbage) EXPECT_GT(failed, 0);  // noise before a scan may miss it
+    clock.JumpTo(2000);  // and ends
+    bool ok = false;
+    for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
+      ok = laser.ReadScan(&scan);
+      if (!ok) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(ok) << laser.last_error();
+    CheckScan(scan);
+    const HokuyoStats& st = laser.stats();
+    switch (kind) {
+      case FaultKind::kChecksum: EXPECT_GT(st.checksum_errors, 0); break;
+      case FaultKind::kDisconnect: EXPECT_GE(st.reconnects, 1); break;
+      case FaultKind::kGarbage: break;
+      default: EXPECT_GT(st.timeouts, 0); break;
+    }
+    EXPECT_EQ(emu.faults_injected()[static_cast<size_t>(kind)], 1);
+  }
 }
 
 TEST(HokuyoDriverTest, MissingDeviceFailsWithItsName) {

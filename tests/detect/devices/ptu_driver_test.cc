@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
+#include "detect/devices/emulation/fault_schedule.h"
 #include "detect/devices/emulation/ptu_emulator.h"
+#include "tests/detect/devices/emulator_test_support.h"
 
 namespace lookout::devices {
 namespace {
@@ -117,6 +120,53 @@ TEST(PtuDriverTest, MissingDeviceFailsWithItsName) {
   }
   PtuDriverOptions bad = DriverFor("");
   EXPECT_THROW(PtuDriver{bad}, std::invalid_argument);
+}
+
+// Each scheduled fault kind (fault_schedule.h) in turn: the unit stops answering usably
+// during the fault, and the driver is back in use (the true pan read) once it is over.
+TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {
+  const std::string link = (std::filesystem::temp_directory_path() /
+                            ("lookout-ptu-fault-test-link-" + std::to_string(::getpid())))
+                               .string();
+  for (const FaultKind kind : kAllFaultKinds) {
+    SCOPED_TRACE(ToString(kind));
+    FaultScheduleOptions fo;
+    fo.faults = {{1000, 1000, kind, FaultDevice::kPtu, /*delay_s=*/0.3, /*seed=*/5}};
+    JumpClock clock;
+    PtuEmulatorOptions eo;
+    eo.pan = {-2000, 2500, 3000, 20000};
+    eo.link_path = link;
+    eo.clock = clock.fn();
+    eo.faults = std::make_shared<const FaultSchedule>(fo);
+    PtuEmulator emu(eo);
+    emu.Start();
+    PtuDriverOptions o = DriverFor(link);
+    o.timeout_ms = 100;
+    o.pan_speed_steps = 2900;
+    o.pan_acceleration_steps = 20000;
+    PtuDriver ptu(o);
+    ptu.Connect();
+    ptu.SetPanSteps(300);
+    ptu.Await(2000);
+    clock.JumpTo(1000);  // the fault begins
+    int failed = 0;
+    for (int n = 0; n < 4; ++n) failed += !ptu.ReadPan();
+    // Noise before a reply may leave it readable (the parser looks for '*' or '!').
+    if (kind != FaultKind::kGarbage) EXPECT_GT(failed, 0);
+    clock.JumpTo(2000);  // and ends
+    std::optional<double> pan;
+    for (int attempt = 0; attempt < 40 && !pan; ++attempt) {
+      pan = ptu.ReadPan();
+      if (!pan) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(pan);
+    EXPECT_NEAR(*pan, ptu.StepsToRadians(300), 1e-9);
+    EXPECT_TRUE(ptu.CommandPan(ptu.StepsToRadians(-100)));
+    EXPECT_EQ(emu.pan_target_steps(), -100);
+    if (kind == FaultKind::kDisconnect || kind == FaultKind::kSilence || kind == FaultKind::kPartial)
+      EXPECT_GE(ptu.reconnects(), 1);
+    EXPECT_EQ(emu.faults_injected()[static_cast<size_t>(kind)], 1);
+  }
 }
 
 }  // namespace

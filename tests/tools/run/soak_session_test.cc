@@ -1,0 +1,59 @@
+#include "tools/run/soak_session.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace lookout::run {
+namespace {
+
+// A minute of simulated time with a fault every 3 s: every kind hits both devices (the
+// first 12 faults are one round of the bag), and the soak's criteria hold.
+TEST(SoakSessionTest, AShortSoakWithEveryFaultKindPassesItsCriteria) {
+  SoakOptions o;
+  o.simulated_s = 60;
+  o.time_scale = 20;
+  o.faults.first_s = 2;
+  o.faults.every_s = 3;
+  o.faults.max_duration_s = 1.2;
+  o.rss_first_s = 30;
+  const SoakReport r = RunSoak(o);
+  EXPECT_GE(r.simulated_s, 59.0);
+  EXPECT_GT(r.cycles, 500);
+  for (size_t k = 0; k < devices::kFaultKindCount; ++k) {
+    EXPECT_GE(r.laser_faults[k], 1) << devices::ToString(devices::kAllFaultKinds[k]);
+    EXPECT_GE(r.ptu_faults[k], 1) << devices::ToString(devices::kAllFaultKinds[k]);
+  }
+  EXPECT_GE(r.faults_checked, 18);
+  EXPECT_EQ(r.recoveries, r.faults_checked);
+  EXPECT_GT(r.laser.timeouts, 0);
+  EXPECT_GT(r.laser.checksum_errors, 0);
+  EXPECT_GT(r.laser.reconnects, 0);
+  EXPECT_GT(r.ptu_reconnects, 0);
+  EXPECT_GT(r.rss_first_kb, 0);
+  EXPECT_GT(r.rss_end_kb, 0);
+  EXPECT_TRUE(r.passed()) << r.ToJson().dump(2);
+  const auto j = r.ToJson();
+  EXPECT_EQ(j["cycles"], r.cycles);
+  EXPECT_TRUE(j["faults"]["laser"].contains("disconnect"));
+}
+
+TEST(SoakSessionTest, BadOptionsNameTheField) {
+  SoakOptions o;
+  o.time_scale = 0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("time_scale"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.faults.max_duration_s = 10;  // >= every_s
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = {};
+  o.ptu_timeout_ms = 0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout::run

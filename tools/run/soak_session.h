@@ -1,0 +1,115 @@
+// `lookout soak`: the whole robot loop of `lookout run` with a live laser (HokuyoDriver ->
+// GridLaserSource -> RobotRuntime's tracking and pointing -> PtuDriver) on the emulated
+// UTM-30LX and PTU-D46, each served on its own pseudo-terminal (behind a link, so that a
+// replugged unit is found again) and each carrying out a FaultSchedule
+// (detect/devices/emulation/fault_schedule.h), for hours of simulated time, faster than real
+// time; and what came of it (SoakReport).
+//
+// Time: a simulated clock (a devices::DeviceClock) that runs time_scale times faster than
+// real time while the loop waits in a driver call (and while it lets a scan period pass
+// before retrying a sensor that is waiting to reconnect), and stands still while the loop
+// computes. The emulators run on it (scan pacing, PTU motion, the fault schedule), and so
+// do the drivers (reply timeouts, reconnect intervals, scan stamps): every figure is in
+// simulated seconds. Chosen over a plain scaled clock (simulated = real x scale) because
+// on a loaded machine the scheduler's delays to a busy loop, scaled up, would be the
+// stalls measured; here computing costs no simulated time (as on a robot whose computer
+// keeps up with its 40 Hz laser), and only the waits are scaled. The drivers themselves
+// run unchanged, on real terminals, with real blocking reads. The cost: the loop handles
+// every scan, so the wall time is about cycles x (its compute per scan + period /
+// time_scale).
+//
+// Measures (simulated seconds):
+//  - stall: for each gap between two consecutive laser cycles that no laser fault
+//    overlaps, the time spent waiting in driver calls (ReadScan and the PTU's calls);
+//    the longest must stay within one scan period plus the longer driver timeout: a faulty
+//    PTU costs the loop at most one timeout, the laser at most one wait;
+//  - laser recovery: from a laser fault's end to the next scan;
+//  - PTU recovery ("back in use"): from a PTU fault's end to the first cycle whose ReadPan
+//    answered; within one reconnect interval plus one scan period (the loop asks the unit
+//    once per scan, so a retry that the interval allows waits up to a period for its call);
+//  - every fault must have recovered before the next one starts;
+//  - resident memory (VmRSS of /proc/self/status) after the first simulated hour (or at
+//    half the run when shorter) and at the end: within max_rss_growth of the first.
+//
+// Thread safety: one soak at a time per thread; it starts the emulators' threads.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "detect/devices/emulation/fault_schedule.h"
+#include "detect/devices/hokuyo_driver.h"
+#include "datasets/scenario.h"
+
+namespace lookout::run {
+
+struct SoakOptions {
+  double simulated_s = 8 * 3600.0;
+  double time_scale = 20;                // simulated seconds per real second
+  // true: simulated time stands still while the loop computes (every scan is handled, so
+  // the wall time is about cycles x compute); false: it runs on (the loop, time_scale times
+  // slower relative to its sensors, skips scans as a slow computer would).
+  bool pause_while_computing = false;
+  // How far simulated time may run ahead of the loop's thread inside a driver call [s].
+  double loop_lead_s = 0.005;
+  devices::FaultScheduleOptions faults;  // every_s 5 by default
+  datasets::ScenarioKind scenario = datasets::ScenarioKind::kStatic;  // replayed in a loop
+  uint64_t scenario_seed = 1;
+  double scan_rate_hz = 40;              // the UTM-30LX's
+  int laser_cluster = 1;                 // steps per range (MD's cluster count), 1..99
+  // Simulated milliseconds (the robot's values, `lookout run`'s defaults).
+  int laser_timeout_ms = 200;
+  int laser_reconnect_interval_ms = 1000;
+  int ptu_timeout_ms = 200;
+  int ptu_reconnect_interval_ms = 1000;
+  double rss_first_s = 3600;             // the first RSS sample (half the run when shorter)
+  double max_rss_growth = 0.10;          // end RSS within this fraction of the first sample
+  double progress_every_s = 60;          // simulated seconds between progress reports
+
+  // Throws std::invalid_argument naming the field and the bad value.
+  void Validate() const;
+};
+
+struct SoakReport {
+  double simulated_s = 0;
+  double wall_s = 0;
+  double time_scale = 0;
+  long cycles = 0;
+  double held_back_s = 0;      // simulated time the clock waited for a lagging emulator thread
+  double scan_period_s = 0, laser_timeout_s = 0, laser_reconnect_s = 0;
+  double ptu_timeout_s = 0, ptu_reconnect_s = 0;
+  // Faults begun, per device and kind (FaultKind's order), as counted by the emulators.
+  std::array<long, devices::kFaultKindCount> laser_faults{}, ptu_faults{};
+  long faults_checked = 0;     // faults that ended before the run did (their recovery judged)
+  long recoveries = 0;         // ...whose device came back before the next fault began
+  std::vector<std::string> unrecovered;  // "ptu silence at 125.0 s: ..." (at most 20)
+  double max_stall_s = 0, stall_bound_s = 0, stall_at_s = 0;
+  double longest_laser_call_s = 0, longest_ptu_call_s = 0;  // one driver call, any time
+  std::string stall_after;     // the last fault that began before the longest stall
+  double max_cycle_gap_s = 0;  // raw, compute included, gaps that no laser fault overlaps
+  double max_laser_recovery_s = 0, laser_recovery_bound_s = 0;
+  double max_ptu_recovery_s = 0, mean_ptu_recovery_s = 0, ptu_recovery_bound_s = 0;
+  std::array<double, devices::kFaultKindCount> max_laser_recovery_by_kind{}, max_ptu_recovery_by_kind{};
+  double rss_first_at_s = 0;
+  long rss_first_kb = 0, rss_end_kb = 0;
+  double rss_growth = 0;       // (end - first) / first
+  devices::HokuyoStats laser;
+  long ptu_timeouts = 0, ptu_reconnects = 0, ptu_failed_cycles = 0;
+  std::vector<std::string> failures;  // criteria not met; empty: passed
+  bool passed() const { return failures.empty(); }
+
+  nlohmann::json ToJson() const;
+};
+
+// Runs the soak. Throws std::invalid_argument for bad options and std::runtime_error when
+// the emulators cannot start or the laser never answers.
+SoakReport RunSoak(const SoakOptions& options, const ProgressCallback& progress = {});
+
+// VmRSS of /proc/self/status in KiB (0 when unreadable).
+long ResidentKiB();
+
+}  // namespace lookout::run
