@@ -41,15 +41,17 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 // more than a lead ahead of what a participant has seen: the emulators' threads (always;
 // lead: one scan period) and the loop's thread while it is inside a driver call (Enter /
 // Leave; lead: loop_lead_s, and its waits are cut into slices of half that, so that it
-// looks often). A thread that the scheduler keeps off the CPU thus holds time back
+// looks often), and while it computes (lead: compute_lead_s, a few scan periods: a cycle
+// costs what it costs, time_scale times slower than on the robot, but a cycle that the
+// scheduler stretches costs at most that). A thread kept off the CPU thus holds time back
 // instead of missing its deadlines: the machine's load must not become the devices'
-// faults. While the loop computes it is no participant (time runs on), unless
-// pause_while_computing: then time stands still meanwhile.
+// faults. With pause_while_computing time stands still while the loop computes.
 class SoakClock : public devices::DeviceClock {
  public:
   static constexpr int kLoop = 2;  // participants 0, 1: the emulators
-  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, bool pause)
-      : scale_(scale), lead_{emulator_lead_s, emulator_lead_s, loop_lead_s}, pause_(pause) {}
+  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, double compute_lead_s, bool pause)
+      : scale_(scale), lead_{emulator_lead_s, emulator_lead_s, loop_lead_s}, loop_lead_s_(loop_lead_s),
+        compute_lead_s_(compute_lead_s), pause_(pause) {}
   double Seconds() const {
     std::lock_guard lock(mu_);
     return AdvanceLocked();
@@ -65,7 +67,7 @@ class SoakClock : public devices::DeviceClock {
   Clock::time_point Now() const override {
     std::lock_guard lock(mu_);
     const double t = AdvanceLocked();
-    if (active_[kLoop]) seen_[kLoop] = t;
+    seen_[kLoop] = t;
     return Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
   }
   Clock::duration RealFor(Clock::duration d) const override {
@@ -77,14 +79,15 @@ class SoakClock : public devices::DeviceClock {
     std::lock_guard lock(mu_);
     running_ = true;
     const double t = AdvanceLocked();
-    active_[kLoop] = true;
     seen_[kLoop] = t;
+    lead_[kLoop] = loop_lead_s_;
     return t;
   }
   double Leave() {
     std::lock_guard lock(mu_);
     const double t = AdvanceLocked();
-    active_[kLoop] = false;
+    seen_[kLoop] = t;
+    lead_[kLoop] = compute_lead_s_;
     if (pause_) running_ = false;
     return t;
   }
@@ -111,10 +114,11 @@ class SoakClock : public devices::DeviceClock {
   }
   double scale_;
   std::array<double, 3> lead_;
-  bool pause_;
   mutable std::mutex mu_;
   mutable std::array<double, 3> seen_{};
-  std::array<bool, 3> active_{true, true, false};
+  std::array<bool, 3> active_{true, true, true};
+  double loop_lead_s_, compute_lead_s_;
+  bool pause_;
   mutable bool started_ = false;
   mutable Clock::time_point last_;
   mutable double t_ = 0;
@@ -221,6 +225,7 @@ void SoakOptions::Validate() const {
   for (const auto& [name, v] : durations)
     if (v < 1) bad(name, std::to_string(v), "must be >= 1");
   if (!(loop_lead_s > 0 && loop_lead_s <= 1)) bad("loop_lead_s", Fixed(loop_lead_s), "must be in (0, 1]");
+  if (!(compute_lead_s > 0 && compute_lead_s <= 10)) bad("compute_lead_s", Fixed(compute_lead_s), "must be in (0, 10]");
   if (!(rss_first_s > 0)) bad("rss_first_s", Fixed(rss_first_s), "must be > 0");
   if (!(max_rss_growth >= 0)) bad("max_rss_growth", Fixed(max_rss_growth), "must be >= 0");
   if (!(progress_every_s > 0)) bad("progress_every_s", Fixed(progress_every_s), "must be > 0");
@@ -247,7 +252,7 @@ nlohmann::json SoakReport::ToJson() const {
   j["faults"] = {{"laser", PerKind(laser_faults)}, {"ptu", PerKind(ptu_faults)},
                  {"laser_total", laser_total}, {"ptu_total", ptu_total},
                  {"checked", faults_checked}, {"recovered", recoveries}, {"unrecovered", unrecovered}};
-  j["stall"] = {{"max_s", max_stall_s}, {"bound_s", stall_bound_s}, {"at_s", stall_at_s}, {"after_fault", stall_after},
+  j["stall"] = {{"max_s", max_stall_s}, {"bound_s", stall_bound_s}, {"at_s", stall_at_s}, {"after_fault", stall_after}, {"of_which_ptu_s", stall_ptu_s},
                 {"max_cycle_gap_s", max_cycle_gap_s}, {"longest_laser_call_s", longest_laser_call_s},
                 {"longest_ptu_call_s", longest_ptu_call_s}};
   j["laser_recovery"] = {{"max_s", max_laser_recovery_s}, {"bound_s", laser_recovery_bound_s},
@@ -268,7 +273,8 @@ nlohmann::json SoakReport::ToJson() const {
 SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   o.Validate();
   const double k = o.time_scale;
-  auto clock = std::make_shared<SoakClock>(k, 1.0 / o.scan_rate_hz, o.loop_lead_s, o.pause_while_computing);
+  auto clock = std::make_shared<SoakClock>(k, 1.0 / o.scan_rate_hz, o.loop_lead_s, o.compute_lead_s,
+                                           o.pause_while_computing);
   const auto schedule = std::make_shared<const FaultSchedule>(o.faults);
 
   SoakReport rep;
@@ -351,7 +357,8 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   double waited_s = 0;
   double gap_wait_s = 0;
   double longest_read_s = 0;
-  TimedPanUnit timed_ptu(ptu, *clock, &waited_s);
+  double ptu_waited_s = 0, gap_ptu_wait_s = 0;
+  TimedPanUnit timed_ptu(ptu, *clock, &ptu_waited_s);
   LiveScanOptions lo;
   lo.duration_s = o.simulated_s;
   lo.max_silence_s = 120;  // real seconds (the loop's own waits below advance simulated time)
@@ -373,8 +380,9 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
                                            longest_read_s = std::max(longest_read_s, call_s);
                                            if (!ok) return false;
                                            s->laser_pose = Pose2D{};
-                                           gap_wait_s = waited_s;
-                                           waited_s = 0;
+                                           gap_wait_s = waited_s + ptu_waited_s;
+                                           gap_ptu_wait_s = ptu_waited_s;
+                                           waited_s = ptu_waited_s = 0;
                                            return true;
                                          },
                                          lo));
@@ -437,6 +445,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
       if (!laser_fault) {
         if (gap_wait_s > rep.max_stall_s) {
           rep.max_stall_s = gap_wait_s;
+          rep.stall_ptu_s = gap_ptu_wait_s;
           rep.stall_at_s = t;
           const auto before = schedule->Between(t - o.faults.every_s - max_fault_s - 1, t);
           rep.stall_after = before.empty() ? "none" : describe(before.back());
@@ -495,7 +504,8 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   if (rep.max_stall_s > rep.stall_bound_s)
     rep.failures.push_back("the loop waited " + Fixed(rep.max_stall_s) + " s for its devices at " +
                            Fixed(rep.stall_at_s, 1) + " s, beyond one scan period plus the timeout (" +
-                           Fixed(rep.stall_bound_s) + " s; the fault before it: " + rep.stall_after + ")");
+                           Fixed(rep.stall_bound_s) + " s; " + Fixed(rep.stall_ptu_s) + " s of it in PTU calls; the fault before it: " +
+                           rep.stall_after + ")");
   if (rep.max_ptu_recovery_s > rep.ptu_recovery_bound_s)
     rep.failures.push_back("the PTU was back in use " + Fixed(rep.max_ptu_recovery_s) +
                            " s after a fault, beyond one reconnect interval plus one scan period (" +

@@ -56,6 +56,8 @@ struct SoakOptions {
   bool pause_while_computing = false;
   // How far simulated time may run ahead of the loop's thread inside a driver call [s].
   double loop_lead_s = 0.005;
+  // ...and while it computes between driver calls [s] (a few scan periods).
+  double compute_lead_s = 0.1;
   devices::FaultScheduleOptions faults;  // every_s 5 by default
   datasets::ScenarioKind scenario = datasets::ScenarioKind::kStatic;  // replayed in a loop
   uint64_t scenario_seed = 1;
@@ -89,7 +91,8 @@ struct SoakReport {
   std::vector<std::string> unrecovered;  // "ptu silence at 125.0 s: ..." (at most 20)
   double max_stall_s = 0, stall_bound_s = 0, stall_at_s = 0;
   double longest_laser_call_s = 0, longest_ptu_call_s = 0;  // one driver call, any time
-  std::string stall_after;     // the last fault that began before the longest stall
+  std::string stall_after;
+  double stall_ptu_s = 0;      // of the longest stall, the time in PTU calls     // the last fault that began before the longest stall
   double max_cycle_gap_s = 0;  // raw, compute included, gaps that no laser fault overlaps
   double max_laser_recovery_s = 0, laser_recovery_bound_s = 0;
   double max_ptu_recovery_s = 0, mean_ptu_recovery_s = 0, ptu_recovery_bound_s = 0;
