@@ -3,7 +3,7 @@
 # of scripts/setup.sh's list for arm64, with their dependencies, unpacked (mmdebstrap's
 # extract variant: no maintainer script runs, so no emulation is needed), then fixed up as
 # a compiler's --sysroot and qemu's -L need it: absolute symlinks made relative to the
-# root, and the BLAS/LAPACK alternatives that dpkg would have set pointed at the reference
+# root, dev/ removed (the host's devices serve under qemu), and the BLAS/LAPACK alternatives that dpkg would have set pointed at the reference
 # libraries. Needs root (apt, mmdebstrap) and the network to deb.debian.org.
 #   bash scripts/arm64_sysroot.sh [DIR]     (default: /var/tmp/lookout-sysroot-arm64)
 set -euo pipefail
@@ -40,6 +40,9 @@ for d, dirs, files in os.walk(root):
             os.remove(p)
             os.symlink(os.path.relpath(t, d), p)
 PY
+# No device nodes: qemu-user looks paths up in the sysroot first, and the root's own
+# dev/ptmx (no devpts behind it) would fail the PTU emulator's posix_openpt.
+rm -rf "$root/dev"
 # update-alternatives never ran: OpenCV's libopencv_core needs libblas.so.3 and liblapack.so.3.
 lib="$root/usr/lib/aarch64-linux-gnu"
 for a in blas lapack; do

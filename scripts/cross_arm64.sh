@@ -88,7 +88,7 @@ say "detect on 5 frames of vtest.avi at 572x434"
 run_both detect detect --input "$vtest" --max-frames 5 --size 572x434 --threads 1
 
 python3 - "$out" <<'PY'
-import json, sys, re
+import json, sys
 out = sys.argv[1]
 ok = True
 def summary(path):
@@ -96,25 +96,52 @@ def summary(path):
     for k in ("wall_seconds", "laser_seconds", "camera_seconds", "detect_seconds", "realtime_factor", "notes"):
         s.pop(k, None)  # timings, and the notes' emulator pseudo-terminal
     return s
+def compare(x, y, worst):
+    """Discrete values (ids, flags, counts, boxes' integers) must be equal; floats may
+    differ in the last bits (the two libm and Eigen builds), returns the worst relative
+    difference; None when a discrete value differs."""
+    if isinstance(x, dict):
+        if set(x) != set(y): return None
+        for k in x:
+            worst = compare(x[k], y[k], worst)
+            if worst is None: return None
+        return worst
+    if isinstance(x, list):
+        if not isinstance(y, list) or len(x) != len(y): return None
+        for a, b in zip(x, y):
+            worst = compare(a, b, worst)
+            if worst is None: return None
+        return worst
+    if isinstance(x, float) or isinstance(y, float):
+        if not isinstance(y, (int, float)) or not isinstance(x, (int, float)): return None
+        return max(worst, abs(x - y) / max(1.0, abs(x)))
+    return worst if x == y else None
+def lines(path): return [json.loads(l) for l in open(path)]
+tol = 1e-9
 for s in ("static", "moving"):
     a, b = summary(f"{out}/native.run-{s}.json"), summary(f"{out}/arm64.run-{s}.json")
-    same_lines = open(f"{out}/native.run-{s}.jsonl").read() == open(f"{out}/arm64.run-{s}.jsonl").read()
-    print(f"run {s}: summary {'identical' if a == b else 'DIFFERENT'}; per-cycle JSON lines "
-          f"{'identical' if same_lines else 'DIFFERENT'} ({a['cycles']} cycles, {a['camera_frames']} frames, "
-          f"target_correct {a['target_correct_fraction']}, identified {a['identified_fraction']})")
+    la, lb = lines(f"{out}/native.run-{s}.jsonl"), lines(f"{out}/arm64.run-{s}.jsonl")
+    w = compare(la, lb, 0.0)
+    boxes = sum(1 for c in la if c.get("boxes"))
+    same_boxes = [c.get("boxes") for c in la] == [c.get("boxes") for c in lb]
+    print(f"run {s}: summary {'identical' if a == b else 'DIFFERENT'}; {len(la)} cycles, {boxes} frames with "
+          f"boxes: boxes {'identical' if same_boxes else 'DIFFERENT'}, every decision "
+          f"{'identical' if w is not None else 'DIFFERENT'}, positions and speeds within "
+          f"{w if w is not None else float('nan'):.1e} relative (target_correct {a['target_correct_fraction']}, "
+          f"identified {a['identified_fraction']})")
     if a != b:
         for k in a:
             if a[k] != b.get(k): print(f"  {k}: native {a[k]} arm64 {b.get(k)}")
-    ok &= a == b and same_lines
-na = [json.loads(l) for l in open(f"{out}/native.detect.jsonl")]
-nb = [json.loads(l) for l in open(f"{out}/arm64.detect.jsonl")]
-boxes = sum(len(f["detections"]) for f in na)
-same = na == nb
-print(f"detect: {len(na)} frames, {boxes} boxes: {'identical (boxes and scores)' if same else 'DIFFERENT'}")
-if not same:
+    ok &= a == b and same_boxes and w is not None and w <= tol
+na, nb = lines(f"{out}/native.detect.jsonl"), lines(f"{out}/arm64.detect.jsonl")
+w = compare(na, nb, 0.0)
+nboxes = sum(len(f["detections"]) for f in na)
+print(f"detect: {len(na)} frames, {nboxes} boxes: " + ("bit-identical" if na == nb else
+      f"same boxes within {w:.1e} relative" if w is not None else "DIFFERENT"))
+if w is None:
     for fa, fb in zip(na, nb):
         if fa != fb: print("  native", fa, "\n  arm64 ", fb)
-ok &= same
+ok &= w is not None and w <= tol
 print("cross_arm64: " + ("OK: the arm64 build gives the native outputs" if ok else "FAILED: outputs differ"))
 sys.exit(0 if ok else 1)
 PY
