@@ -5,7 +5,7 @@
 # the same inputs:
 #   - `lookout run` on the simulated static and moving scenarios (with the shared person
 #     crops when they are there): per-cycle JSON lines and the summary (less timings);
-#   - `lookout detect` on frames of Debian's vtest.avi: the boxes and scores.
+#   - `lookout detect` on frames of Debian's vtest.avi (decoded once, to PNG): boxes, scores.
 # Root and the network to deb.debian.org are needed (apt, mmdebstrap); installs what it
 # needs with apt.
 #   bash scripts/cross_arm64.sh
@@ -84,8 +84,26 @@ for s in static moving; do
   run_both "run-$s" run --scenario "$s" --duration "$duration" --quiet "${crops[@]}" \
     --summary "$out/@SIDE@.run-$s.json"
 done
-say "detect on 5 frames of vtest.avi at 572x434"
-run_both detect detect --input "$vtest" --max-frames 5 --size 572x434 --threads 1
+# detect on frames of vtest.avi decoded once, here, to PNG at their own 768x576: the
+# two machines' FFmpeg decoders give different pixels for this video, and OpenCV's
+# INTER_AREA resize (detect --size) differs between its SSE and NEON code; on the same
+# pixels the detectors agree bit for bit.
+mkdir -p "$out/frames"
+cat >"$out/frames.cc" <<'CC'
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+int main(int, char** argv) {
+  cv::VideoCapture video(argv[1]);
+  cv::Mat frame;
+  for (int i = 0; i < 5 && video.read(frame); ++i) cv::imwrite(std::string(argv[2]) + "/vtest_" + std::to_string(i) + ".png", frame);
+  return 0;
+}
+CC
+g++ -w -I/usr/include/opencv4 "$out/frames.cc" -o "$out/frames" -lopencv_videoio -lopencv_imgcodecs -lopencv_core
+"$out/frames" "$vtest" "$out/frames"
+say "detect on 5 frames of vtest.avi (PNG, 768x576)"
+run_both detect detect --input "$out/frames" --threads 1
 
 python3 - "$out" <<'PY'
 import json, sys
