@@ -100,8 +100,8 @@ int main(int, char** argv) {
   return 0;
 }
 CC
-g++ -w -I/usr/include/opencv4 "$out/frames.cc" -o "$out/frames" -lopencv_videoio -lopencv_imgcodecs -lopencv_core
-"$out/frames" "$vtest" "$out/frames"
+g++ -w -I/usr/include/opencv4 "$out/frames.cc" -o "$out/extract_frames" -lopencv_videoio -lopencv_imgcodecs -lopencv_core
+"$out/extract_frames" "$vtest" "$out/frames"
 say "detect on 5 frames of vtest.avi (PNG, 768x576)"
 run_both detect detect --input "$out/frames" --threads 1
 
