@@ -201,7 +201,7 @@ class LineParser {
     return true;
   }
 
-  const std::string& name_;
+  const std::string name_;  // a copy: callers pass path.string(), a temporary
   const LaserLogReadOptions& options_;
   LaserLog* log_;
   LaserLogReport& r_;

@@ -5,18 +5,23 @@
 #   bash scripts/fuzz.sh                      # 1e6 executions per target, at most 30 min each
 #   bash scripts/fuzz.sh --runs 20000 --seconds 10     # CI's short run
 #   bash scripts/fuzz.sh --runs 1000000 ros_bag laser_log
+#   bash scripts/fuzz.sh --build-only          # configure and build, run nothing
+# LOOKOUT_FUZZ_BUILD_DIR names the build folder; LOOKOUT_FUZZ_TESTS=ON builds the test
+# suite there too (scripts/sanitize.sh runs it under the sanitizers).
 # Prints one line per target: executions, seconds, findings. Findings (crash-*, leak-*,
 # timeout-*, oom-* inputs) are kept in build-fuzz/findings/<name>/; exit status 1 when any.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=1000000
 seconds=1800
+build_only=0
 targets=()
 while (($#)); do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
-    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
+    --build-only) build_only=1; shift ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -35,11 +40,12 @@ fi
 
 build="${LOOKOUT_FUZZ_BUILD_DIR:-build-fuzz}"
 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DLOOKOUT_FUZZ=ON -DLOOKOUT_BUILD_TESTS=OFF -DLOOKOUT_NATIVE=OFF >/dev/null
+  -DLOOKOUT_FUZZ=ON -DLOOKOUT_BUILD_TESTS="${LOOKOUT_FUZZ_TESTS:-OFF}" -DLOOKOUT_NATIVE=OFF >/dev/null
 if ((${#targets[@]} == 0)); then
   for f in fuzz/*_fuzzer.cc; do n=$(basename "$f" _fuzzer.cc); targets+=("$n"); done
 fi
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/%/_fuzzer}"
+((build_only)) && exit 0
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -23,8 +23,13 @@ lookout_tests(NAME run      DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools/run DEPS looko
 add_test(NAME CheckLayersTest.ForbiddenIncludeFailsNamingFileAndLine
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 
-# The installed package works for another project.
+# The installed package works for another project (built with this build's compiler and,
+# in a sanitizer build, its sanitizer runtime, which the instrumented libraries need).
+set(_consumer_args -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+if(LOOKOUT_SANITIZE OR LOOKOUT_FUZZ)
+  list(APPEND _consumer_args "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
 add_test(NAME InstallTest.FindPackageAndLinkHogcore
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
-                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_consumer_args})
 set_tests_properties(InstallTest.FindPackageAndLinkHogcore PROPERTIES TIMEOUT 600)

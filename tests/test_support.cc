@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <ostream>
+#include <sstream>
 
 #include "common/atomic_file.h"
 
@@ -53,6 +54,30 @@ bool KillWhileWriting(const std::filesystem::path& path, const std::string& byte
   int status = 0;
   waitpid(pid, &status, 0);
   return started && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+std::vector<std::string> ListedCommands() {
+  const auto r = RunLookout("--help");
+  std::vector<std::string> names;
+  std::istringstream in(r.output);
+  std::string line;
+  bool in_list = false;
+  while (std::getline(in, line)) {
+    if (line == "commands:") {
+      in_list = true;
+      continue;
+    }
+    if (!in_list || line.size() < 3 || line[0] != ' ') continue;
+    std::istringstream words(line);
+    std::string first, second;
+    words >> first;
+    if (first == "bench") {
+      words >> second;
+      first += " " + second;
+    }
+    names.push_back(first);
+  }
+  return names;
 }
 
 }  // namespace lookout::testing

@@ -51,6 +51,10 @@ struct CommandResult {
 // Runs the built `lookout` program with the given argument string (shell syntax).
 CommandResult RunLookout(const std::string& args);
 
+// The subcommands `lookout --help` lists, in its order; the two-word ones ("bench hog")
+// as two words, as they are typed.
+std::vector<std::string> ListedCommands();
+
 // A writer killed in the middle of a write: a child process starts
 // WriteFileAtomically(path, ...), writes the first half of `bytes` (flushed, so they are
 // in the temporary file), tells the parent, and is killed with SIGKILL while the write is

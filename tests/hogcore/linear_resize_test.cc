@@ -76,7 +76,7 @@ TEST(LinearResizeTest, SaysWhereOpenCvUsesAnotherFilter) {
 }
 
 TEST(LinearResizeTest, RejectsWhatItCannotResize) {
-  EXPECT_THROW(PlanarImage(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(PlanarImage{cv::Mat()}, std::invalid_argument);
   EXPECT_THROW(PlanarImage(cv::Mat(10, 10, CV_16UC1)), std::invalid_argument);
   EXPECT_THROW(PlanarImage(cv::Mat(10, 10, CV_8UC4)), std::invalid_argument);
   const PlanarImage p(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(9)));

@@ -22,30 +22,6 @@ struct HelpOption {
   std::string help;         // the description, continuation lines joined
 };
 
-std::vector<std::string> Commands() {
-  const auto r = testing::RunLookout("--help");
-  std::vector<std::string> names;
-  std::istringstream in(r.output);
-  std::string line;
-  bool in_list = false;
-  while (std::getline(in, line)) {
-    if (line == "commands:") {
-      in_list = true;
-      continue;
-    }
-    if (!in_list || line.size() < 3 || line[0] != ' ') continue;
-    std::istringstream words(line);
-    std::string first, second;
-    words >> first;
-    if (first == "bench") {
-      words >> second;
-      first += " " + second;
-    }
-    names.push_back(first);
-  }
-  return names;
-}
-
 // The options Boost prints for `lookout <command> --help`.
 std::vector<HelpOption> Options(const std::string& command) {
   const auto r = testing::RunLookout(command + " --help");
@@ -97,7 +73,7 @@ TEST(CommandTest, EveryQuantityOptionStatesItsUnit) {
       "scans", "m/px", "arcsec", "frames", "files", "windows", "m/m", "deg/deg", "beams",
       "m, m, deg"};
   int checked = 0;
-  for (const auto& c : Commands()) {
+  for (const auto& c : testing::ListedCommands()) {
     for (const auto& o : Options(c)) {
       if (!o.takes_value || !IsQuantity(o.name)) continue;
       ++checked;
@@ -116,7 +92,7 @@ TEST(CommandTest, EveryQuantityOptionStatesItsUnit) {
 }
 
 TEST(CommandTest, BooleansAreSwitchPairs) {
-  for (const auto& c : Commands()) {
+  for (const auto& c : testing::ListedCommands()) {
     const auto options = Options(c);
     std::set<std::string> names;
     for (const auto& o : options) names.insert(o.name);
@@ -133,7 +109,7 @@ TEST(CommandTest, BooleansAreSwitchPairs) {
 
 TEST(CommandTest, OutIsAFolderOutputAFileJsonADocumentJsonlLines) {
   int outs = 0, outputs = 0, jsons = 0, jsonls = 0;
-  for (const auto& c : Commands()) {
+  for (const auto& c : testing::ListedCommands()) {
     for (const auto& o : Options(c)) {
       if (o.name == "out") {
         ++outs;

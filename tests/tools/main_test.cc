@@ -8,32 +8,8 @@
 namespace lookout {
 namespace {
 
-std::vector<std::string> ListedCommands() {
-  const auto r = testing::RunLookout("--help");
-  std::vector<std::string> names;
-  std::istringstream in(r.output);
-  std::string line;
-  bool in_list = false;
-  while (std::getline(in, line)) {
-    if (line == "commands:") {
-      in_list = true;
-      continue;
-    }
-    if (!in_list || line.size() < 3 || line[0] != ' ') continue;
-    std::istringstream words(line);
-    std::string first, second;
-    words >> first;
-    if (first == "bench") {
-      words >> second;
-      first += " " + second;
-    }
-    names.push_back(first);
-  }
-  return names;
-}
-
 TEST(LookoutProgramTest, HelpListsCommandsAndEachCommandHasHelp) {
-  const auto names = ListedCommands();
+  const auto names = testing::ListedCommands();
   ASSERT_GE(names.size(), 3u);
   EXPECT_NE(std::find(names.begin(), names.end(), "hog"), names.end());
   for (const auto& n : names) {
@@ -49,7 +25,7 @@ TEST(LookoutProgramTest, UsageErrorsExitWithStatusTwo) {
   const auto r = testing::RunLookout("no-such-command");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown command 'no-such-command'"), std::string::npos);
-  for (const auto& n : ListedCommands()) {
+  for (const auto& n : testing::ListedCommands()) {
     const auto u = testing::RunLookout(n + " --definitely-not-an-option");
     EXPECT_EQ(u.exit_code, 2) << n << ": " << u.output;
     EXPECT_NE(u.output.find("definitely-not-an-option"), std::string::npos) << n;
