@@ -37,6 +37,7 @@ PtuDriver::PtuDriver(const PtuDriverOptions& options)
       speed_steps_(options.pan_speed_steps),
       accel_steps_(options.pan_acceleration_steps) {
   options_.Validate();
+  line_.set_clock(options_.clock);
 }
 
 PtuDriver::~PtuDriver() { Close(); }
@@ -87,13 +88,23 @@ void PtuDriver::EnsureConnected() {
   if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
     throw PtuTimeout("PTU: " + options_.device + " not connected (waiting to reconnect)");
   line_.MarkAttempt();
+  const auto attempt = line_.Now();
   const bool again = ever_connected_;
-  Connect();
+  try {
+    Connect();
+  } catch (...) {
+    // A failed reconnect counts the interval from its start, so that a unit that came
+    // back while the attempt waited out its timeout is tried again one interval after the
+    // last try (not one interval plus one timeout). Still at most one timeout per
+    // interval, since the timeout is shorter; when it is not, from the failure.
+    if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(attempt);
+    throw;
+  }
   if (again) ++reconnects_;
 }
 
 std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  const auto deadline = line_.Now() + std::chrono::milliseconds(timeout_ms);
   // A reply that arrived after an earlier timeout must not answer this command.
   line_.DiscardInput();
   std::string error;
