@@ -12,7 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(LOOKOUT_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(LOOKOUT_NATIVE "Compile for the build machine's CPU (-march=native; the binary may not run elsewhere: off by default, the kernels dispatch at run time, hogcore/simd_target.h)" OFF)
 option(LOOKOUT_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)

@@ -30,7 +30,8 @@
 //
 // Batch evaluation (EvaluateMany): the same results window by window, computed stage by
 // stage over the batch (breadth first): each stump's feature is gathered for 16 (AVX-512)
-// or 8 (AVX2) windows at once, summed per window in the same stump order as Evaluate, and
+// or 8 (AVX2) windows at once (whichever hog::ActiveSimdTarget() names; one at a time on
+// the baseline), summed per window in the same stump order as Evaluate, and
 // the windows rejected by a stage leave the batch; the few windows left run on alone.
 // Bit-identical to Evaluate (tested), since every per-window float operation and its order
 // are the same.
@@ -113,9 +114,19 @@ class CascadeEvaluator {
   template <bool kSigned>
   bool EndStageWeighted(int k, float omega, float stage_sum, float* total, float* signed_total,
                         WindowResult* r) const;
+  // The batch kernel of the active SIMD target (hog::ActiveSimdTarget), and one per target.
   template <int kRule>
   void EvaluateManyImpl(const hog::HogGrid& grid, std::span<const cv::Point> cells,
                         WindowResult* results) const;
+  template <int kRule>
+  void EvaluateManyBaseline(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+                            WindowResult* results) const;
+  template <int kRule>
+  void EvaluateManyAvx2(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+                        WindowResult* results) const;
+  template <int kRule>
+  void EvaluateManyAvx512(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+                          WindowResult* results) const;
 
   struct FlatStump {
     int32_t row;   // by * (block_stride / cell) * block_size: multiplied by blocks_x

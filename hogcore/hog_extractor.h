@@ -7,8 +7,9 @@
 // Equal to ReferenceWindowDescriptor (hog_reference.h) to 1e-5 (tested).
 //
 // Vectorised with AVX-512 (16 lanes; cell histograms accumulated in registers down each
-// cell band) where the build targets AVX-512 F and BW, else AVX2, else universal
-// intrinsics; all give identical cell histograms.
+// cell band), AVX2, or OpenCV's 128-bit universal intrinsics (the baseline), whichever
+// ActiveSimdTarget() names (run-time dispatch, simd_target.h); the vector paths give
+// identical cell histograms, the baseline the same up to the order of a cell's sums.
 //
 // Thread safety: const methods may be called concurrently; each thread keeps its own
 // scratch buffers (thread-local, reused from call to call; never allocated per pixel).
@@ -25,8 +26,22 @@
 namespace lookout::hog {
 
 namespace detail {
-class GammaRows;  // hog_extractor.cc: the gamma-corrected rows a computation reads
+// Per pixel of a block (trilinear / Gaussian modes): the cells it votes into, the weights.
+struct BlockPixelVote {
+  int cell[4];
+  float weight[4];
+};
 }  // namespace detail
+
+// Raw (unnormalised) cell histograms: cells_y x cells_x cells of `bins` floats, row-major.
+struct CellHistogramMap {
+  int cells_x = 0, cells_y = 0, bins = 0;
+  std::vector<float> values;
+  float* cell(int cx, int cy) { return values.data() + (size_t(cy) * cells_x + cx) * bins; }
+  const float* cell(int cx, int cy) const {
+    return values.data() + (size_t(cy) * cells_x + cx) * bins;
+  }
+};
 
 class HogExtractor {
  public:
@@ -49,6 +64,16 @@ class HogExtractor {
   void ComputeResized(const PlanarImage& image, cv::Size size, HogGrid* grid,
                       cv::Point origin = {0, 0}) const;
 
+  // The two halves of Compute / ComputeResized for the default voting (no
+  // spatial_interpolation, no gaussian_block_weight; throws std::invalid_argument
+  // otherwise), cell (0,0) at pixel (0,0): the raw cell histograms, and the grid of blocks
+  // normalised from them. GridFromCells(ComputeCells(x)) is bit-identical to Compute(x); in
+  // between, an approximated pyramid level resamples another level's cells
+  // (image_pyramid.h). Sizes must hold one block (throws std::invalid_argument).
+  void ComputeCells(const cv::Mat& image, CellHistogramMap* cells) const;
+  void ComputeCellsResized(const PlanarImage& image, cv::Size size, CellHistogramMap* cells) const;
+  void GridFromCells(const CellHistogramMap& cells, HogGrid* grid) const;
+
   // The descriptor of the window whose top-left pixel is `top_left` (the window must
   // lie inside the image; gradients use the pixels around it, as OpenCV's do).
   std::vector<float> ComputeWindow(const cv::Mat& image, cv::Point top_left) const;
@@ -57,17 +82,20 @@ class HogExtractor {
   cv::Mat CellHistograms(const cv::Mat& image) const;
 
  private:
-  void ComputeFromRows(detail::GammaRows& rows, int channels, cv::Size image_size, HogGrid* grid,
-                       cv::Point origin, const char* where) const;
+  // Sizes `grid` (validating origin and size) and runs the active target's kernel on
+  // `image` or on `resize`'s rows.
+  void RunKernel(const cv::Mat* image, LinearResize* resize, int channels, cv::Size image_size,
+                 HogGrid* grid, cv::Point origin, const char* where) const;
+  // Sizes `grid` for cells_x x cells_y cells (validating origin and size).
+  void SizeGrid(cv::Size image_size, cv::Point origin, HogGrid* grid, const char* where) const;
+  // Raw cells of `image` or of `resize`'s rows, cell (0,0) at pixel (0,0).
+  void RunCellKernel(const cv::Mat* image, LinearResize* resize, int channels, cv::Size size,
+                     CellHistogramMap* cells, const char* where) const;
 
   HogOptions options_;
   std::vector<float> gamma_lut_;          // 256 entries
   std::vector<float> block_pixel_weight_;  // per pixel of a block: Gaussian weight
-  struct PixelVote {
-    int cell[4];
-    float weight[4];
-  };
-  std::vector<PixelVote> block_votes_;  // per pixel of a block, trilinear mode
+  std::vector<detail::BlockPixelVote> block_votes_;  // per pixel of a block, trilinear mode
 };
 
 }  // namespace lookout::hog

@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -18,6 +20,9 @@ void PyramidOptions::Validate() const {
   if (max_levels < 1)
     throw std::invalid_argument("pyramid option max_levels = " + std::to_string(max_levels) +
                                 ": must be at least 1");
+  if (approximate_levels < 0 || approximate_levels > 16)
+    throw std::invalid_argument("pyramid option approximate_levels = " +
+                                std::to_string(approximate_levels) + ": must be in [0, 16]");
   if (max_object_height < 0)
     throw std::invalid_argument("pyramid option max_object_height = " +
                                 std::to_string(max_object_height) + ": must be >= 0 (0: no limit)");
@@ -64,13 +69,107 @@ ImagePyramid::ImagePyramid(const cv::Mat& image, const HogExtractor& extractor,
                            const PyramidOptions& options)
     : image_(image), extractor_(extractor), options_(options) {
   options_.Validate();
+  static std::atomic<uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1);
+  if (options_.approximate_levels > 0) {
+    const HogOptions& h = extractor.options();
+    if (h.spatial_interpolation || h.gaussian_block_weight)
+      throw std::invalid_argument(
+          "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
+          ": needs the default HOG voting (no spatial interpolation, no Gaussian block weight)");
+  }
   if (image.empty()) return;  // no level
   scales_ = PyramidScales(image.size(), extractor.options(), options_);
   if (options_.interpolation == PyramidInterpolation::kLinear && !scales_.empty())
     planar_.Assign(image);
 }
 
+namespace {
+
+// dst's cells from src's (the exact level's): bilinear in cell-centre coordinates mapped
+// through the pixel ratio of the two levels, clamped at the border, times `gain`.
+void ResampleCells(const CellHistogramMap& src, cv::Size src_level, cv::Size dst_level,
+                   int cell_size, float gain, CellHistogramMap* dst) {
+  const int bins = src.bins;
+  dst->bins = bins;
+  dst->cells_x = dst_level.width / cell_size;
+  dst->cells_y = dst_level.height / cell_size;
+  dst->values.resize(size_t(dst->cells_x) * dst->cells_y * bins);
+  const double kx = double(src_level.width) / dst_level.width;
+  const double ky = double(src_level.height) / dst_level.height;
+  // Per destination column: the two source columns and the second one's weight.
+  struct Tap {
+    int i0, i1;
+    float w1;
+  };
+  auto taps = [](int n_dst, int n_src, double k) {
+    std::vector<Tap> t(n_dst);
+    for (int c = 0; c < n_dst; ++c) {
+      const double u = (c + 0.5) * k - 0.5;
+      const int i0 = std::clamp(int(std::floor(u)), 0, n_src - 1);
+      const int i1 = std::min(i0 + 1, n_src - 1);
+      t[c] = {i0, i1, float(std::clamp(u - i0, 0.0, 1.0))};
+    }
+    return t;
+  };
+  const std::vector<Tap> tx = taps(dst->cells_x, src.cells_x, kx);
+  const std::vector<Tap> ty = taps(dst->cells_y, src.cells_y, ky);
+  std::vector<float> row(size_t(src.cells_x) * bins);
+  for (int cy = 0; cy < dst->cells_y; ++cy) {
+    const float* r0 = src.cell(0, ty[cy].i0);
+    const float* r1 = src.cell(0, ty[cy].i1);
+    const float wy1 = ty[cy].w1 * gain, wy0 = (1.f - ty[cy].w1) * gain;
+    for (size_t j = 0; j < row.size(); ++j) row[j] = r0[j] * wy0 + r1[j] * wy1;
+    float* out = dst->cell(0, cy);
+    for (int cx = 0; cx < dst->cells_x; ++cx) {
+      const float* a = row.data() + size_t(tx[cx].i0) * bins;
+      const float* b = row.data() + size_t(tx[cx].i1) * bins;
+      const float w1 = tx[cx].w1, w0 = 1.f - w1;
+      for (int k = 0; k < bins; ++k) out[size_t(cx) * bins + k] = a[k] * w0 + b[k] * w1;
+    }
+  }
+}
+
+}  // namespace
+
+void ImagePyramid::ExactCells(int level, PyramidScratch* scratch) const {
+  const double s = scale(level);
+  const cv::Size size = level_size(level);
+  if (size == image_.size()) {
+    extractor_.ComputeCells(image_, &scratch->exact);
+  } else if (options_.interpolation == PyramidInterpolation::kLinear) {
+    extractor_.ComputeCellsResized(planar_, size, &scratch->exact);
+  } else {
+    cv::resize(image_, scratch->level, size, 0, 0, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    extractor_.ComputeCells(scratch->level, &scratch->exact);
+  }
+  scratch->pyramid = id_;
+  scratch->exact_level = level;
+}
+
+void ImagePyramid::ComputeLevel(int level, HogGrid* grid, PyramidScratch* scratch) const {
+  if (options_.approximate_levels == 0) {
+    ComputeLevel(level, grid, &scratch->level);
+    return;
+  }
+  const int source = level - level % (options_.approximate_levels + 1);
+  if (scratch->pyramid != id_ || scratch->exact_level != source) ExactCells(source, scratch);
+  if (level == source) {
+    extractor_.GridFromCells(scratch->exact, grid);
+    return;
+  }
+  const float gain = float(std::pow(scale(source) / scale(level), kPyramidLambda));
+  ResampleCells(scratch->exact, level_size(source), level_size(level),
+                extractor_.options().cell_size, gain, &scratch->cells);
+  extractor_.GridFromCells(scratch->cells, grid);
+}
+
 void ImagePyramid::ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) const {
+  if (options_.approximate_levels > 0) {
+    PyramidScratch own;
+    ComputeLevel(level, grid, &own);
+    return;
+  }
   const double s = scale(level);
   const cv::Size size = level_size(level);
   if (size == image_.size()) {
@@ -90,7 +189,7 @@ void ForEachPyramidLevel(const cv::Mat& image, const HogExtractor& extractor,
                          const std::function<void(double, const HogGrid&)>& fn) {
   const ImagePyramid pyramid(image, extractor, options);
   HogGrid grid;
-  cv::Mat scratch;
+  PyramidScratch scratch;
   for (int i = 0; i < pyramid.levels(); ++i) {
     pyramid.ComputeLevel(i, &grid, &scratch);
     if (grid.windows_x() > 0 && grid.windows_y() > 0) fn(pyramid.scale(i), grid);

@@ -18,6 +18,15 @@
 // INTER_AREA below scale 1 and INTER_LINEAR above (slower, smoother small levels: what the
 // evaluation protocols were measured with). A level of the image's own size is the image.
 //
+// Approximated levels (approximate_levels = n > 0; Dollar, Appel, Belongie, Perona, "Fast
+// Feature Pyramids for Object Detection", PAMI 2014): only every (n+1)-th level, from the
+// first, is computed from its pixels; the n levels after it take that level's raw cell
+// histograms, resampled bilinearly to their own cell lattice (cell centres mapped through
+// the levels' pixel ratio, clamped at the border) and multiplied by the power law
+// (s_exact / s)^kPyramidLambda, then block-normalised as usual. Exact levels are
+// bit-identical to n = 0. Needs the default HOG voting (no spatial interpolation or
+// Gaussian block weight). The accuracy it costs is measured in docs/BENCHMARKS.md.
+//
 // Thread safety: ImagePyramid is immutable after construction; ComputeLevel is const and
 // may be called from several threads at once (each with its own grid).
 #pragma once
@@ -42,6 +51,7 @@ struct PyramidOptions {
   int max_levels = 64;       // at most this many levels, >= 1
   int max_object_height = 0; // pixels of the original image; 0: no limit
   PyramidInterpolation interpolation = PyramidInterpolation::kLinear;
+  int approximate_levels = 0;  // levels resampled after each exact one, in [0, 16]; 0: exact
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
@@ -61,6 +71,19 @@ int64_t CountLevelWindows(cv::Size level, const HogOptions& hog);
 // The number of windows of all levels (what the levels' grids hold).
 int64_t CountPyramidWindows(cv::Size image, const HogOptions& hog, const PyramidOptions& options);
 
+// The power-law exponent of approximated levels (Dollar et al. 2014, gradient histograms
+// under downsampling): a cell's votes grow by (s_exact / s)^lambda.
+inline constexpr double kPyramidLambda = 0.1;
+
+// A caller's (one thread's) buffers for ComputeLevel: the resized image where one is
+// formed, and the cells of the last exact level, which approximated levels resample.
+struct PyramidScratch {
+  cv::Mat level;
+  CellHistogramMap exact, cells;
+  uint64_t pyramid = 0;  // the pyramid (and its level) the exact cells belong to
+  int exact_level = -1;
+};
+
 class ImagePyramid {
  public:
   // Keeps a reference to `extractor` (must outlive the pyramid) and a shallow copy of
@@ -73,8 +96,14 @@ class ImagePyramid {
   double scale(int level) const { return scales_[size_t(level)]; }
   cv::Size level_size(int level) const { return PyramidLevelSize(image_.size(), scale(level)); }
 
+  // Whether level `level` is computed from its pixels (always, without approximation).
+  bool exact(int level) const { return level % (options_.approximate_levels + 1) == 0; }
+
   // The HOG grid of level `level` (0 <= level < levels()) into `grid` (its storage is
-  // reused). `scratch` holds the resized image where the interpolation forms one.
+  // reused). `scratch` keeps the exact cells an approximated level needs: going through
+  // the levels in order with one scratch computes each exact level once.
+  void ComputeLevel(int level, HogGrid* grid, PyramidScratch* scratch) const;
+  // The same with a scratch of its own (an approximated level recomputes its exact one).
   void ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) const;
 
  private:
@@ -82,7 +111,11 @@ class ImagePyramid {
   const HogExtractor& extractor_;
   PyramidOptions options_;
   std::vector<double> scales_;
+  // The raw cells of exact level `level` into scratch->exact.
+  void ExactCells(int level, PyramidScratch* scratch) const;
+
   PlanarImage planar_;  // kLinear: the image's planes, read by every level
+  uint64_t id_ = 0;     // unique per pyramid (PyramidScratch's key)
 };
 
 // Calls fn(scale, grid) for each level of `image` that holds a window, largest first, on

@@ -2,26 +2,81 @@
 
 #include <opencv2/core.hpp>
 
+#include "hogcore/simd_target.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
-#if defined(__AVX512F__) && defined(__AVX512BW__)
-#include <immintrin.h>
-#define LOOKOUT_RESIZE_AVX512 1
+// Last: it opens the target regions (and brings <immintrin.h> on x86).
+#include "hogcore/simd_pragmas.h"
+
+namespace lookout::hog::detail {
+
+// What the horizontal kernel reads of a LinearResize (its tables, linear_resize.h).
+struct ResizeTables {
+  int padded_width;
+  const int32_t* xofs;
+  const int32_t* alpha;
+  bool permute_ok;
+  const int32_t* group_base;
+  const int16_t* group_index;
+};
+
+struct ResizeKernels {
+  void (*horizontal)(const ResizeTables& t, const uint8_t* row, int16_t* h);
+  void (*vertical)(const int16_t* h0, const int16_t* h1, int16_t b0, int16_t b1, int width,
+                   int padded_width, int16_t* d);
+};
+
+}  // namespace lookout::hog::detail
+
+// The kernels, once per target (linear_resize_kernels.inc; the design is in simd_target.h).
 #define LOOKOUT_RESIZE_AVX2 0
-#elif defined(__AVX2__)
-#include <immintrin.h>
 #define LOOKOUT_RESIZE_AVX512 0
+namespace lookout::hog { namespace { namespace baseline {
+#include "hogcore/linear_resize_kernels.inc"
+}}}  // namespace lookout::hog::(anonymous)::baseline
+#undef LOOKOUT_RESIZE_AVX2
+#undef LOOKOUT_RESIZE_AVX512
+
+#if LOOKOUT_SIMD_X86
+LOOKOUT_TARGET_AVX2_BEGIN
 #define LOOKOUT_RESIZE_AVX2 1
-#else
 #define LOOKOUT_RESIZE_AVX512 0
+namespace lookout::hog { namespace { namespace avx2 {
+#include "hogcore/linear_resize_kernels.inc"
+}}}  // namespace lookout::hog::(anonymous)::avx2
+#undef LOOKOUT_RESIZE_AVX2
+#undef LOOKOUT_RESIZE_AVX512
+LOOKOUT_TARGET_END
+
+LOOKOUT_TARGET_AVX512_BEGIN
 #define LOOKOUT_RESIZE_AVX2 0
+#define LOOKOUT_RESIZE_AVX512 1
+namespace lookout::hog { namespace { namespace avx512 {
+#include "hogcore/linear_resize_kernels.inc"
+}}}  // namespace lookout::hog::(anonymous)::avx512
+#undef LOOKOUT_RESIZE_AVX2
+#undef LOOKOUT_RESIZE_AVX512
+LOOKOUT_TARGET_END
 #endif
 
 namespace lookout::hog {
 namespace {
+
+const detail::ResizeKernels& Kernels() {
+#if LOOKOUT_SIMD_X86
+  switch (ActiveSimdTarget()) {
+    case SimdTarget::kAvx512: return avx512::kKernels;
+    case SimdTarget::kAvx2: return avx2::kKernels;
+    case SimdTarget::kBaseline: break;
+  }
+#endif
+  return baseline::kKernels;
+}
 
 // OpenCV's INTER_RESIZE_COEF_BITS: coefficients are 11-bit fixed point.
 constexpr int kCoefScale = 1 << 11;
@@ -123,63 +178,15 @@ void LinearResize::Reset(const PlanarImage& src, cv::Size size) {
   hrow_tag_.assign(size_t(2) * cn_, -1);
 }
 
-// (a0 * S[sx] + a1 * S[sx + 1]) >> 4 for every destination column of channel c of source
-// row sy: OpenCV's horizontal pass, shifted as its vertical kernel first does.
+// The horizontal pass of channel c of source row sy, cached (two slots).
 const int16_t* LinearResize::HorizontalRow(int sy, int c) {
   const int slot = (sy & 1) * cn_ + c;
   int16_t* h = hrows_.data() + size_t(slot) * padded_width_;
   if (hrow_tag_[slot] == sy) return h;
   hrow_tag_[slot] = sy;
-  const uint8_t* p = src_->Row(c, sy);
-  int dx = 0;
-#if LOOKOUT_RESIZE_AVX512
-  {
-    // One 4-byte gather per column brings S[sx] and S[sx + 1]; a byte shuffle widens them
-    // to the 16-bit pair that madd multiplies by (a0, a1).
-    if (permute_ok_) {
-      for (int g = 0; dx < padded_width_; dx += 16, ++g) {
-        const uint8_t* q = p + group_base_[g];
-        const __m512i lo = _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(q)));
-        const __m512i hi =
-            _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32)));
-        const __m512i pair =
-            _mm512_permutex2var_epi16(lo, _mm512_loadu_si512(group_index_.data() + size_t(g) * 32), hi);
-        const __m512i v =
-            _mm512_srai_epi32(_mm512_madd_epi16(pair, _mm512_loadu_si512(alpha_.data() + dx)), 4);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(h + dx), _mm512_cvtepi32_epi16(v));
-      }
-    }
-    const __m512i spread = _mm512_set4_epi32(int(0x800d800cu), int(0x80098008u),
-                                             int(0x80058004u), int(0x80018000u));
-    for (; dx < padded_width_; dx += 16) {
-      const __m512i idx = _mm512_loadu_si512(xofs_.data() + dx);
-      const __m512i g = _mm512_i32gather_epi32(idx, p, 1);
-      const __m512i pair = _mm512_shuffle_epi8(g, spread);
-      const __m512i v = _mm512_srai_epi32(_mm512_madd_epi16(pair, _mm512_loadu_si512(alpha_.data() + dx)), 4);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(h + dx), _mm512_cvtepi32_epi16(v));
-    }
-  }
-#elif LOOKOUT_RESIZE_AVX2
-  {
-    const __m256i spread = _mm256_setr_epi8(0, -128, 1, -128, 4, -128, 5, -128, 8, -128, 9, -128,
-                                            12, -128, 13, -128, 0, -128, 1, -128, 4, -128, 5,
-                                            -128, 8, -128, 9, -128, 12, -128, 13, -128);
-    for (; dx < padded_width_; dx += 8) {
-      const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(xofs_.data() + dx));
-      const __m256i g = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 1);
-      const __m256i pair = _mm256_shuffle_epi8(g, spread);
-      const __m256i v = _mm256_srai_epi32(
-          _mm256_madd_epi16(pair, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alpha_.data() + dx))), 4);
-      const __m256i packed = _mm256_permute4x64_epi64(_mm256_packs_epi32(v, v), 0x08);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(h + dx), _mm256_castsi256_si128(packed));
-    }
-  }
-#endif
-  for (; dx < padded_width_; ++dx) {
-    const int sx = xofs_[dx];
-    const int a0 = int16_t(alpha_[dx] & 0xffff), a1 = int16_t(uint32_t(alpha_[dx]) >> 16);
-    h[dx] = int16_t((p[sx] * a0 + p[sx + 1] * a1) >> 4);
-  }
+  const detail::ResizeTables t = {padded_width_,     xofs_.data(),       alpha_.data(),
+                                  permute_ok_,       group_base_.data(), group_index_.data()};
+  Kernels().horizontal(t, src_->Row(c, sy), h);
   return h;
 }
 
@@ -189,30 +196,7 @@ void LinearResize::Row(int y, int16_t* const* out) {
   for (int c = 0; c < cn_; ++c) {
     const int16_t* h0 = HorizontalRow(r0, c);
     const int16_t* h1 = HorizontalRow(r1, c);
-    int16_t* d = out[c];
-    int x = 0;
-    // OpenCV's vectorised vertical pass (VResizeLinearVec_32s8u): the high halves of the
-    // 16-bit products, summed, then (+ 2) >> 2.
-#if LOOKOUT_RESIZE_AVX512
-    const __m512i vb0 = _mm512_set1_epi16(b0), vb1 = _mm512_set1_epi16(b1);
-    const __m512i two = _mm512_set1_epi16(2);
-    for (; x < padded_width_; x += 32) {
-      const __m512i v = _mm512_add_epi16(_mm512_mulhi_epi16(_mm512_loadu_si512(h0 + x), vb0),
-                                         _mm512_mulhi_epi16(_mm512_loadu_si512(h1 + x), vb1));
-      _mm512_storeu_si512(d + x, _mm512_srai_epi16(_mm512_add_epi16(v, two), 2));
-    }
-#elif LOOKOUT_RESIZE_AVX2
-    const __m256i vb0 = _mm256_set1_epi16(b0), vb1 = _mm256_set1_epi16(b1);
-    const __m256i two = _mm256_set1_epi16(2);
-    for (; x < padded_width_; x += 16) {
-      const __m256i v = _mm256_add_epi16(
-          _mm256_mulhi_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h0 + x)), vb0),
-          _mm256_mulhi_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(h1 + x)), vb1));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + x), _mm256_srai_epi16(_mm256_add_epi16(v, two), 2));
-    }
-#endif
-    for (; x < dst_.width; ++x)
-      d[x] = int16_t((((h0[x] * b0) >> 16) + ((h1[x] * b1) >> 16) + 2) >> 2);
+    Kernels().vertical(h0, h1, b0, b1, dst_.width, padded_width_, out[c]);
   }
 }
 

@@ -12,9 +12,10 @@
 
 namespace lookout::testing {
 
-CommandResult RunLookout(const std::string& args) {
+CommandResult RunLookout(const std::string& args, const std::string& env) {
   CommandResult result;
-  const std::string cmd = std::string("'") + LOOKOUT_BINARY + "' " + args + " 2>&1";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + "'" + LOOKOUT_BINARY + "' " +
+                          args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buf{};

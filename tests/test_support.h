@@ -48,8 +48,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the built `lookout` program with the given argument string (shell syntax).
-CommandResult RunLookout(const std::string& args);
+// Runs the built `lookout` program with the given argument string (shell syntax), with
+// `env` (shell assignments, e.g. "LOOKOUT_SIMD=avx2") in its environment.
+CommandResult RunLookout(const std::string& args, const std::string& env = "");
 
 // A writer killed in the middle of a write: a child process starts
 // WriteFileAtomically(path, ...), writes the first half of `bytes` (flushed, so they are
@@ -67,3 +68,19 @@ bool KillWhileWriting(const std::filesystem::path& path, const std::string& byte
     if (!std::filesystem::exists(_p))                                               \
       GTEST_SKIP() << "data missing: " << _p.string() << " (set LOOKOUT_DATA)";     \
   } while (0)
+
+// Skips the test, in one line, when this CPU (or build) cannot run the SIMD target
+// (a hog::SimdTarget; the including file includes hogcore/simd_target.h).
+#define LOOKOUT_REQUIRE_SIMD(target)                                                        \
+  do {                                                                                      \
+    if (!::lookout::hog::SimdTargetSupported(target))                                       \
+      GTEST_SKIP() << "SIMD target " << ::lookout::hog::SimdTargetName(target)              \
+                   << " not supported here (CPU " << ::lookout::hog::CpuModelName() << ": " \
+                   << ::lookout::hog::CpuSimdFeatures() << "): its kernels are built, not run"; \
+  } while (0)
+
+// The SIMD targets as a test parameter, named by SimdTargetName.
+#define LOOKOUT_ALL_SIMD_TARGETS                                                           \
+  ::testing::Values(::lookout::hog::SimdTarget::kBaseline, ::lookout::hog::SimdTarget::kAvx2, \
+                    ::lookout::hog::SimdTarget::kAvx512),                                  \
+      [](const auto& info) { return std::string(::lookout::hog::SimdTargetName(info.param)); }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cascade/scoring/cascade_window_scorer.h"
+#include "hogcore/simd_target.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 #include "tools/hog_flags.h"
@@ -120,6 +121,14 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
               "no upsampling, its own grouping)\n",
               frames.size(), video.c_str(), w, h, vm["stride"].as<int>(), vm["scale-step"].as<double>(),
               vm["min-size"].as<int>(), vm["nms"].as<std::string>().c_str());
+  std::printf("SIMD target %s (LOOKOUT_SIMD to force; built %s), CPU %s (%s)\n",
+              lookout::hog::SimdTargetName(lookout::hog::ActiveSimdTarget()),
+#if defined(__AVX2__)
+              "with -march=native",
+#else
+              "portable",
+#endif
+              lookout::hog::CpuModelName().c_str(), lookout::hog::CpuSimdFeatures().c_str());
   std::printf("model %s: %zu stages, %zu stumps\n", lookout::tools::ModelPath(vm).c_str(),
               model.classical.num_stages(), model.classical.num_stumps());
   std::printf("%-8s %-34s %10s %12s %10s\n", "threads", "detector", "frames/s", "vs OpenCV", "dets/frame");

@@ -29,6 +29,9 @@ void AddDetectorFlags(po::options_description& options) {
        "factor of the first pyramid level when --min-size is 0 (> 1 upsamples)")
       ("interpolation", po::value<std::string>()->default_value("linear"),
        "pyramid levels: linear (bilinear, fused into the HOG) | area (INTER_AREA when shrinking)")
+      ("approximate-levels", po::value<int>()->default_value(vision::DetectorOptions{}.approximate_levels),
+       "approximated feature pyramid: after each exact level this many levels resample its HOG "
+       "cells (Dollar et al. 2014; faster, docs/BENCHMARKS.md gives the accuracy cost; 0: exact)")
       ("box", po::value<std::string>()->default_value("window"),
        "reported box: window | person (INRIA H96: the middle 0.75 of the window's height, 0.41 wide)")
       ("max-candidates", po::value<int>()->default_value(vision::DetectorOptions{}.max_candidates),
@@ -53,6 +56,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   o.min_object_height = vm["min-size"].as<int>();
   o.max_object_height = vm["max-size"].as<int>();
   o.first_scale = vm["first-scale"].as<double>();
+  o.approximate_levels = vm["approximate-levels"].as<int>();
   const std::string interpolation = vm["interpolation"].as<std::string>();
   if (interpolation == "linear") o.interpolation = hog::PyramidInterpolation::kLinear;
   else if (interpolation == "area") o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;

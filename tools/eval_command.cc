@@ -115,6 +115,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("title", po::value<std::string>()->default_value(""), "plot title")
     ("scale-step", po::value<double>(), "pyramid scale step (default 1.2 window level, 1.1 image level)")
     ("max-upscale", po::value<double>(), "largest pyramid factor (default 2 window level, 1 image level)")
+    ("approximate-levels", po::value<int>()->default_value(0),
+     "approximated feature pyramid: after each exact level this many levels resample its HOG "
+     "cells (0: exact; docs/BENCHMARKS.md)")
     ("nms-iou", po::value<double>()->default_value(0.5), "image level: NMS overlap")
     ("min-score", po::value<float>(), "image level: drop windows scoring below this")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)");
@@ -148,6 +151,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   lookout::hog::PyramidOptions pyramid = ds::kProtocolPyramid;
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);
   pyramid.first_scale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
+  pyramid.approximate_levels = vm["approximate-levels"].as<int>();
   try {
     pyramid.Validate();
   } catch (const std::invalid_argument& e) {
@@ -165,7 +169,8 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   const std::string curve_name =
       scorer->Name() + (weighted_score == lookout::cascade::WeightedScore::kConfidence ? ", paper score" : "");
   out["hog"] = scorer->Hog().ToString();
-  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale}};
+  out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale},
+                    {"approximate_levels", pyramid.approximate_levels}};
   ds::DetCurve curve;
   ds::DetPlotOptions plot;
   plot.title = vm["title"].as<std::string>();
@@ -232,6 +237,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     d.first_scale = pyramid.first_scale;
     d.max_levels = pyramid.max_levels;
     d.interpolation = pyramid.interpolation;
+    d.approximate_levels = pyramid.approximate_levels;
     d.min_score = vm.count("min-score") ? vm["min-score"].as<float>() : -std::numeric_limits<float>::infinity();
     d.max_candidates = 5000;
     d.box = vision::BoxConvention::kPersonInWindow;

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "common/version.h"
+#include "hogcore/simd_target.h"
 #include "tools/command.h"
 
 LOOKOUT_COMMAND(Version, "version", "print the program's and its libraries' versions") {
@@ -12,6 +13,11 @@ LOOKOUT_COMMAND(Version, "version", "print the program's and its libraries' vers
   po::options_description opts("options");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "version", opts, vm)) return 0;
-  std::cout << lookout::kProgramVersion << "\nOpenCV " << CV_VERSION << "\nBoost " << BOOST_LIB_VERSION << "\n";
+  namespace hog = lookout::hog;
+  std::cout << lookout::kProgramVersion << "\nOpenCV " << CV_VERSION << "\nBoost " << BOOST_LIB_VERSION
+            << "\nSIMD target " << hog::SimdTargetName(hog::ActiveSimdTarget()) << " (supported:";
+  for (hog::SimdTarget t : hog::SupportedSimdTargets()) std::cout << ' ' << hog::SimdTargetName(t);
+  std::cout << "; LOOKOUT_SIMD to force)\nCPU " << hog::CpuModelName() << " (" << hog::CpuSimdFeatures()
+            << ")\n";
   return 0;
 }

@@ -22,7 +22,7 @@ namespace {
 // to frame.
 struct Scratch {
   hog::HogGrid grid;
-  cv::Mat level;
+  hog::PyramidScratch pyramid;  // resized image, exact cells of approximated levels
   std::vector<cv::Point> cells;
   std::vector<cascade::WindowResult> results;
   std::vector<float> scores;
@@ -66,6 +66,11 @@ void DetectorOptions::Validate(const hog::HogOptions& hog) const {
   if (min_object_height > 0 && first_scale != 1.0)
     Bad("first_scale", std::to_string(first_scale), "goes without min_object_height (give one)");
   if (max_levels < 1) Bad("max_levels", std::to_string(max_levels), "must be >= 1");
+  if (approximate_levels < 0 || approximate_levels > 16)
+    Bad("approximate_levels", std::to_string(approximate_levels), "must be in [0, 16] (0: exact)");
+  if (approximate_levels > 0 && (hog.spatial_interpolation || hog.gaussian_block_weight))
+    Bad("approximate_levels", std::to_string(approximate_levels),
+        "needs the default HOG voting (no spatial interpolation, no Gaussian block weight)");
   if (min_score && std::isnan(*min_score)) Bad("min_score", "nan", "must be a number");
   if (max_candidates < 0) Bad("max_candidates", std::to_string(max_candidates), "must be >= 0 (0: all)");
   if (!(box_height_fraction > 0 && box_height_fraction <= 1))
@@ -84,6 +89,7 @@ hog::PyramidOptions DetectorOptions::Pyramid(const hog::HogOptions& hog) const {
   p.max_levels = max_levels;
   p.max_object_height = max_object_height;
   p.interpolation = interpolation;
+  p.approximate_levels = approximate_levels;
   return p;
 }
 
@@ -133,7 +139,7 @@ std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, Detectio
     const double t0 = timed ? ThreadSeconds() : 0.0;
     const double s = scales[i];
     const cv::Size size = pyramid.level_size(int(i));
-    pyramid.ComputeLevel(int(i), &scratch.grid, &scratch.level);
+    pyramid.ComputeLevel(int(i), &scratch.grid, &scratch.pyramid);
     const hog::HogGrid& grid = scratch.grid;
     const double sx = double(image.cols) / size.width, sy = double(image.rows) / size.height;
     LevelResult& out = results[i];

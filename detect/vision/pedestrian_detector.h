@@ -50,6 +50,9 @@ struct DetectorOptions {
   double first_scale = 1.0;    // factor of the first level when min_object_height is 0
   int max_levels = 64;
   hog::PyramidInterpolation interpolation = hog::PyramidInterpolation::kLinear;
+  // > 0: only every (approximate_levels + 1)-th level's HOG is computed from its pixels, the
+  // levels between resample its cells (hog::PyramidOptions; faster, approximate); in [0, 16].
+  int approximate_levels = 0;
   // Windows scoring below this are not reported; unset: the scorer's DecisionThreshold().
   // Evaluation lowers it (the DET curve needs the weak detections too).
   std::optional<float> min_score;

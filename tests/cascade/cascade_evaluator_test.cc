@@ -6,7 +6,9 @@
 #include <bit>
 #include <random>
 
+#include "hogcore/simd_target.h"
 #include "tests/cascade/cascade_test_util.h"
+#include "tests/test_support.h"
 
 namespace lookout::cascade {
 namespace {
@@ -219,6 +221,24 @@ TEST(CascadeEvaluatorTest, AnEmptyCascadeAcceptsEverything) {
   EXPECT_TRUE(r[0].accepted && r[1].accepted);
   EXPECT_EQ(r[1].score, 0.5f);
 }
+
+class CascadeEvaluatorSimdTest : public ::testing::TestWithParam<hog::SimdTarget> {};
+
+// Each target's batch kernel (16, 8 or 1 lanes) against Evaluate, window by window.
+TEST_P(CascadeEvaluatorSimdTest, EvaluateManyEqualsEvaluateOnEveryTarget) {
+  LOOKOUT_REQUIRE_SIMD(GetParam());
+  const hog::ScopedSimdTarget t(GetParam());
+  const hog::HogExtractor hog{hog::HogOptions{}};
+  const hog::HogGrid scene = hog.Compute(SceneImage(260, 230, 51));
+  const ClassicalCascade g = GridCascade(scene, 52);
+  EXPECT_GE(ExitsUsed(ExpectBatchEqualsPerWindow(CascadeEvaluator(g), scene, 5)), 3);
+  std::vector<float> beta;
+  for (size_t l = 0; l < size_t(g.num_stages()); ++l) beta.push_back(0.05f * float(l + 1));
+  for (const WeightedScore score : {WeightedScore::kSignedConfidence, WeightedScore::kConfidence})
+    ExpectBatchEqualsPerWindow(CascadeEvaluator(WeightedCascade(g, beta), score), scene, 6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, CascadeEvaluatorSimdTest, LOOKOUT_ALL_SIMD_TARGETS);
 
 }  // namespace
 }  // namespace lookout::cascade

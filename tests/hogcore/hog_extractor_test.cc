@@ -200,5 +200,38 @@ TEST(HogExtractorTest, ComputeResizedEqualsComputeOnTheResizedImage) {
                std::invalid_argument);
 }
 
+TEST(HogExtractorTest, GridFromCellsOfComputeCellsEqualsCompute) {
+  const HogExtractor hog;
+  for (int type : {CV_8UC1, CV_8UC3}) {
+    const cv::Mat img = RandomImage(133, 171, type, 5);
+    CellHistogramMap cells;
+    hog.ComputeCells(img, &cells);
+    EXPECT_EQ(cells.cells_x, 133 / 8);
+    EXPECT_EQ(cells.cells_y, 171 / 8);
+    EXPECT_EQ(cells.bins, 9);
+    HogGrid from_cells;
+    hog.GridFromCells(cells, &from_cells);
+    const HogGrid direct = hog.Compute(img);
+    ASSERT_EQ(from_cells.blocks_x(), direct.blocks_x());
+    ASSERT_EQ(from_cells.blocks_y(), direct.blocks_y());
+    const size_t n = size_t(direct.blocks_x()) * direct.blocks_y() * hog.options().BlockHistogramSize();
+    EXPECT_EQ(std::vector<float>(from_cells.data(), from_cells.data() + n),
+              std::vector<float>(direct.data(), direct.data() + n));
+    // The raw cells are CellHistograms' (the picture's) values, to rounding.
+    const cv::Mat pic = hog.CellHistograms(img);
+    float worst = 0;
+    for (int cy = 0; cy < cells.cells_y; ++cy)
+      for (int k = 0; k < cells.cells_x * 9; ++k)
+        worst = std::max(worst, std::abs(pic.at<float>(cy, k) - cells.cell(0, cy)[k]) /
+                                    std::max(1.f, std::abs(pic.at<float>(cy, k))));
+    EXPECT_LT(worst, 1e-5f);
+  }
+  HogOptions compat;
+  compat.spatial_interpolation = true;
+  CellHistogramMap cells;
+  EXPECT_THROW(HogExtractor(compat).ComputeCells(RandomImage(64, 128, CV_8UC1, 1), &cells),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lookout::hog

@@ -109,7 +109,9 @@ TEST(ImagePyramidTest, AnEmptyImageHasNoLevelAndBadOptionsNameTheirField) {
   for (auto [field, o] : {std::pair{"scale_step", PyramidOptions{1.0}},
                           std::pair{"first_scale", PyramidOptions{1.2, 0.01}},
                           std::pair{"max_levels", PyramidOptions{1.2, 1.0, 0}},
-                          std::pair{"max_object_height", PyramidOptions{1.2, 1.0, 64, -1}}}) {
+                          std::pair{"max_object_height", PyramidOptions{1.2, 1.0, 64, -1}},
+                          std::pair{"approximate_levels",
+                                    PyramidOptions{1.2, 1.0, 64, 0, PyramidInterpolation::kLinear, 17}}}) {
     try {
       o.Validate();
       ADD_FAILURE() << field << ": no error";
@@ -117,6 +119,74 @@ TEST(ImagePyramidTest, AnEmptyImageHasNoLevelAndBadOptionsNameTheirField) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   }
+}
+
+// A smooth scene with structure at several sizes (an approximated level resamples the
+// cells of a larger level: pure noise has no structure that survives the change of scale).
+cv::Mat Scene(int w, int h) {
+  cv::Mat img = Noise(w, h, CV_8UC3, 11);
+  cv::GaussianBlur(img, img, {0, 0}, 2.5);
+  cv::RNG rng(12);
+  for (int i = 0; i < 25; ++i)
+    cv::rectangle(img, cv::Rect(rng.uniform(0, w - 40), rng.uniform(0, h - 120), rng.uniform(8, 40),
+                                rng.uniform(30, 120)),
+                  cv::Scalar(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255)),
+                  cv::FILLED);
+  return img;
+}
+
+double MeanAbsDiff(const HogGrid& a, const HogGrid& b) {
+  EXPECT_EQ(a.blocks_x(), b.blocks_x());
+  EXPECT_EQ(a.blocks_y(), b.blocks_y());
+  const size_t n = size_t(a.blocks_x()) * a.blocks_y() * a.options().BlockHistogramSize();
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += std::abs(a.data()[i] - b.data()[i]);
+  return sum / double(n);
+}
+
+TEST(ImagePyramidTest, ApproximatedPyramidKeepsExactLevelsAndResamplesTheOthers) {
+  const HogExtractor ex;
+  const cv::Mat img = Scene(300, 260);
+  for (const auto interp : {PyramidInterpolation::kLinear, PyramidInterpolation::kAreaWhenShrinking}) {
+    PyramidOptions exact;
+    exact.scale_step = 1.05;
+    exact.interpolation = interp;
+    PyramidOptions approx = exact;
+    approx.approximate_levels = 3;
+    const ImagePyramid pe(img, ex, exact), pa(img, ex, approx);
+    ASSERT_EQ(pe.scales(), pa.scales());
+    ASSERT_GE(pa.levels(), 12);
+    HogGrid ge, ga, fresh;
+    PyramidScratch se, sa;
+    cv::Mat own;
+    for (int i = 0; i < pa.levels(); ++i) {
+      pe.ComputeLevel(i, &ge, &se);
+      pa.ComputeLevel(i, &ga, &sa);
+      EXPECT_EQ(pa.exact(i), i % 4 == 0);
+      // Without the scratch's cached exact cells, the same values.
+      pa.ComputeLevel(i, &fresh, &own);
+      EXPECT_TRUE(SameGrid(ga, fresh)) << "level " << i;
+      if (pa.exact(i)) {
+        EXPECT_TRUE(SameGrid(ga, ge)) << "exact level " << i;
+      } else {
+        // Block values are in [0, 0.2+] (L2-Hys, 36 values of unit norm: mean about 0.15);
+        // resampled from a level 1.05-1.16x larger they move by 0.02-0.042 on average here
+        // (measured): an approximation, not a different picture.
+        const double d = MeanAbsDiff(ga, ge);
+        EXPECT_GT(d, 0.0) << "level " << i;
+        EXPECT_LT(d, 0.05) << "level " << i;
+      }
+    }
+  }
+}
+
+TEST(ImagePyramidTest, ApproximationNeedsTheDefaultVoting) {
+  HogOptions compat;
+  compat.spatial_interpolation = compat.gaussian_block_weight = true;
+  const HogExtractor ex(compat);
+  PyramidOptions o;
+  o.approximate_levels = 2;
+  EXPECT_THROW(ImagePyramid(Noise(100, 150, CV_8UC1, 1), ex, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,8 +7,15 @@
 #include <cmath>
 #include <memory>
 
+#include <opencv2/videoio.hpp>
+
+#include <filesystem>
+
+#include "cascade/model_file.h"
 #include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/linear_window_scorer.h"
+#include "hogcore/simd_target.h"
+#include "tests/test_support.h"
 
 namespace lookout::vision {
 namespace {
@@ -205,6 +212,61 @@ TEST(PedestrianDetectorTest, ALinearScorerFindsItsTemplateWindowAndReportsItsPer
   o.min_score = found[0].score + 1;
   EXPECT_TRUE(PedestrianDetector(scorer, o).Detect(img).empty());
 }
+
+class PedestrianDetectorSimdTest : public ::testing::TestWithParam<hog::SimdTarget> {};
+
+// Every SIMD target finds the baseline target's detections: the shipped model on frames of
+// vtest.avi at the benchmark's size (the real case), and the median cascade on a synthetic
+// scene (about half the windows accepted, so every borderline window counts). Boxes are
+// equal; scores equal to rounding (the baseline sums a cell's votes in another order).
+TEST_P(PedestrianDetectorSimdTest, FindsTheBaselineTargetsDetections) {
+  LOOKOUT_REQUIRE_SIMD(GetParam());
+  const std::filesystem::path model_path =
+      std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "inria_scene15_weighted.lkm";
+  const cascade::Model model = cascade::LoadModel(model_path);
+  std::vector<std::pair<std::shared_ptr<const scoring::WindowScorer>, cv::Mat>> cases;
+  const cv::Mat scene = Scene(5);
+  cases.emplace_back(Scorer(MedianCascade(scene, 777)), scene);
+  const auto shipped = std::make_shared<scoring::CascadeWindowScorer>(*model.weighted, "shipped");
+  cv::VideoCapture video("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
+  cv::Mat frame;
+  for (int i = 0; i < 40 && video.read(frame); ++i) {
+    if (i % 10 != 0) continue;
+    cv::Mat small;
+    cv::resize(frame, small, {572, 434}, 0, 0, cv::INTER_AREA);
+    cases.emplace_back(shipped, small);
+  }
+  if (cases.size() == 1)
+    std::printf("[   NOTE   ] vtest.avi missing (package opencv-doc): the synthetic scene only\n");
+  DetectorOptions o;
+  o.nms.method = NmsMethod::kNone;  // every accepted window, not only the merged ones
+  size_t total = 0;
+  for (const auto& [scorer, image] : cases) {
+    const PedestrianDetector det(scorer, o);
+    std::vector<Detection> base;
+    {
+      const hog::ScopedSimdTarget t(hog::SimdTarget::kBaseline);
+      base = det.Detect(image);
+    }
+    const hog::ScopedSimdTarget t(GetParam());
+    const std::vector<Detection> got = det.Detect(image);
+    ASSERT_EQ(got.size(), base.size());
+    auto key = [](const Detection& a, const Detection& b) {
+      return std::tie(a.box.width, a.box.y, a.box.x) < std::tie(b.box.width, b.box.y, b.box.x);
+    };
+    std::vector<Detection> g = got, b = base;
+    std::sort(g.begin(), g.end(), key);
+    std::sort(b.begin(), b.end(), key);
+    for (size_t i = 0; i < g.size(); ++i) {
+      EXPECT_EQ(g[i].box, b[i].box);
+      EXPECT_NEAR(g[i].score, b[i].score, 1e-4);
+    }
+    total += got.size();
+  }
+  EXPECT_GT(total, 100u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, PedestrianDetectorSimdTest, LOOKOUT_ALL_SIMD_TARGETS);
 
 }  // namespace
 }  // namespace lookout::vision
