@@ -352,7 +352,7 @@ class GammaRows {
   const cv::Mat* img_ = nullptr;
   LinearResize* resize_ = nullptr;
   const float* lut_;
-  bool gamma_;
+  [[maybe_unused]] bool gamma_;  // read by the vector paths only
   int ch_, rows_, cols_;
   int stride_;
   int tag_[kSlots] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};

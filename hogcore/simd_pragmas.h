@@ -17,10 +17,8 @@
 #if defined(__clang__)
 #define LOOKOUT_TARGET_AVX2_BEGIN \
   _Pragma("clang attribute push(__attribute__((target(\"avx2,fma\"))), apply_to = function)")
-#define LOOKOUT_TARGET_AVX512_BEGIN                                                          \
-  _Pragma(                                                                                   \
-      "clang attribute push(__attribute__((target(\"avx2,fma,avx512f,avx512bw\"))), apply_to " \
-      "= function)")
+// (_Pragma takes one string literal: the long line cannot be split.)
+#define LOOKOUT_TARGET_AVX512_BEGIN _Pragma("clang attribute push(__attribute__((target(\"avx2,fma,avx512f,avx512bw\"))), apply_to = function)")
 #define LOOKOUT_TARGET_END _Pragma("clang attribute pop")
 #else
 #define LOOKOUT_TARGET_AVX2_BEGIN _Pragma("GCC push_options") _Pragma("GCC target(\"avx2,fma\")")
