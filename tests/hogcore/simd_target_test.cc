@@ -141,8 +141,10 @@ TEST_P(SimdTargetEachTest, ResizedRowsEqualCvResizeBitForBit) {
   for (int type : {CV_8UC1, CV_8UC3}) {
     const cv::Mat src = RandomImage(211, 167, type, 99);
     const PlanarImage planar(src);
+    // Factors 1.05 to 5.3 (the AVX2 shuffle and its gather fallback, the AVX-512 permute
+    // and its gather) and an upsampling; the smallest keep one HOG block.
     for (cv::Size size : {cv::Size(200, 160), cv::Size(150, 131), cv::Size(97, 140),
-                          cv::Size(330, 250)}) {
+                          cv::Size(330, 250), cv::Size(55, 45), cv::Size(40, 30)}) {
       LinearResize rs;
       rs.Reset(planar, size);
       const int cn = src.channels();
@@ -158,6 +160,7 @@ TEST_P(SimdTargetEachTest, ResizedRowsEqualCvResizeBitForBit) {
           for (int c = 0; c < cn; ++c) wrong += rows[c][x] != expected.ptr<uint8_t>(y)[x * cn + c];
       }
       EXPECT_EQ(wrong, 0) << size;
+      if (size.width < 16 || size.height < 16) continue;  // no HOG block
       HogGrid fused;
       hog.ComputeResized(planar, size, &fused);
       EXPECT_EQ(GridValues(fused), GridValues(hog.Compute(expected))) << size;
