@@ -7,7 +7,9 @@
 // Every exchange writes one command and waits at most `timeout_ms` for its reply line.
 // After a timeout or an I/O error the connection is closed; the next call reconnects,
 // but no more often than every `reconnect_interval_ms`, and fails fast in between, so a
-// dead unit costs a caller at most one timeout per interval.
+// dead unit costs a caller at most one timeout per interval. The interval counts from the
+// failure, or for a failed reconnect from its start (when timeout_ms is shorter): a unit
+// that comes back is in use again within one interval (plus the caller's next call).
 //
 // Thread safety: none; one thread uses a driver.
 #pragma once
@@ -19,6 +21,7 @@
 #include <string>
 
 #include "detect/devices/pan_unit.h"
+#include "detect/devices/device_clock.h"
 #include "detect/devices/serial_line.h"
 
 namespace lookout::devices {
@@ -36,6 +39,9 @@ struct PtuDriverOptions {
   double pan_speed_steps = 1800;        // PS written on connect when > 0
   double pan_acceleration_steps = 4000; // PA written on connect when > 0
   double pan_base_speed_steps = 1000;   // PB written on connect when > 0 (the D46 default)
+
+  // Timeouts, reconnect intervals (and scan stamps) on this clock; null: steady_clock.
+  std::shared_ptr<const DeviceClock> clock;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
