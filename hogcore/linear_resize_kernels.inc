@@ -38,10 +38,37 @@ void HorizontalPass(const detail::ResizeTables& t, const uint8_t* p, int16_t* h)
     const __m256i spread = _mm256_setr_epi8(0, -128, 1, -128, 4, -128, 5, -128, 8, -128, 9, -128,
                                             12, -128, 13, -128, 0, -128, 1, -128, 4, -128, 5,
                                             -128, 8, -128, 9, -128, 12, -128, 13, -128);
+    // Gathers are slow on many AVX2 cores (on this project's AMD EPYC the gather made the
+    // resize cost twice the cell histograms). Where a group's taps lie close (permute_ok,
+    // every pyramid level), each 128-bit lane takes its 4 columns' pairs S[sx], S[sx + 1]
+    // with one byte shuffle of 16 source bytes loaded from its first tap: the same pairs
+    // as the gather's, so the same values. The shuffle control comes from the AVX-512
+    // path's word indices (off, off + 1 from the group's base): minus the lane's first
+    // offset, or'ed with 0x8000 (the high byte zeroes the pair's upper halves). A lane
+    // whose taps span more than 16 bytes (factor above about 4) takes the gather.
+    const __m256i first_word = _mm256_setr_epi8(0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1,
+                                                0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1);
+    const __m256i fifteen = _mm256_set1_epi16(15), high = _mm256_set1_epi16(int16_t(0x8000));
     for (; dx < t.padded_width; dx += 8) {
-      const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.xofs + dx));
-      const __m256i g = _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 1);
-      const __m256i pair = _mm256_shuffle_epi8(g, spread);
+      __m256i pair;
+      bool shuffled = false;
+      if (t.permute_ok) {
+        const int16_t* idx16 = t.group_index + size_t(dx / 16) * 32 + (dx % 16) * 2;
+        const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx16));
+        const __m256i rel = _mm256_sub_epi16(w, _mm256_shuffle_epi8(w, first_word));
+        if (_mm256_movemask_epi8(_mm256_cmpgt_epi16(rel, fifteen)) == 0) {
+          const uint8_t* q = p + t.group_base[dx / 16];
+          const __m256i src = _mm256_inserti128_si256(
+              _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + idx16[0]))),
+              _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + idx16[8])), 1);
+          pair = _mm256_shuffle_epi8(src, _mm256_or_si256(rel, high));
+          shuffled = true;
+        }
+      }
+      if (!shuffled) {
+        const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.xofs + dx));
+        pair = _mm256_shuffle_epi8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 1), spread);
+      }
       const __m256i v = _mm256_srai_epi32(
           _mm256_madd_epi16(pair, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.alpha + dx))), 4);
       const __m256i packed = _mm256_permute4x64_epi64(_mm256_packs_epi32(v, v), 0x08);
