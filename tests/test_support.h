@@ -52,6 +52,10 @@ struct CommandResult {
 // `env` (shell assignments, e.g. "LOOKOUT_SIMD=avx2") in its environment.
 CommandResult RunLookout(const std::string& args, const std::string& env = "");
 
+// The subcommands `lookout --help` lists, in its order; the two-word ones ("bench hog")
+// as two words, as they are typed.
+std::vector<std::string> ListedCommands();
+
 // A writer killed in the middle of a write: a child process starts
 // WriteFileAtomically(path, ...), writes the first half of `bytes` (flushed, so they are
 // in the temporary file), tells the parent, and is killed with SIGKILL while the write is
