@@ -145,8 +145,10 @@ Bundle ParseBundle(std::string_view bytes, const std::string& name) {
     if (!values.is_object()) Fail(name, "field 'settings." + section + "' is not an object");
     for (const auto& [key, value] : values.items()) {
       const std::string path = "settings." + section + "." + key;
-      const auto it = std::find_if(keys.begin(), keys.end(), [&](const RobotConfigKey& k) {
-        return k.section == section && k.key == key && !k.deprecated;
+      // Init-captures: clang 14 cannot capture structured bindings themselves.
+      const auto it = std::find_if(keys.begin(), keys.end(),
+                                   [&s = section, &n = key](const RobotConfigKey& k) {
+        return k.section == s && k.key == n && !k.deprecated;
       });
       if (it == keys.end()) Fail(name, "unknown field '" + path + "'");
       if (!it->bundled) Fail(name, "field '" + path + "' is not a bundled setting (it names the site)");
