@@ -49,6 +49,12 @@ struct HogKernels {
 }  // namespace lookout::hog::detail
 
 // The kernels, once per target (hog_kernels.inc; the design is in simd_target.h).
+// On arm64 the baseline copy is the dispatch's NEON path: its per-pixel votes (the hot
+// loop) use OpenCV's universal intrinsics, NEON there. Refuse a build that would quietly
+// lose them (an OpenCV configured without NEON).
+#if defined(__aarch64__) && !CV_SIMD128
+#error "arm64 build without OpenCV's NEON universal intrinsics (CV_SIMD128): the neon target would be scalar"
+#endif
 #define LOOKOUT_HOG_AVX2 0
 #define LOOKOUT_HOG_AVX512 0
 namespace lookout::hog { namespace { namespace baseline {

@@ -12,6 +12,11 @@
 #else
 #define LOOKOUT_DISPATCH_X86 0
 #endif
+#if defined(__aarch64__) || defined(__ARM_NEON)
+#define LOOKOUT_DISPATCH_NEON 1
+#else
+#define LOOKOUT_DISPATCH_NEON 0
+#endif
 
 namespace lookout::hog {
 namespace {
@@ -34,7 +39,8 @@ SimdTarget InitialTarget() {
   const std::optional<SimdTarget> t = ParseSimdTarget(env);
   if (!t)
     throw std::invalid_argument(std::string("LOOKOUT_SIMD=") + env +
-                                ": expected baseline, scalar, avx2 or avx512");
+                                (LOOKOUT_DISPATCH_NEON ? ": expected neon, baseline or scalar"
+                                                        : ": expected baseline, scalar, avx2 or avx512"));
   if (!SimdTargetSupported(*t))
     throw std::invalid_argument(std::string("LOOKOUT_SIMD=") + env +
                                 ": this CPU or build does not support it (supported: " +
@@ -46,7 +52,9 @@ SimdTarget InitialTarget() {
 
 const char* SimdTargetName(SimdTarget target) {
   switch (target) {
-    case SimdTarget::kBaseline: return "baseline";
+    // On arm64 the baseline copy is the NEON path (OpenCV's 128-bit universal intrinsics
+    // are NEON there, and NEON is part of every ARMv8-A CPU), so it is named for it.
+    case SimdTarget::kBaseline: return LOOKOUT_DISPATCH_NEON ? "neon" : "baseline";
     case SimdTarget::kAvx2: return "avx2";
     case SimdTarget::kAvx512: return "avx512";
   }
@@ -55,6 +63,7 @@ const char* SimdTargetName(SimdTarget target) {
 
 std::optional<SimdTarget> ParseSimdTarget(std::string_view name) {
   if (name == "baseline" || name == "scalar") return SimdTarget::kBaseline;
+  if (LOOKOUT_DISPATCH_NEON && name == "neon") return SimdTarget::kBaseline;
   if (name == "avx2") return SimdTarget::kAvx2;
   if (name == "avx512") return SimdTarget::kAvx512;
   return std::nullopt;
@@ -147,7 +156,7 @@ std::string CpuSimdFeatures() {
   add(__builtin_cpu_supports("fma"), "fma");
   add(__builtin_cpu_supports("avx512f"), "avx512f");
   add(__builtin_cpu_supports("avx512bw"), "avx512bw");
-#elif defined(__ARM_NEON) || defined(__aarch64__)
+#elif LOOKOUT_DISPATCH_NEON
   add(true, "neon");
 #endif
   return s.empty() ? "none" : s;

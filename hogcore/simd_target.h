@@ -14,13 +14,14 @@
 // API was more than this change needed; the kernels keep their tested intrinsics.
 //
 // The targets: kBaseline (what the compiler's baseline offers: OpenCV's 128-bit universal
-// intrinsics, SSE2 on x86-64, NEON on arm64, plus scalar tails), kAvx2 (AVX2 + FMA),
+// intrinsics, SSE2 on x86-64, NEON on arm64, plus scalar tails; named "neon" on arm64,
+// where NEON is part of every ARMv8-A CPU and so needs no run-time test), kAvx2 (AVX2 + FMA),
 // kAvx512 (AVX-512 F + BW). All give bit-identical HOG grids to one another except for the
 // order of float sums of a cell (the baseline adds pixel by pixel, the vector paths lane by
 // lane), which the tests bound against the scalar reference (tests/hogcore/simd_target_test).
 //
 // The active target is chosen once, on first use: the environment variable LOOKOUT_SIMD
-// (baseline | scalar (the same) | avx2 | avx512) if set, else the best the CPU (and OS)
+// (baseline | scalar (the same) | avx2 | avx512; on arm64 neon = baseline) if set, else the best the CPU (and OS)
 // supports. SetSimdTarget changes it (tests force each target in turn).
 //
 // Thread safety: ActiveSimdTarget may be called from any thread; SetSimdTarget must not
@@ -36,9 +37,10 @@ namespace lookout::hog {
 
 enum class SimdTarget { kBaseline = 0, kAvx2 = 1, kAvx512 = 2 };
 
-// "baseline", "avx2", "avx512".
+// "baseline" ("neon" on arm64), "avx2", "avx512".
 const char* SimdTargetName(SimdTarget target);
-// Parses a name of SimdTargetName, or "scalar" (= baseline); nullopt if unknown.
+// Parses a name of SimdTargetName, or "baseline" / "scalar" (= baseline, on every CPU);
+// nullopt if unknown.
 std::optional<SimdTarget> ParseSimdTarget(std::string_view name);
 
 // Whether this build has the target's kernels and this CPU can run them.

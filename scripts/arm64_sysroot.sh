@@ -19,11 +19,15 @@ if ((${#need[@]})); then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
 fi
 
-if [ ! -f "$root/.lookout-sysroot-done" ]; then
+pkgs=libc6-dev,libstdc++-12-dev,libgcc-12-dev,libopencv-dev,libeigen3-dev,libtbb-dev
+pkgs+=,libboost-program-options-dev,libboost-iostreams-dev,libboost-dev,nlohmann-json3-dev
+pkgs+=,libyaml-cpp-dev,zlib1g-dev,libbz2-dev,liblz4-dev
+# GoogleTest: cross_arm64.sh runs the SIMD tests (the NEON path against the scalar
+# reference) under qemu.
+pkgs+=,libgtest-dev,libgmock-dev
+# The marker holds the package list: a sysroot made from another list is made again.
+if [ "$(cat "$root/.lookout-sysroot-done" 2>/dev/null)" != "$pkgs" ]; then
   rm -rf "$root"
-  pkgs=libc6-dev,libstdc++-12-dev,libgcc-12-dev,libopencv-dev,libeigen3-dev,libtbb-dev
-  pkgs+=,libboost-program-options-dev,libboost-iostreams-dev,libboost-dev,nlohmann-json3-dev
-  pkgs+=,libyaml-cpp-dev,zlib1g-dev,libbz2-dev,liblz4-dev
   mmdebstrap --variant=extract --arch=arm64 --mode=root --include="$pkgs" bookworm "$root" "$mirror"
 fi
 
@@ -48,5 +52,5 @@ lib="$root/usr/lib/aarch64-linux-gnu"
 for a in blas lapack; do
   [ -e "$lib/lib$a.so.3" ] || ln -s "$a/lib$a.so.3" "$lib/lib$a.so.3"
 done
-touch "$root/.lookout-sysroot-done"
+echo "$pkgs" >"$root/.lookout-sysroot-done"
 echo "arm64 sysroot: $root"

@@ -47,10 +47,24 @@ native_deb="$(ls "$native"/lookout_*_amd64.deb | head -1)"
 depends="$(dpkg-deb -f "$native_deb" Depends)"
 say "native package $native_deb; Depends: $depends"
 
-cmake -S . -B "$cross" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_NATIVE=OFF -DLOOKOUT_BUILD_TESTS=OFF \
+cmake -S . -B "$cross" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_NATIVE=OFF -DLOOKOUT_BUILD_TESTS=ON \
       -DCMAKE_TOOLCHAIN_FILE="$src/cmake/toolchains/aarch64-linux-gnu.cmake" -DLOOKOUT_SYSROOT="$sysroot" \
       -DLOOKOUT_DEB_DEPENDS="$depends" "${launcher[@]}" >/dev/null
-cmake --build "$cross" -j "$jobs" --target lookout
+cmake --build "$cross" -j "$jobs" --target lookout hogcore_tests cascade_tests vision_tests
+# The NEON path against the scalar reference, on the emulated CPU: every hogcore test
+# (grids, resize, the dispatch), the cascade's batch evaluation and the detector's
+# per-target detections. (Only the three suites: the others spawn the program or wait on
+# pseudo-terminals, and take long under emulation; the compare below covers the program.)
+arm64_tests() {  # SUITE [GTEST ARGS...]
+  say "arm64 tests under qemu: $1_tests $2"
+  local rc=0
+  qemu-aarch64-static -L "$sysroot" "$cross/tests/$1_tests" "${@:2}" --gtest_brief=1 >"$cross/$1_tests.log" 2>&1 || rc=$?
+  tail -3 "$cross/$1_tests.log"
+  [ "$rc" -eq 0 ] || { say "FAIL: arm64 $1_tests (log $cross/$1_tests.log)"; exit 1; }
+}
+arm64_tests hogcore
+arm64_tests cascade '--gtest_filter=*Simd*:*Evaluator*'
+arm64_tests vision '--gtest_filter=*Simd*'
 rm -f "$cross"/lookout_*.deb
 (cd "$cross" && cpack -G DEB >/dev/null)
 deb="$(ls "$cross"/lookout_*_arm64.deb | head -1)"
