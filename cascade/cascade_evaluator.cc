@@ -240,14 +240,16 @@ namespace lookout::cascade {
 template <int kRule>
 void CascadeEvaluator::EvaluateManyImpl(const hog::HogGrid& grid, std::span<const cv::Point> cells,
                                         WindowResult* results) const {
+  using Impl = void (CascadeEvaluator::*)(const hog::HogGrid&, std::span<const cv::Point>,
+                                          WindowResult*) const;
+  const Impl baseline = &CascadeEvaluator::EvaluateManyBaseline<kRule>;
 #if LOOKOUT_SIMD_X86
-  switch (hog::ActiveSimdTarget()) {
-    case hog::SimdTarget::kAvx512: return EvaluateManyAvx512<kRule>(grid, cells, results);
-    case hog::SimdTarget::kAvx2: return EvaluateManyAvx2<kRule>(grid, cells, results);
-    case hog::SimdTarget::kBaseline: break;
-  }
+  const Impl impl = hog::PickForActiveTarget(baseline, &CascadeEvaluator::EvaluateManyAvx2<kRule>,
+                                             &CascadeEvaluator::EvaluateManyAvx512<kRule>);
+#else
+  const Impl impl = baseline;
 #endif
-  EvaluateManyBaseline<kRule>(grid, cells, results);
+  (this->*impl)(grid, cells, results);
 }
 
 void CascadeEvaluator::EvaluateMany(const hog::HogGrid& grid, std::span<const cv::Point> cells,

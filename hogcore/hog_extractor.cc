@@ -55,48 +55,15 @@ struct HogKernels {
 #if defined(__aarch64__) && !CV_SIMD128
 #error "arm64 build without OpenCV's NEON universal intrinsics (CV_SIMD128): the neon target would be scalar"
 #endif
-#define LOOKOUT_HOG_AVX2 0
-#define LOOKOUT_HOG_AVX512 0
-namespace lookout::hog { namespace { namespace baseline {
-#include "hogcore/hog_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::baseline
-#undef LOOKOUT_HOG_AVX2
-#undef LOOKOUT_HOG_AVX512
-
-#if LOOKOUT_SIMD_X86
-LOOKOUT_TARGET_AVX2_BEGIN
-#define LOOKOUT_HOG_AVX2 1
-#define LOOKOUT_HOG_AVX512 0
-namespace lookout::hog { namespace { namespace avx2 {
-#include "hogcore/hog_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::avx2
-#undef LOOKOUT_HOG_AVX2
-#undef LOOKOUT_HOG_AVX512
-LOOKOUT_TARGET_END
-
-LOOKOUT_TARGET_AVX512_BEGIN
-#define LOOKOUT_HOG_AVX2 1
-#define LOOKOUT_HOG_AVX512 1
-namespace lookout::hog { namespace { namespace avx512 {
-#include "hogcore/hog_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::avx512
-#undef LOOKOUT_HOG_AVX2
-#undef LOOKOUT_HOG_AVX512
-LOOKOUT_TARGET_END
-#endif
+#define LOOKOUT_SIMD_KERNELS "hogcore/hog_kernels.inc"
+#define LOOKOUT_SIMD_NAMESPACE lookout::hog
+#include "hogcore/simd_copies.inc"
 
 namespace lookout::hog {
 namespace {
 
 const detail::HogKernels& Kernels() {
-#if LOOKOUT_SIMD_X86
-  switch (ActiveSimdTarget()) {
-    case SimdTarget::kAvx512: return avx512::kKernels;
-    case SimdTarget::kAvx2: return avx2::kKernels;
-    case SimdTarget::kBaseline: break;
-  }
-#endif
-  return baseline::kKernels;
+  return LOOKOUT_PICK_FOR_ACTIVE_TARGET(kKernels);
 }
 
 void CheckImage(const cv::Mat& image, const char* where) {

@@ -1,7 +1,12 @@
 // The HOG kernels of one SIMD target, included by hog_extractor.cc once per target
-// inside a per-target namespace (simd_target.h gives the design), with
-// LOOKOUT_HOG_AVX2 / LOOKOUT_HOG_AVX512 saying which vector paths this copy has. No
+// inside a per-target namespace (simd_copies.inc; simd_target.h gives the design), with
+// LOOKOUT_HOG_AVX2 / LOOKOUT_HOG_AVX512 saying which vector paths this copy has (the
+// AVX-512 copy keeps the AVX2 paths for the steps it has no 16-lane version of). No
 // #include here: the headers come first, at baseline, in hog_extractor.cc.
+#undef LOOKOUT_HOG_AVX2
+#undef LOOKOUT_HOG_AVX512
+#define LOOKOUT_HOG_AVX2 (LOOKOUT_SIMD_LEVEL >= 1)
+#define LOOKOUT_HOG_AVX512 (LOOKOUT_SIMD_LEVEL >= 2)
 
 constexpr float kPi = std::numbers::pi_v<float>;
 

@@ -34,48 +34,15 @@ struct ResizeKernels {
 }  // namespace lookout::hog::detail
 
 // The kernels, once per target (linear_resize_kernels.inc; the design is in simd_target.h).
-#define LOOKOUT_RESIZE_AVX2 0
-#define LOOKOUT_RESIZE_AVX512 0
-namespace lookout::hog { namespace { namespace baseline {
-#include "hogcore/linear_resize_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::baseline
-#undef LOOKOUT_RESIZE_AVX2
-#undef LOOKOUT_RESIZE_AVX512
-
-#if LOOKOUT_SIMD_X86
-LOOKOUT_TARGET_AVX2_BEGIN
-#define LOOKOUT_RESIZE_AVX2 1
-#define LOOKOUT_RESIZE_AVX512 0
-namespace lookout::hog { namespace { namespace avx2 {
-#include "hogcore/linear_resize_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::avx2
-#undef LOOKOUT_RESIZE_AVX2
-#undef LOOKOUT_RESIZE_AVX512
-LOOKOUT_TARGET_END
-
-LOOKOUT_TARGET_AVX512_BEGIN
-#define LOOKOUT_RESIZE_AVX2 0
-#define LOOKOUT_RESIZE_AVX512 1
-namespace lookout::hog { namespace { namespace avx512 {
-#include "hogcore/linear_resize_kernels.inc"
-}}}  // namespace lookout::hog::(anonymous)::avx512
-#undef LOOKOUT_RESIZE_AVX2
-#undef LOOKOUT_RESIZE_AVX512
-LOOKOUT_TARGET_END
-#endif
+#define LOOKOUT_SIMD_KERNELS "hogcore/linear_resize_kernels.inc"
+#define LOOKOUT_SIMD_NAMESPACE lookout::hog
+#include "hogcore/simd_copies.inc"
 
 namespace lookout::hog {
 namespace {
 
 const detail::ResizeKernels& Kernels() {
-#if LOOKOUT_SIMD_X86
-  switch (ActiveSimdTarget()) {
-    case SimdTarget::kAvx512: return avx512::kKernels;
-    case SimdTarget::kAvx2: return avx2::kKernels;
-    case SimdTarget::kBaseline: break;
-  }
-#endif
-  return baseline::kKernels;
+  return LOOKOUT_PICK_FOR_ACTIVE_TARGET(kKernels);
 }
 
 // OpenCV's INTER_RESIZE_COEF_BITS: coefficients are 11-bit fixed point.

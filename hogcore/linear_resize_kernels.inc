@@ -1,6 +1,11 @@
 // The fused resize's kernels of one SIMD target, included by linear_resize.cc once per
-// target inside a per-target namespace (simd_target.h gives the design), with
-// LOOKOUT_RESIZE_AVX2 / LOOKOUT_RESIZE_AVX512 saying which vector path this copy has.
+// target inside a per-target namespace (simd_copies.inc; simd_target.h gives the design),
+// with LOOKOUT_RESIZE_AVX2 / LOOKOUT_RESIZE_AVX512 saying which vector path this copy has
+// (one each: the AVX-512 copy has its own passes).
+#undef LOOKOUT_RESIZE_AVX2
+#undef LOOKOUT_RESIZE_AVX512
+#define LOOKOUT_RESIZE_AVX2 (LOOKOUT_SIMD_LEVEL == 1)
+#define LOOKOUT_RESIZE_AVX512 (LOOKOUT_SIMD_LEVEL == 2)
 
 // (a0 * S[sx] + a1 * S[sx + 1]) >> 4 for every destination column (t.padded_width) of the
 // source row p: OpenCV's horizontal pass, shifted as its vertical kernel first does.

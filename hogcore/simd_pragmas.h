@@ -27,3 +27,12 @@
 #define LOOKOUT_TARGET_END _Pragma("GCC pop_options")
 #endif
 #endif
+
+// The active target's copy of `name`, a table that simd_copies.inc compiled into the
+// baseline, avx2 and avx512 namespaces (used inside the enclosing namespace of the copies).
+#if LOOKOUT_SIMD_X86
+#define LOOKOUT_PICK_FOR_ACTIVE_TARGET(name) \
+  (*::lookout::hog::PickForActiveTarget(&baseline::name, &avx2::name, &avx512::name))
+#else
+#define LOOKOUT_PICK_FOR_ACTIVE_TARGET(name) (baseline::name)
+#endif

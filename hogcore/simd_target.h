@@ -63,6 +63,20 @@ std::string CpuModelName();
 // (x86-64), or "neon" (arm64).
 std::string CpuSimdFeatures();
 
+// One of a kernel's per-target copies (a table's address, a function pointer), by the
+// active target. Where the build has no AVX2 / AVX-512 copies (arm64) those targets are
+// never supported, so never active: pass the baseline for them
+// (LOOKOUT_PICK_FOR_ACTIVE_TARGET in simd_pragmas.h does).
+template <class T>
+T PickForActiveTarget(T baseline, T avx2, T avx512) {
+  switch (ActiveSimdTarget()) {
+    case SimdTarget::kAvx512: return avx512;
+    case SimdTarget::kAvx2: return avx2;
+    case SimdTarget::kBaseline: break;
+  }
+  return baseline;
+}
+
 // RAII: makes a target active for a scope (tests), restoring the previous one.
 class ScopedSimdTarget {
  public:
