@@ -10,14 +10,8 @@ set -euo pipefail
 root="${1:-/var/tmp/lookout-sysroot-arm64}"
 mirror="${LOOKOUT_DEBIAN_MIRROR:-http://deb.debian.org/debian}"
 
-need=()
-for p in mmdebstrap; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if ((${#need[@]})); then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
+source "$(dirname "$0")/lib/ensure_packages.sh"
+ensure_packages arm64_sysroot mmdebstrap
 
 pkgs=libc6-dev,libstdc++-12-dev,libgcc-12-dev,libopencv-dev,libeigen3-dev,libtbb-dev
 pkgs+=,libboost-program-options-dev,libboost-iostreams-dev,libboost-dev,nlohmann-json3-dev

@@ -25,11 +25,8 @@ for f in tools/lookout tests/hogcore_tests tests/cascade_tests tests/vision_test
 done
 qemu="$(command -v qemu-x86_64 || command -v qemu-x86_64-static || true)"
 if [ -z "$qemu" ]; then
-  echo "check_portable: installing qemu-user"
-  sudo=""
-  if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends qemu-user
+  source scripts/lib/ensure_packages.sh
+  ensure_packages check_portable qemu-user
   qemu="$(command -v qemu-x86_64)"
 fi
 emu=("$qemu" -cpu "$cpu")

@@ -23,15 +23,8 @@ jobs="${LOOKOUT_JOBS:-2}"
 duration="${LOOKOUT_COMPARE_DURATION_S:-10}"
 say() { echo "cross_arm64: $*"; }
 
-need=()
-for p in g++-aarch64-linux-gnu qemu-user-static mmdebstrap dpkg-dev file python3; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if ((${#need[@]})); then
-  say "installing ${need[*]}"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
+source scripts/lib/ensure_packages.sh
+ensure_packages cross_arm64 g++-aarch64-linux-gnu qemu-user-static mmdebstrap dpkg-dev file python3
 bash scripts/arm64_sysroot.sh "$sysroot"
 
 launcher=()

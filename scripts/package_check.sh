@@ -23,15 +23,8 @@ mirror="${LOOKOUT_DEBIAN_MIRROR:-http://deb.debian.org/debian}"
 jobs="${LOOKOUT_JOBS:-2}"
 say() { echo "package_check: $*"; }
 
-need=()
-for p in debootstrap dpkg-dev file; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if ((${#need[@]})); then
-  say "installing ${need[*]}"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need[@]}"
-fi
+source scripts/lib/ensure_packages.sh
+ensure_packages package_check debootstrap dpkg-dev file
 
 # 1. The package.
 if [ -n "${LOOKOUT_DEB:-}" ]; then
