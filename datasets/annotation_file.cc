@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "datasets/inria_dataset.h"
+#include "datasets/list_file.h"
 
 namespace lookout::datasets {
 
@@ -160,14 +162,58 @@ std::vector<AnnotatedImage> ReadJson(const std::filesystem::path& file,
 
 }  // namespace
 
+namespace {
+
+// A PASCAL v1 file as an AnnotatedImage: its image relative to root, every box a person.
+AnnotatedImage FromPascal(const std::filesystem::path& annotation, const std::filesystem::path& root,
+                          const std::string& source) {
+  const PascalAnnotation a = ReadPascalAnnotation(annotation);
+  if (a.image_filename.empty())
+    throw std::runtime_error(annotation.string() + ": no 'Image filename' line (listed at " +
+                             source + ")");
+  AnnotatedImage img;
+  const std::filesystem::path name(a.image_filename);
+  img.path = name.is_absolute() ? name : root / name;
+  img.boxes = a.boxes;
+  img.source = annotation.string();
+  return img;
+}
+
+std::vector<AnnotatedImage> ReadPascalList(const std::filesystem::path& list,
+                                           const std::filesystem::path& root) {
+  std::vector<AnnotatedImage> out;
+  for (const ListEntry& e : ReadListFile(list, list.parent_path()))
+    out.push_back(FromPascal(e.path, root, list.string() + ":" + std::to_string(e.line)));
+  return out;
+}
+
+std::vector<AnnotatedImage> ReadPascalFolder(const std::filesystem::path& folder,
+                                             const std::filesystem::path& image_root) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(folder))
+    if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path());
+  if (files.empty()) throw std::runtime_error(folder.string() + ": no PASCAL v1 .txt annotation files");
+  std::sort(files.begin(), files.end());
+  const auto root = image_root.empty() ? folder : image_root;
+  std::vector<AnnotatedImage> out;
+  for (const auto& f : files) out.push_back(FromPascal(f, root, folder.string()));
+  return out;
+}
+
+}  // namespace
+
 std::vector<AnnotatedImage> ReadAnnotationFile(const std::filesystem::path& file,
                                                const std::filesystem::path& image_root) {
   const auto root = image_root.empty() ? file.parent_path() : image_root;
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (std::filesystem::is_directory(file)) return ReadPascalFolder(file, image_root);
   if (ext == ".csv") return ReadCsv(file, root);
   if (ext == ".json") return ReadJson(file, root);
-  throw std::runtime_error(file.string() + ": unknown annotation format (use .csv or .json)");
+  if (ext == ".lst") return ReadPascalList(file, root);
+  throw std::runtime_error(file.string() +
+                           ": unknown annotation format (use .csv, .json, a .lst of PASCAL v1 "
+                           "files or a folder of them)");
 }
 
 }  // namespace lookout::datasets

@@ -8,6 +8,13 @@
 // JSON (.json): {"images": [{"file": "street.png", "boxes": [[x, y, w, h], ...],
 //   "ignore": [[x, y, w, h], ...]}, ...]}; "boxes" and "ignore" may be left out.
 //
+// PASCAL v1 (.lst, or a folder): the annotation files of INRIA Person and Penn-Fudan
+//   (inria_dataset.h's ReadPascalAnnotation), one image each, every box a person. A .lst
+//   names one file per line, relative to the .lst's folder ('#' and blank lines skipped;
+//   errors say list:line); a folder gives its *.txt files in name order. Their "Image
+//   filename" lines are relative to `image_root`: by default the .lst's folder (Penn-Fudan's
+//   annotations.lst lies at the data set's root), or the folder itself.
+//
 // Box units are pixels, x/y the top-left corner; width and height > 0. Relative image
 // paths are taken from `image_root` (the annotation file's folder when empty).
 // Any malformed entry throws std::runtime_error naming the file and the line (CSV) or

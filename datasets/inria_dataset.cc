@@ -23,6 +23,8 @@ PascalAnnotation ReadPascalAnnotation(const std::filesystem::path& file) {
   static const std::regex kBox(
       R"re(^Bounding box for object (\d+) "[^"]*" \(Xmin, Ymin\) - \(Xmax, Ymax\)\s*:\s*)re"
       R"re(\(\s*(-?\d+)\s*,\s*(-?\d+)\s*\)\s*-\s*\(\s*(-?\d+)\s*,\s*(-?\d+)\s*\)\s*$)re");
+  static const std::regex kOrigin(
+      R"re(^#\s*Top left pixel co-ordinates\s*:\s*\(\s*(-?\d+)\s*,\s*(-?\d+)\s*\)\s*$)re");
   PascalAnnotation a;
   std::string line;
   int n = 0;
@@ -30,7 +32,11 @@ PascalAnnotation ReadPascalAnnotation(const std::filesystem::path& file) {
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (StartsWith(line, "Image filename")) {
+    if (StartsWith(line, "# Top left pixel")) {
+      if (!std::regex_match(line, m, kOrigin) || m[1].length() > 6 || m[2].length() > 6)
+        Malformed(file, n, "malformed 'Top left pixel co-ordinates' line");
+      a.origin = {std::stoi(m[1]), std::stoi(m[2])};
+    } else if (StartsWith(line, "Image filename")) {
       if (!std::regex_match(line, m, kName)) Malformed(file, n, "malformed 'Image filename' line");
       a.image_filename = m[1];
     } else if (StartsWith(line, "Image size")) {
@@ -40,6 +46,8 @@ PascalAnnotation ReadPascalAnnotation(const std::filesystem::path& file) {
       if (!std::regex_match(line, m, kBox))
         Malformed(file, n, "malformed 'Bounding box' line (expected '... (Xmin, Ymin) - "
                            "(Xmax, Ymax) : (x0, y0) - (x1, y1)')");
+      for (int k = 2; k <= 5; ++k)
+        if (m[k].length() > 9) Malformed(file, n, "bounding box co-ordinate out of range");
       const int x0 = std::stoi(m[2]), y0 = std::stoi(m[3]), x1 = std::stoi(m[4]),
                 y1 = std::stoi(m[5]);
       if (x1 < x0 || y1 < y0) Malformed(file, n, "bounding box with Xmax < Xmin or Ymax < Ymin");
@@ -47,6 +55,8 @@ PascalAnnotation ReadPascalAnnotation(const std::filesystem::path& file) {
     }
   }
   if (in.bad()) throw std::runtime_error(file.string() + ": read error");
+  // The origin may come after the boxes: applied once, at the end.
+  for (cv::Rect2d& b : a.boxes) b.x -= a.origin.x, b.y -= a.origin.y;
   return a;
 }
 

@@ -23,12 +23,18 @@ namespace lookout::datasets {
 //   Image filename : "Train/pos/crop_000010.png"
 //   Image size (X x Y x C) : 594 x 720 x 3
 //   Bounding box for object 1 "PASperson" (Xmin, Ymin) - (Xmax, Ymax) : (261, 109) - (511, 705)
+//   # Top left pixel co-ordinates : (0, 0)
 // Other lines are not needed and are skipped. Boxes are inclusive pixel ranges, so the
-// width is Xmax - Xmin + 1.
+// width is Xmax - Xmin + 1, and they are given in the file's own pixel origin, the "Top
+// left pixel co-ordinates" comment: INRIA's files say (0, 0), Penn-Fudan's (1, 1), a file
+// without it is taken as (0, 0). `boxes` are converted to this project's convention: x, y
+// of the top-left pixel counted from 0 (a Penn-Fudan box (160, 182) - (302, 431) becomes
+// x 159, y 181, 143 x 250).
 struct PascalAnnotation {
   std::string image_filename;  // as written, relative to the dataset root
   cv::Size image_size;         // (0, 0) when the file gives none
-  std::vector<cv::Rect2d> boxes;
+  cv::Point origin;            // the file's top-left pixel co-ordinates
+  std::vector<cv::Rect2d> boxes;  // 0-based top-left pixel, width, height
 };
 
 // Throws std::runtime_error "file:line: why" for a malformed "Image filename", "Image

@@ -105,7 +105,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("neg-root", po::value<std::string>(), "folder the negative list is relative to")
     ("inria", po::value<std::string>(), "image level: INRIA Person root folder (uses --split)")
     ("split", po::value<std::string>()->default_value("Test"), "INRIA split for --inria")
-    ("annotations", po::value<std::string>(), "image level: annotation file (.csv or .json)")
+    ("annotations", po::value<std::string>(), "image level: annotations: .csv, .json, a .lst of PASCAL v1 files (INRIA, Penn-Fudan) or a folder of them")
     ("image-root", po::value<std::string>(), "folder the annotation file's images are relative to")
     ("json", po::value<std::string>(), "FILE: write the results as one JSON document")
     ("plot", po::value<std::string>(), "write the DET plot (PNG)")

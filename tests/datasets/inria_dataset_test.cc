@@ -41,6 +41,31 @@ TEST(InriaDatasetTest, ReadsPascalV1Annotation) {
   EXPECT_EQ(a.boxes[1], cv::Rect2d(10, 20, 40, 100));
 }
 
+// The box convention: boxes come out 0-based (x, y of the top-left pixel), whatever origin
+// the file declares. Penn-Fudan's files count from (1, 1), INRIA's (above) from (0, 0).
+TEST(InriaDatasetTest, BoxesAreConvertedFromTheFilesDeclaredOrigin) {
+  const auto dir = testing::ScratchDir("origin");
+  Write(dir / "fudan.txt",
+        "# Compatible with PASCAL Annotation Version 1.00\n"
+        "Image filename : \"PennFudanPed/JPEGImages/FudanPed00001.jpg\"\n"
+        "# Top left pixel co-ordinates : (1, 1)\n"
+        "Bounding box for object 1 \"PASpersonWalking\" (Xmin, Ymin) - (Xmax, Ymax) : (160, 182) - (302, 431)\n");
+  const PascalAnnotation a = ReadPascalAnnotation(dir / "fudan.txt");
+  EXPECT_EQ(a.origin, cv::Point(1, 1));
+  ASSERT_EQ(a.boxes.size(), 1u);
+  EXPECT_EQ(a.boxes[0], cv::Rect2d(159, 181, 143, 250));
+  // Declared after the box, and without the comment at all.
+  Write(dir / "late.txt",
+        "Bounding box for object 1 \"P\" (Xmin, Ymin) - (Xmax, Ymax) : (1, 1) - (10, 20)\n"
+        "# Top left pixel co-ordinates : (1, 1)\n");
+  EXPECT_EQ(ReadPascalAnnotation(dir / "late.txt").boxes.at(0), cv::Rect2d(0, 0, 10, 20));
+  Write(dir / "none.txt",
+        "Bounding box for object 1 \"P\" (Xmin, Ymin) - (Xmax, Ymax) : (1, 1) - (10, 20)\n");
+  EXPECT_EQ(ReadPascalAnnotation(dir / "none.txt").boxes.at(0), cv::Rect2d(1, 1, 10, 20));
+  Write(dir / "bad_origin.txt", "# Top left pixel co-ordinates : (one, 1)\n");
+  EXPECT_THROW(ReadPascalAnnotation(dir / "bad_origin.txt"), std::runtime_error);
+}
+
 TEST(InriaDatasetTest, MalformedBoxLineNamesFileAndLine) {
   const auto dir = testing::ScratchDir("bad");
   Write(dir / "bad.txt",
