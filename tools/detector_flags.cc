@@ -27,6 +27,9 @@ void AddDetectorFlags(po::options_description& options) {
       ("max-size", po::value<int>()->default_value(vision::DetectorOptions{}.max_object_height), "largest person height [px] (0: any)")
       ("first-scale", po::value<double>()->default_value(vision::DetectorOptions{}.first_scale),
        "factor of the first pyramid level when --min-size is 0 (> 1 upsamples)")
+      ("pad-px", po::value<int>()->default_value(vision::DetectorOptions{}.pad_px),
+       "replicated border added on every side before scanning [px]: people at the image's edge "
+       "can be found (boxes clipped to the image; 0: none)")
       ("interpolation", po::value<std::string>()->default_value("linear"),
        "pyramid levels: linear (bilinear, fused into the HOG) | area (INTER_AREA when shrinking)")
       ("approximate-levels", po::value<int>()->default_value(vision::DetectorOptions{}.approximate_levels),
@@ -57,6 +60,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   o.max_object_height = vm["max-size"].as<int>();
   o.first_scale = vm["first-scale"].as<double>();
   o.approximate_levels = vm["approximate-levels"].as<int>();
+  o.pad_px = vm["pad-px"].as<int>();
   const std::string interpolation = vm["interpolation"].as<std::string>();
   if (interpolation == "linear") o.interpolation = hog::PyramidInterpolation::kLinear;
   else if (interpolation == "area") o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;

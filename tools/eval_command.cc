@@ -115,6 +115,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("title", po::value<std::string>()->default_value(""), "plot title")
     ("scale-step", po::value<double>(), "pyramid scale step (default 1.2 window level, 1.1 image level)")
     ("max-upscale", po::value<double>(), "largest pyramid factor (default 2 window level, 1 image level)")
+    ("pad-px", po::value<int>()->default_value(0),
+     "image level: replicated border added on every side before scanning [px], so that people "
+     "at the photograph's edge can be found (0: none)")
     ("approximate-levels", po::value<int>()->default_value(0),
      "approximated feature pyramid: after each exact level this many levels resample its HOG "
      "cells (0: exact; docs/BENCHMARKS.md)")
@@ -170,7 +173,8 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
       scorer->Name() + (weighted_score == lookout::cascade::WeightedScore::kConfidence ? ", paper score" : "");
   out["hog"] = scorer->Hog().ToString();
   out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale},
-                    {"approximate_levels", pyramid.approximate_levels}};
+                    {"approximate_levels", pyramid.approximate_levels},
+                    {"pad_px", vm["pad-px"].as<int>()}};
   ds::DetCurve curve;
   ds::DetPlotOptions plot;
   plot.title = vm["title"].as<std::string>();
@@ -238,6 +242,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     d.max_levels = pyramid.max_levels;
     d.interpolation = pyramid.interpolation;
     d.approximate_levels = pyramid.approximate_levels;
+    d.pad_px = vm["pad-px"].as<int>();
     d.min_score = vm.count("min-score") ? vm["min-score"].as<float>() : -std::numeric_limits<float>::infinity();
     d.max_candidates = 5000;
     d.box = vision::BoxConvention::kPersonInWindow;
@@ -267,8 +272,14 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     json at = json::object();
     for (const auto& p : r.reference) {
       const double e = std::log10(p.false_positives);
-      if (std::abs(e - std::round(e)) < 1e-9)
-        at[std::round(e) == 0 ? "1e0" : "1e" + std::to_string(int(std::round(e)))] = p.miss_rate;
+      if (std::abs(e - std::round(e)) >= 1e-9) continue;
+      if (std::round(e) == 0) {
+        // "1" is issue 14's contract key; "1e0" the earlier spelling, kept for scripts.
+        at["1"] = p.miss_rate;
+        at["1e0"] = p.miss_rate;
+      } else {
+        at["1e" + std::to_string(int(std::round(e)))] = p.miss_rate;
+      }
     }
     out["miss_rate_at_fppi"] = at;
     out["reference_points"] = CurveJson(r.reference);

@@ -1,5 +1,7 @@
 #include "detect/vision/pedestrian_detector.h"
 
+#include <opencv2/core.hpp>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -66,6 +68,7 @@ void DetectorOptions::Validate(const hog::HogOptions& hog) const {
   if (min_object_height > 0 && first_scale != 1.0)
     Bad("first_scale", std::to_string(first_scale), "goes without min_object_height (give one)");
   if (max_levels < 1) Bad("max_levels", std::to_string(max_levels), "must be >= 1");
+  if (pad_px < 0 || pad_px > 512) Bad("pad_px", std::to_string(pad_px), "must be in [0, 512]");
   if (approximate_levels < 0 || approximate_levels > 16)
     Bad("approximate_levels", std::to_string(approximate_levels), "must be in [0, 16] (0: exact)");
   if (approximate_levels > 0 && (hog.spatial_interpolation || hog.gaussian_block_weight))
@@ -117,12 +120,34 @@ PedestrianDetector::PedestrianDetector(std::shared_ptr<const scoring::WindowScor
 }
 
 std::vector<double> PedestrianDetector::Scales(cv::Size image) const {
-  return hog::PyramidScales(image, scorer_->Hog(), pyramid_);
+  const int p = 2 * options_.pad_px;
+  return hog::PyramidScales({image.width + p, image.height + p}, scorer_->Hog(), pyramid_);
 }
 
 std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, DetectionStats* stats) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw std::invalid_argument("PedestrianDetector::Detect: image must be 8-bit, 1 or 3 channels");
+  const int pad = options_.pad_px;
+  if (pad == 0) return DetectUnpadded(image, stats);
+  cv::Mat padded;
+  cv::copyMakeBorder(image, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  std::vector<Detection> found = DetectUnpadded(padded, stats);
+  // NMS commutes with the shift; clipping comes after it, so that two boxes clipped
+  // alike at the edge do not suppress each other more than they did unclipped.
+  const cv::Rect2d frame(0, 0, image.cols, image.rows);
+  std::vector<Detection> out;
+  out.reserve(found.size());
+  for (Detection& d : found) {
+    d.box.x -= pad;
+    d.box.y -= pad;
+    d.box &= frame;
+    if (d.box.width > 0 && d.box.height > 0) out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
+                                                          DetectionStats* stats) const {
   // The frame split into channel planes once (kLinear), read by every level (and thread).
   const hog::ImagePyramid pyramid(image, hog_, pyramid_);
   const std::vector<double>& scales = pyramid.scales();

@@ -12,6 +12,10 @@
 //
 // Object sizes: min_object_height < window height upsamples the image (small people);
 // 0 means "first_scale" (1: no upsampling); max_object_height 0 means "any".
+// Border: pad_px > 0 scans the image grown by that many pixels on every side (edges
+// replicated), so that windows may cross the border and a person at the edge, whose
+// window's margin lies outside the photograph, can be found; boxes are reported in the
+// image's co-ordinates, clipped to it.
 // Threads: 1 runs on the caller's thread; more runs pyramid levels in parallel with TBB
 // (thread-local results merged in level order, so detections never depend on threads).
 //
@@ -49,6 +53,7 @@ struct DetectorOptions {
   int max_object_height = 0;   // 0: no limit
   double first_scale = 1.0;    // factor of the first level when min_object_height is 0
   int max_levels = 64;
+  int pad_px = 0;              // pixels of replicated border on every side, in [0, 512]
   hog::PyramidInterpolation interpolation = hog::PyramidInterpolation::kLinear;
   // > 0: only every (approximate_levels + 1)-th level's HOG is computed from its pixels, the
   // levels between resample its cells (hog::PyramidOptions; faster, approximate); in [0, 16].
@@ -97,10 +102,13 @@ class PedestrianDetector {
   // `image`: CV_8UC3 (BGR) or CV_8UC1. Returns detections after NMS, best first.
   std::vector<Detection> Detect(const cv::Mat& image, DetectionStats* stats = nullptr) const;
 
-  // The pyramid factors used for an image of this size, largest first.
+  // The pyramid factors used for an image of this size (before padding), largest first.
   std::vector<double> Scales(cv::Size image) const;
 
  private:
+  // Detect on the (padded) image itself.
+  std::vector<Detection> DetectUnpadded(const cv::Mat& image, DetectionStats* stats) const;
+
   std::shared_ptr<const scoring::WindowScorer> scorer_;
   DetectorOptions options_;
   hog::PyramidOptions pyramid_;

@@ -118,6 +118,25 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
   double log_sum = 0;
   for (const auto& p : ref) log_sum += std::log(std::max(1e-10, p[1].get<double>()));
   EXPECT_NEAR(j["log_average_miss_rate"].get<double>(), std::exp(log_sum / 9), 1e-12);
+  // The contract's keys (issue 14), each the reference point at that FPPI.
+  for (const char* k : {"1e-2", "1e-1", "1"}) EXPECT_TRUE(j["miss_rate_at_fppi"].contains(k)) << k;
+  EXPECT_EQ(j["miss_rate_at_fppi"]["1"], ref[8][1]);
+  EXPECT_EQ(j["miss_rate_at_fppi"]["1e-2"], ref[0][1]);
+  // The same ground truth as a PASCAL v1 list (boxes counted from (1, 1), as Penn-Fudan's)
+  // gives the same evaluation.
+  std::ofstream(d / "a.txt") << "Image filename : \"a.png\"\n# Top left pixel co-ordinates : (1, 1)\n"
+                                "Bounding box for object 1 \"PASperson\" (Xmin, Ymin) - (Xmax, Ymax) : "
+                                "(41, 41) - (80, 140)\n";
+  std::ofstream(d / "b.txt") << "Image filename : \"b.png\"\n";
+  std::ofstream(d / "a.lst") << "a.txt\nb.txt\n";
+  const auto lst = testing::RunLookout("eval --peer opencv-default --annotations " +
+                                       (d / "a.lst").string() + " --json " + (d / "lst.json").string() +
+                                       " --quiet");
+  ASSERT_EQ(lst.exit_code, 0) << lst.output;
+  auto jl = nlohmann::json::parse(ReadFile(d / "lst.json"));
+  for (const char* k : {"log_average_miss_rate", "miss_rate_at_fppi", "det_curve", "images", "positives",
+                        "true_positives", "false_positives"})
+    EXPECT_EQ(jl[k], j[k]) << k;
   // Exactly reproducible, whatever the thread count.
   const auto again = testing::RunLookout("eval --peer opencv-default --annotations " +
                                          (d / "a.csv").string() + " --json " +

@@ -213,6 +213,67 @@ TEST(PedestrianDetectorTest, ALinearScorerFindsItsTemplateWindowAndReportsItsPer
   EXPECT_TRUE(PedestrianDetector(scorer, o).Detect(img).empty());
 }
 
+float Dot(const std::vector<float>& a) {
+  float s = 0;
+  for (float v : a) s += v * v;
+  return s;
+}
+
+// pad_px: a window may cross the image's border. The template is the window of the padded
+// image at (-16, 16) in the image's co-ordinates (its left quarter outside): without padding
+// no window can be there, with it the detector finds exactly that window, clipped.
+TEST(PedestrianDetectorTest, PaddingFindsAPersonWhoseWindowCrossesTheBorder) {
+  cv::Mat img(240, 200, CV_8UC1);
+  cv::RNG(7).fill(img, cv::RNG::UNIFORM, 0, 255);
+  const int pad = 16;
+  cv::Mat padded;
+  cv::copyMakeBorder(img, padded, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  const hog::HogOptions h;
+  const auto grid = hog::HogExtractor(h).Compute(padded);
+  const std::vector<float> w = grid.WindowDescriptor(0, 4);  // padded pixel (0, 32)
+  // Only windows (nearly) identical to the template pass.
+  const auto scorer = std::make_shared<scoring::LinearWindowScorer>("edge", w, -0.98f * Dot(w), h);
+  DetectorOptions o;
+  o.max_levels = 1;
+  EXPECT_TRUE(PedestrianDetector(scorer, o).Detect(img).empty());
+  o.pad_px = pad;
+  const PedestrianDetector padded_detector(scorer, o);
+  const auto found = padded_detector.Detect(img);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].box, cv::Rect2d(0, 16, 48, 128));  // (-16, 16, 64, 128) clipped
+  // Colour images take the same path.
+  cv::Mat colour;
+  cv::cvtColor(img, colour, cv::COLOR_GRAY2BGR);
+  EXPECT_EQ(padded_detector.Detect(colour).size(), 1u);
+  o.pad_px = -1;
+  EXPECT_THROW(PedestrianDetector(scorer, o), std::invalid_argument);
+}
+
+// min_object_height below the window height upsamples: a person half the window's size
+// (a 32 x 64 window's worth) is found at its place; without it every box is at least
+// 64 x 128, so none can match it.
+TEST(PedestrianDetectorTest, UpsamplingFindsAPersonSmallerThanTheWindow) {
+  cv::Mat big(240, 200, CV_8UC1);
+  cv::RNG(11).fill(big, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(big, big, {0, 0}, 4);  // structure that survives halving
+  cv::normalize(big, big, 0, 255, cv::NORM_MINMAX);
+  const hog::HogOptions h;
+  const std::vector<float> w = hog::HogExtractor(h).Compute(big).WindowDescriptor(7, 9);  // (56, 72)
+  cv::Mat small;
+  cv::resize(big, small, {100, 120}, 0, 0, cv::INTER_AREA);
+  const cv::Rect2d person(28, 36, 32, 64);
+  const auto scorer = std::make_shared<scoring::LinearWindowScorer>("small", w, 0.f, h);
+  DetectorOptions o;
+  o.max_levels = 1;
+  o.min_object_height = 64;  // first level: x2
+  const auto found = PedestrianDetector(scorer, o).Detect(small);
+  ASSERT_FALSE(found.empty());
+  EXPECT_GT(IntersectionOverUnion(found[0].box, person), 0.7) << found[0].box;
+  o.min_object_height = 0;
+  for (const Detection& d : PedestrianDetector(scorer, o).Detect(small))
+    EXPECT_LT(IntersectionOverUnion(d.box, person), 0.5) << d.box;
+}
+
 class PedestrianDetectorSimdTest : public ::testing::TestWithParam<hog::SimdTarget> {};
 
 // Every SIMD target finds the baseline target's detections: the shipped model on frames of
