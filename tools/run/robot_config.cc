@@ -200,6 +200,10 @@ std::vector<RobotConfigKey> MakeKeys() {
   k.push_back(Field("detector", "max_height_px", [](auto& c) -> auto& { return c.detector.max_object_height; },
                     "largest person height [px] (0: any)"));
   k.push_back(Field("detector", "max_levels", [](auto& c) -> auto& { return c.detector.max_levels; }, "pyramid levels at most"));
+  k.push_back(Field("detector", "pad_px", [](auto& c) -> auto& { return c.detector.pad_px; },
+                    "replicated border on every side [px]: windows may cross the image's edge (0: none)"));
+  k.push_back(Field("detector", "approximate_levels", [](auto& c) -> auto& { return c.detector.approximate_levels; },
+                    "approximated pyramid: levels resampled after each exact one (0: exact)"));
   k.push_back(Choice("detector", "interpolation", [](auto& c) -> auto& { return c.detector.interpolation; },
                      ParseInterpolation, InterpolationName, "pyramid levels: linear | area (INTER_AREA when shrinking)"));
   k.push_back(Field("detector", "max_candidates", [](auto& c) -> auto& { return c.detector.max_candidates; },
@@ -376,6 +380,7 @@ void RobotConfig::Validate() const {
     const std::map<std::string, std::string> keys = {
         {"scale_step", "scale_step"}, {"stride", "stride"}, {"min_object_height", "min_height_px"},
         {"max_object_height", "max_height_px"}, {"first_scale", "first_scale"}, {"max_levels", "max_levels"},
+        {"pad_px", "pad_px"}, {"approximate_levels", "approximate_levels"},
         {"max_candidates", "max_candidates"}, {"box_height_fraction", "box_height_fraction"},
         {"box_aspect", "box_aspect"}, {"iou_threshold", "nms_iou"}, {"group_threshold", "nms_group_threshold"},
         {"group_eps", "nms_group_eps"}};
