@@ -21,6 +21,18 @@ cv::Mat Noise(int w, int h, uint32_t seed) {
   return m;
 }
 
+// Runs `command` (which writes its --json to `json`) and expects the JSON of `earlier`,
+// the seconds apart.
+void ExpectSameRunWithOneThread(const std::string& command, const std::filesystem::path& json,
+                                nlohmann::json earlier) {
+  const auto again = testing::RunLookout(command);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  auto j = nlohmann::json::parse(ReadFile(json));
+  j.erase("seconds");
+  earlier.erase("seconds");
+  EXPECT_EQ(j, earlier);
+}
+
 std::filesystem::path WriteWindowSet() {
   const auto dir = testing::ScratchDir("set");
   std::ofstream pos(dir / "pos.lst"), neg(dir / "neg.lst");
@@ -74,16 +86,10 @@ TEST(EvalCommandTest, WindowLevelWritesJsonPlotAndCsv) {
   EXPECT_FALSE(cv::imread((d / "det.png").string()).empty());
   EXPECT_TRUE(std::filesystem::exists(d / "det.csv"));
   // Exactly reproducible, whatever the thread count.
-  const auto again = testing::RunLookout(
+  ExpectSameRunWithOneThread(
       "eval --peer opencv-default --pos-list " + (d / "pos.lst").string() + " --pos-root " +
       d.string() + " --neg-list " + (d / "neg.lst").string() + " --neg-root " + d.string() +
-      " --json " + (d / "r1.json").string() + " --threads 1 --quiet");
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
-  auto j2 = j;
-  j1.erase("seconds");
-  j2.erase("seconds");
-  EXPECT_EQ(j1, j2);
+      " --json " + (d / "r1.json").string() + " --threads 1 --quiet", d / "r1.json", j);
 }
 
 TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
@@ -138,15 +144,9 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
                         "true_positives", "false_positives"})
     EXPECT_EQ(jl[k], j[k]) << k;
   // Exactly reproducible, whatever the thread count.
-  const auto again = testing::RunLookout("eval --peer opencv-default --annotations " +
+  ExpectSameRunWithOneThread("eval --peer opencv-default --annotations " +
                                          (d / "a.csv").string() + " --json " +
-                                         (d / "r1.json").string() + " --threads 1 --quiet");
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
-  auto j2 = j;
-  j1.erase("seconds");
-  j2.erase("seconds");
-  EXPECT_EQ(j1, j2);
+                                         (d / "r1.json").string() + " --threads 1 --quiet", d / "r1.json", j);
 }
 
 // A hand-computed case: one person, no detector output beyond a score floor above every
