@@ -8,6 +8,8 @@ namespace lookout {
 
 struct Detection {
   cv::Rect2d box;        // in the input image (DetectorOptions::box: the window or the person in it)
+  cv::Rect2d window;     // the detection window itself, in the input image (may cross its edge
+                         // when the detector pads; `box` is clipped, this is not)
   float score = 0.f;     // the scorer's score; higher is surer (cascades: stage-ordered)
   double scale = 1.0;    // pyramid factor of the level that found it
   int stages_passed = 0; // cascades: stages the window passed; other scorers: 0

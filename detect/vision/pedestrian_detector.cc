@@ -140,6 +140,8 @@ std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, Detectio
   for (Detection& d : found) {
     d.box.x -= pad;
     d.box.y -= pad;
+    d.window.x -= pad;
+    d.window.y -= pad;
     d.box &= frame;
     if (d.box.width > 0 && d.box.height > 0) out.push_back(d);
   }
@@ -174,6 +176,8 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
     const double t1 = timed ? ThreadSeconds() : 0.0;
     auto emit = [&](int cx, int cy, float score, int stages_passed) {
       Detection d;
+      d.window = cv::Rect2d(cx * h.cell_size * sx, cy * h.cell_size * sy, h.window_width * sx,
+                            h.window_height * sy);
       if (person_box) {
         // The window's centre in the original image, the person's box about it.
         const double bh = h.window_height * options_.box_height_fraction / s;
@@ -183,8 +187,7 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
         const double cxw = x + h.window_width / (2 * s), cyw = y + h.window_height / (2 * s);
         d.box = cv::Rect2d(cxw - bw / 2, cyw - bh / 2, bw, bh);
       } else {
-        d.box = cv::Rect2d(cx * h.cell_size * sx, cy * h.cell_size * sy, h.window_width * sx,
-                           h.window_height * sy);
+        d.box = d.window;
       }
       d.score = score;
       d.scale = s;

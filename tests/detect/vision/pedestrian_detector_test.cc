@@ -200,6 +200,7 @@ TEST(PedestrianDetectorTest, ALinearScorerFindsItsTemplateWindowAndReportsItsPer
   EXPECT_NEAR(b.width, 0.41 * 96, 1e-9);
   EXPECT_NEAR(b.x + b.width / 2, 56 + 32, 1e-9);
   EXPECT_NEAR(b.y + b.height / 2, 72 + 64, 1e-9);
+  EXPECT_EQ(found[0].window, cv::Rect2d(56, 72, 64, 128));  // kept next to the person box
   EXPECT_EQ(found[0].stages_passed, 0);
   // NMS left no two boxes overlapping by more than the threshold.
   for (size_t i = 0; i < found.size(); ++i)
@@ -241,6 +242,7 @@ TEST(PedestrianDetectorTest, PaddingFindsAPersonWhoseWindowCrossesTheBorder) {
   const auto found = padded_detector.Detect(img);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].box, cv::Rect2d(0, 16, 48, 128));  // (-16, 16, 64, 128) clipped
+  EXPECT_EQ(found[0].window, cv::Rect2d(-16, 16, 64, 128));  // the window, unclipped
   // Colour images take the same path.
   cv::Mat colour;
   cv::cvtColor(img, colour, cv::COLOR_GRAY2BGR);
