@@ -85,11 +85,15 @@ void ExpectRankedBy(const std::vector<Scored>& v, int L, const std::function<flo
       EXPECT_LT(a.r.score, a.r.stages_passed + 0.5f);
     }
     for (const Scored& b : v) {
-      if (a.r.stages_passed < b.r.stages_passed) EXPECT_LT(a.r.score, b.r.score);
+      if (a.r.stages_passed < b.r.stages_passed) {
+        EXPECT_LT(a.r.score, b.r.score);
+      }
       if (a.r.stages_passed != b.r.stages_passed) continue;
       const int e = a.r.stages_passed;
       const float qa = a.r.accepted ? q(a) : a.conf[e], qb = b.r.accepted ? q(b) : b.conf[e];
-      if (qa < qb) EXPECT_LE(a.r.score, b.r.score);
+      if (qa < qb) {
+        EXPECT_LE(a.r.score, b.r.score);
+      }
     }
   }
 }

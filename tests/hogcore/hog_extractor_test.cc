@@ -126,8 +126,9 @@ TEST(HogExtractorTest, GridWindowsEqualSingleWindowComputation) {
       const auto from_grid = grid.WindowDescriptor(cx, cy);
       const auto alone = hog.ComputeWindow(img, {cx * 8, cy * 8});
       // Interior windows see the same pixels either way; only border pixels differ.
-      if (cx > 0 && cy > 0 && cx + 1 < grid.windows_x() && cy + 1 < grid.windows_y())
+      if (cx > 0 && cy > 0 && cx + 1 < grid.windows_x() && cy + 1 < grid.windows_y()) {
         EXPECT_LT(MaxAbsDiff(from_grid, alone), 1e-6f);
+      }
     }
 }
 
