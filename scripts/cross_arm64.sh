@@ -49,7 +49,7 @@ cmake --build "$cross" -j "$jobs" --target lookout hogcore_tests cascade_tests v
 # per-target detections. (Only the three suites: the others spawn the program or wait on
 # pseudo-terminals, and take long under emulation; the compare below covers the program.)
 arm64_tests() {  # SUITE [GTEST ARGS...]
-  say "arm64 tests under qemu: $1_tests $2"
+  say "arm64 tests under qemu: $1_tests ${2:-}"
   local rc=0
   qemu-aarch64-static -L "$sysroot" "$cross/tests/$1_tests" "${@:2}" --gtest_brief=1 >"$cross/$1_tests.log" 2>&1 || rc=$?
   tail -3 "$cross/$1_tests.log"
