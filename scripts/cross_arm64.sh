@@ -55,7 +55,9 @@ arm64_tests() {  # SUITE [GTEST ARGS...]
   tail -3 "$cross/$1_tests.log"
   [ "$rc" -eq 0 ] || { say "FAIL: arm64 $1_tests (log $cross/$1_tests.log)"; exit 1; }
 }
-arm64_tests hogcore
+# (Not the environment-variable test: it starts the program itself, natively, which the
+# emulator does not take over here.)
+arm64_tests hogcore '--gtest_filter=-SimdTargetTest.TheEnvironmentVariableForcesTheProgramsTarget'
 arm64_tests cascade '--gtest_filter=*Simd*:*Evaluator*'
 arm64_tests vision '--gtest_filter=*Simd*'
 rm -f "$cross"/lookout_*.deb
