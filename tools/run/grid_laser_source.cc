@@ -37,8 +37,10 @@ ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate
 
 ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options) {
   auto first_t = std::make_shared<double>(-1);
-  return [read = std::move(read), options, first_t](LaserScan* scan, std::vector<pointing::TruthPerson>* truth,
-                                                    bool* has_truth) {
+  auto scans = std::make_shared<long>(0);
+  return [read = std::move(read), options, first_t, scans](LaserScan* scan, std::vector<pointing::TruthPerson>* truth,
+                                                           bool* has_truth) {
+    if (options.max_scans > 0 && *scans >= options.max_scans) return false;
     truth->clear();
     *has_truth = false;
     const auto silent_since = std::chrono::steady_clock::now();
@@ -50,6 +52,7 @@ ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptio
         return false;
       std::this_thread::sleep_for(std::chrono::duration<double>(options.retry_pause_s));
     }
+    ++*scans;
     if (*first_t < 0) *first_t = scan->timestamp;
     return !(options.duration_s > 0 && scan->timestamp - *first_t > options.duration_s);
   };

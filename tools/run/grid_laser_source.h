@@ -30,14 +30,18 @@ ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate
 
 // Scans of a live sensor: `read` waits (bounded) for the next one and returns false when
 // none came in time. The provider keeps asking until a scan comes, and ends the run after
-// max_silence_s of host time without one, or once duration_s (> 0) of laser time has
-// passed since the first scan. Laser time is the scans' own timestamps. After a failed
+// max_silence_s of host time without one, once duration_s (> 0) of laser time has passed
+// since the first scan, or after max_scans (> 0) scans, whichever comes first. Laser time
+// is the scans' own timestamps. After a failed
 // read it pauses retry_pause_s: a driver waiting to reconnect fails at once, without the
 // pause the loop would spin a core for the whole reconnect interval.
 struct LiveScanOptions {
   double duration_s = 0;     // 0: no limit
   double max_silence_s = 5;
   double retry_pause_s = 0.002;
+  // A count, not a time: how many scans a loop that may skip scans (newest_only) handles
+  // does not depend on how fast the host is (tests; no configuration key).
+  long max_scans = 0;        // 0: no limit
 };
 ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options);
 

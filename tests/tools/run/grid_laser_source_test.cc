@@ -60,6 +60,32 @@ TEST(GridLaserSourceTest, LiveScansEndAfterTheDurationOrASilence) {
   EXPECT_GE(reads, 1);
 }
 
+// max_scans ends the run after that many scans, before asking the sensor for another,
+// whatever the duration allows.
+TEST(GridLaserSourceTest, LiveScansEndAfterMaxScans) {
+  double t = 0.0;
+  int reads = 0;
+  LiveScanOptions o;
+  o.duration_s = 60;
+  o.max_scans = 4;
+  ScanProvider counted = LiveScans(
+      [&](LaserScan* s) {
+        ++reads;
+        s->timestamp = t += 0.025;
+        return true;
+      },
+      o);
+  LaserScan scan;
+  std::vector<pointing::TruthPerson> truth;
+  bool has_truth = true;
+  int scans = 0;
+  while (counted(&scan, &truth, &has_truth)) ++scans;
+  EXPECT_EQ(scans, 4);
+  EXPECT_EQ(reads, 4);
+  EXPECT_FALSE(counted(&scan, &truth, &has_truth));
+  EXPECT_EQ(reads, 4);
+}
+
 // The simulator through the grid: frames carry the scan's time, the robot's pose and the
 // truth, and the walkers of the static scenario are among the moving objects.
 TEST(GridLaserSourceTest, SimulatorFramesFindTheWalkers) {

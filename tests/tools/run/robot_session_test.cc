@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <mutex>
+#include <sstream>
 
 #include "common/atomic_file.h"
 #include "datasets/simulator.h"
@@ -40,10 +41,13 @@ TEST(RobotSessionTest, LogSourceWithEpochTimestampsRunsToItsEnd) {
 
 // laser.source hokuyo: the runtime on a live UTM-30LX, here the emulated one on a
 // pseudo-terminal serving the static scenario's scans in real time. The walker is tracked
-// from the streamed scans and the run ends after duration_s of laser time.
+// from the streamed scans. The run ends after 40 scans handled (a count: a slow host, e.g.
+// under the sanitizers, skips more of the streamed scans (the driver keeps the newest) but
+// handles as many), with 60 s of laser time as a generous deadline.
 TEST(RobotSessionTest, HokuyoSourceRunsOnTheStreamedScans) {
   datasets::SimulatorOptions so;
   so.scenario = datasets::ScenarioKind::kStatic;
+  so.duration_s = 120;
   datasets::Simulator sim(so);
   std::mutex mu;
   devices::HokuyoEmulatorOptions eo;
@@ -59,18 +63,25 @@ TEST(RobotSessionTest, HokuyoSourceRunsOnTheStreamedScans) {
   RobotConfig c;
   c.laser_source = "hokuyo";
   c.hokuyo.device = emulator.slave_path();
-  c.simulator.duration_s = 2.0;
+  c.simulator.duration_s = 60.0;  // the deadline
+  c.live.max_scans = 40;           // the condition
   c.camera_source = "none";
   c.detector_peer = "none";
   const auto dir = testing::ScratchDir("hokuyo");
   c.json = (dir / "c.jsonl").string();
   const SessionResult r = RunRobotSession(c);
   emulator.Stop();
-  // 2 s at 40 Hz, some dropped for newer ones if the loop falls behind.
-  EXPECT_GE(r.summary.cycles, 20);  // a loaded host drops more (newest scan first)
-  EXPECT_LE(r.summary.cycles, 90);
+  EXPECT_EQ(r.summary.cycles, 40);
   const std::string lines = ReadFile(dir / "c.jsonl");
   EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos) << "no track from the streamed scans";
+  // One cycle per streamed scan, none handled twice: the scans' times strictly increase,
+  // and they span at least the 39 scan periods between the first and the last.
+  std::vector<double> times;
+  std::istringstream in(lines);
+  for (std::string line; std::getline(in, line);) times.push_back(nlohmann::json::parse(line).at("t").get<double>());
+  ASSERT_EQ(times.size(), 40u);
+  for (size_t i = 1; i < times.size(); ++i) EXPECT_GT(times[i], times[i - 1]) << i;
+  EXPECT_GE(times.back() - times.front(), 39 * 0.025 * 0.9);
   std::string notes;
   for (const auto& n : r.notes) notes += n + "\n";
   EXPECT_NE(notes.find("UTM-30LX (SCIP 2.0) on " + c.hokuyo.device), std::string::npos) << notes;

@@ -2,18 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <stdexcept>
+
+#include "tests/sanitizer_build.h"
 
 namespace lookout::run {
 namespace {
 
 // A minute of simulated time with a fault every 3 s: every kind hits both devices (the
 // first 12 faults are one round of the bag), every fault is recovered from before the
-// next, memory is sampled and stays flat.
+// next, memory is sampled and stays flat. Under AddressSanitizer the loop computes several
+// times slower, so simulated time runs 5 (not 20) times faster than real time: relative to
+// its sensors the loop is then as fast as in the Release build, and the same counts hold.
 TEST(SoakSessionTest, AShortSoakWithEveryFaultKindRecoversFromEach) {
   SoakOptions o;
   o.simulated_s = 60;
-  o.time_scale = 20;
+  o.time_scale = testing::kUnderAddressSanitizer ? 5 : 20;
   o.faults.first_s = 2;
   o.faults.every_s = 3;
   o.faults.max_duration_s = 1.2;
@@ -34,7 +39,14 @@ TEST(SoakSessionTest, AShortSoakWithEveryFaultKindRecoversFromEach) {
   EXPECT_GT(r.ptu_reconnects, 0);
   EXPECT_GT(r.rss_first_kb, 0);
   EXPECT_GT(r.rss_end_kb, 0);
-  EXPECT_LE(r.rss_growth, 0.10);
+  if (testing::kUnderAddressSanitizer) {
+    // ASan keeps freed blocks in its quarantine (up to 256 MiB), so resident memory grows
+    // without a leak; LeakSanitizer judges leaks in that build instead.
+    std::cout << "resident memory growth not judged under AddressSanitizer (quarantine): "
+              << r.rss_first_kb << " -> " << r.rss_end_kb << " KiB\n";
+  } else {
+    EXPECT_LE(r.rss_growth, 0.10);
+  }
   // The timing criteria (stall, PTU back within one interval) are reported, not asserted:
   // on a loaded machine they are missed now and then (docs/RELIABILITY.md, not done).
   EXPECT_GT(r.stall_bound_s, 0.0);
