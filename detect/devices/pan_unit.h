@@ -24,6 +24,12 @@ class PanUnit {
   virtual double pan_acceleration_rad_s2() const = 0;
   // Base (start-up) speed: speeds up to it change at once (PTU-D46 manual 4.4.5).
   virtual double pan_base_speed_rad_s() const { return 0; }
+  // One cycle of a loop: the ReadPan and CommandPan calls between BeginCycle() and
+  // EndCycle() together wait at most one reply timeout, so that a slow unit delays the
+  // loop's next scan by at most that much (PtuDriver: a call that would start with less
+  // than half of it left fails fast instead, the unit untouched). Default: no budget.
+  virtual void BeginCycle() {}
+  virtual void EndCycle() {}
 };
 
 }  // namespace lookout::devices

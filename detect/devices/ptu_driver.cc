@@ -103,8 +103,25 @@ void PtuDriver::EnsureConnected() {
   if (again) ++reconnects_;
 }
 
+void PtuDriver::BeginCycle() {
+  cycle_deadline_ = line_.Now() + std::chrono::milliseconds(options_.timeout_ms);
+}
+
+void PtuDriver::EndCycle() { cycle_deadline_.reset(); }
+
 std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) {
-  const auto deadline = line_.Now() + std::chrono::milliseconds(timeout_ms);
+  const auto now = line_.Now();
+  auto deadline = now + std::chrono::milliseconds(timeout_ms);
+  if (cycle_deadline_) {
+    // Half the timeout: a call started with less would most likely be cut short, and a
+    // cut-short exchange costs a reconnect; skipped, it is simply retried next cycle.
+    if (*cycle_deadline_ - now < std::chrono::microseconds(options_.timeout_ms * 500L)) {
+      ++budget_skips_;
+      throw PtuTimeout("PTU: '" + command + "' not sent: this cycle's " + std::to_string(options_.timeout_ms) +
+                       " ms are spent");
+    }
+    deadline = std::min(deadline, *cycle_deadline_);
+  }
   // A reply that arrived after an earlier timeout must not answer this command.
   line_.DiscardInput();
   std::string error;
@@ -129,7 +146,8 @@ std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) 
       ++timeouts_;
       Drop();
       throw PtuTimeout("PTU: no reply to '" + command + "' from " + options_.device +
-                       " within " + std::to_string(timeout_ms) + " ms");
+                       " within " + std::to_string(timeout_ms) + " ms" +
+                       (cycle_deadline_ && deadline == *cycle_deadline_ ? " (the cycle's time)" : ""));
     }
     if (w == SerialLine::Wait::kError) {
       Drop();

@@ -11,6 +11,13 @@
 // failure, or for a failed reconnect from its start (when timeout_ms is shorter): a unit
 // that comes back is in use again within one interval (plus the caller's next call).
 //
+// A loop's cycle (PanUnit::BeginCycle/EndCycle) shares one timeout among its calls: every
+// exchange in it, a reconnect's included, waits at most until the cycle's start plus
+// timeout_ms (running out then is a timeout as any other), and one that would start with
+// less than half of timeout_ms left is not started (the call fails fast, not counted as a
+// timeout, the connection kept). So a unit that answers in more than half its timeout
+// gets its ReadPan each cycle and its CommandPan not; one that answers faster, both.
+//
 // Thread safety: none; one thread uses a driver.
 #pragma once
 
@@ -95,9 +102,12 @@ class PtuDriver : public PanUnit {
   double pan_speed_rad_s() const override;
   double pan_acceleration_rad_s2() const override;
   double pan_base_speed_rad_s() const override;
+  void BeginCycle() override;
+  void EndCycle() override;
 
   long timeouts() const { return timeouts_; }
   long reconnects() const { return reconnects_; }
+  long budget_skips() const { return budget_skips_; }  // calls not started: cycle's time spent
 
  private:
   std::string ExchangeOnce(const std::string& command, int timeout_ms);
@@ -111,6 +121,8 @@ class PtuDriver : public PanUnit {
   double speed_steps_, accel_steps_;
   long timeouts_ = 0;
   long reconnects_ = 0;
+  long budget_skips_ = 0;
+  std::optional<SerialLine::Clock::time_point> cycle_deadline_;  // inside a cycle
 };
 
 }  // namespace lookout::devices

@@ -221,6 +221,9 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
     const RobotMotion motion = robot_motion.Update(lf.t, lf.robot);
 
     if (set_time_) set_time_(lf.t);
+    // The cycle's read and command share one reply timeout (PanUnit::BeginCycle): a slow
+    // unit delays the next scan by at most that much.
+    ptu_.BeginCycle();
     if (const auto pan = ptu_.ReadPan()) {
       known_pan = *pan;
       rec.ptu_ok = true;
@@ -330,6 +333,7 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       rec.target_in_view = view.in_view;
       rec.predicted_column = view.column;
     }
+    ptu_.EndCycle();
 
     // Camera frames at camera_rate_hz of laser time.
     cf = CameraFrame{};

@@ -9,7 +9,9 @@
 // FrameDetector (detect/pointing/sources.h), and the PTU as a devices::PanUnit
 // (detect/devices/pan_unit.h).
 // The loop never stops because the PTU does not answer: the cycle goes on with the last
-// known pan and records ptu_ok = false.
+// known pan and records ptu_ok = false. A cycle's ReadPan and CommandPan share one reply
+// timeout (PanUnit::BeginCycle): a command the unit has no time left for is not sent
+// (ptu_ok = false) and is retried the next cycle.
 //
 // Thread safety: a RobotRuntime runs on the calling thread; its sources are used from it.
 #pragma once

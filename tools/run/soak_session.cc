@@ -147,6 +147,8 @@ class TimedPanUnit : public devices::PanUnit {
   double pan_speed_rad_s() const override { return ptu_.pan_speed_rad_s(); }
   double pan_acceleration_rad_s2() const override { return ptu_.pan_acceleration_rad_s2(); }
   double pan_base_speed_rad_s() const override { return ptu_.pan_base_speed_rad_s(); }
+  void BeginCycle() override { ptu_.BeginCycle(); }
+  void EndCycle() override { ptu_.EndCycle(); }
 
  private:
   double Begin() { return clock_.Enter(); }
@@ -266,7 +268,7 @@ nlohmann::json SoakReport::ToJson() const {
                 {"malformed", laser.malformed}, {"timeouts", laser.timeouts},
                 {"reconnects", laser.reconnects}, {"stale", laser.stale}};
   j["ptu"] = {{"timeouts", ptu_timeouts}, {"reconnects", ptu_reconnects},
-              {"failed_cycles", ptu_failed_cycles}};
+              {"failed_cycles", ptu_failed_cycles}, {"budget_skips", ptu_budget_skips}};
   return j;
 }
 
@@ -482,6 +484,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   rep.longest_ptu_call_s = timed_ptu.longest_call_s();
   rep.ptu_timeouts = ptu.timeouts();
   rep.ptu_reconnects = ptu.reconnects();
+  rep.ptu_budget_skips = ptu.budget_skips();
   rep.ptu_failed_cycles = summary.ptu_failures;
   rep.mean_ptu_recovery_s = ptu_recovered ? ptu_recovery_sum / static_cast<double>(ptu_recovered) : 0;
   hokuyo.Close();

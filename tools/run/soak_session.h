@@ -102,6 +102,7 @@ struct SoakReport {
   double rss_growth = 0;       // (end - first) / first
   devices::HokuyoStats laser;
   long ptu_timeouts = 0, ptu_reconnects = 0, ptu_failed_cycles = 0;
+  long ptu_budget_skips = 0;   // PTU calls not started: the cycle's timeout was spent
   std::vector<std::string> failures;  // criteria not met; empty: passed
   bool passed() const { return failures.empty(); }
 

@@ -122,6 +122,53 @@ TEST(PtuDriverTest, MissingDeviceFailsWithItsName) {
   EXPECT_THROW(PtuDriver{bad}, std::invalid_argument);
 }
 
+// A cycle (BeginCycle .. EndCycle) shares one timeout among its calls: a unit that answers
+// in more than half of it (a slow fault) gets its read and not its command, which fails
+// fast without a timeout or a reconnect and is sent once the unit is fast again; outside
+// a cycle the same slow unit takes the command.
+TEST(PtuDriverTest, ACycleSpendsAtMostOneTimeoutOnASlowUnit) {
+  FaultScheduleOptions fo;
+  fo.faults = {{1000, 1000, FaultKind::kSlow, FaultDevice::kPtu, /*delay_s=*/0.25, /*seed=*/3}};
+  JumpClock clock;
+  PtuEmulatorOptions eo;
+  eo.pan = {-2000, 2500, 3000, 20000};
+  eo.clock = clock.fn();
+  eo.faults = std::make_shared<const FaultSchedule>(fo);
+  PtuEmulator emu(eo);
+  emu.Start();
+  PtuDriverOptions o = DriverFor(emu.slave_path());
+  o.timeout_ms = 400;  // the slow replies (0.25 s) are in time, but more than half of it
+  PtuDriver ptu(o);
+  ptu.Connect();
+  ASSERT_TRUE(ptu.CommandPan(ptu.StepsToRadians(100)));
+  EXPECT_EQ(emu.pan_target_steps(), 100);
+
+  clock.JumpTo(1000);  // slow from now on
+  ASSERT_TRUE(ptu.ReadPan());  // (once the emulator's thread has seen the fault begin)
+  for (int cycle = 0; cycle < 2; ++cycle) {
+    ptu.BeginCycle();
+    EXPECT_TRUE(ptu.ReadPan()) << cycle;
+    EXPECT_FALSE(ptu.CommandPan(ptu.StepsToRadians(200))) << cycle;  // not sent
+    ptu.EndCycle();
+    EXPECT_EQ(emu.pan_target_steps(), 100);
+  }
+  EXPECT_EQ(ptu.budget_skips(), 2);
+  EXPECT_EQ(ptu.timeouts(), 0);
+  EXPECT_TRUE(ptu.connected());
+  EXPECT_TRUE(ptu.CommandPan(ptu.StepsToRadians(300)));  // no cycle: its own timeout
+  EXPECT_EQ(emu.pan_target_steps(), 300);
+
+  clock.JumpTo(2001);  // fast again: read and command in one cycle
+  ptu.BeginCycle();
+  EXPECT_TRUE(ptu.ReadPan());
+  EXPECT_TRUE(ptu.CommandPan(ptu.StepsToRadians(200)));
+  ptu.EndCycle();
+  EXPECT_EQ(emu.pan_target_steps(), 200);
+  EXPECT_EQ(ptu.budget_skips(), 2);
+  EXPECT_EQ(ptu.timeouts(), 0);
+  EXPECT_EQ(ptu.reconnects(), 0);
+}
+
 // Each scheduled fault kind (fault_schedule.h) in turn: the unit stops answering usably
 // during the fault, and the driver is back in use (the true pan read) once it is over.
 TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {

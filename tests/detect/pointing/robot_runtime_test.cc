@@ -37,14 +37,26 @@ class CircleLaser : public LaserSource {
 class ModelUnit : public devices::PanUnit {
  public:
   bool CommandPan(double p) override {
+    calls_outside_cycles += !in_cycle;
+    if (refuse_commands > 0) {
+      --refuse_commands;
+      return false;
+    }
     model_.SetTarget(p * 1000);
     ++commands;
     return true;
   }
   std::optional<double> ReadPan() override {
+    calls_outside_cycles += !in_cycle;
     if (silent) return std::nullopt;
     return model_.position() / 1000;
   }
+  void BeginCycle() override {
+    nested_cycles += in_cycle;
+    in_cycle = true;
+    ++cycles;
+  }
+  void EndCycle() override { in_cycle = false; }
   void SetTime(double t) {
     if (t > t_) model_.Advance(t - t_);
     t_ = t;
@@ -52,7 +64,10 @@ class ModelUnit : public devices::PanUnit {
   double pan_speed_rad_s() const override { return 1.5; }
   double pan_acceleration_rad_s2() const override { return 3.0; }
   bool silent = false;
+  int refuse_commands = 0;  // the next ones not taken, as by a PtuDriver out of cycle time
   int commands = 0;
+  int cycles = 0, nested_cycles = 0, calls_outside_cycles = 0;
+  bool in_cycle = false;
 
  private:
   devices::PtuMotionModel model_{{-3000, 3000, 1500, 3000}};  // milliradians
@@ -252,6 +267,34 @@ TEST(RobotRuntimeTest, LoopKeepsRunningWhenThePanUnitIsSilent) {
   const RuntimeSummary s = rt.Run();
   EXPECT_EQ(s.cycles, 120);
   EXPECT_EQ(s.ptu_failures, 120);
+}
+
+// Every cycle's ReadPan and CommandPan lie inside one BeginCycle/EndCycle of the unit (they
+// share its timeout); a command the unit does not take (no time left) is sent again the
+// next cycle, and the cycle records ptu_ok = false.
+TEST(RobotRuntimeTest, EachCyclesPanCallsShareOneCycleOfTheUnit) {
+  CircleLaser laser(120);
+  ModelUnit unit;
+  RobotRuntime rt(Options(PointingRule::kPaper), laser, nullptr, {}, unit, [&](double t) { unit.SetTime(t); });
+  unit.refuse_commands = 3;
+  std::vector<int> commanded, refused;
+  const RuntimeSummary s = rt.Run([&](const CycleRecord& r) {
+    if (!r.pan_command) return;
+    commanded.push_back(r.cycle);
+    if (!r.ptu_ok) refused.push_back(r.cycle);
+  });
+  EXPECT_EQ(s.cycles, 120);
+  EXPECT_EQ(unit.cycles, 120);
+  EXPECT_EQ(unit.nested_cycles, 0);
+  EXPECT_EQ(unit.calls_outside_cycles, 0);
+  EXPECT_FALSE(unit.in_cycle);
+  // The first command and its two retries, in the cycles that follow it, are refused;
+  // the third retry is taken.
+  ASSERT_GE(commanded.size(), 4u);
+  ASSERT_EQ(refused.size(), 3u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(commanded[k], commanded[0] + k) << k;
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(refused[k], commanded[k]) << k;
+  EXPECT_EQ(unit.commands, static_cast<int>(commanded.size()) - 3);
 }
 
 TEST(RobotRuntimeTest, LoopKeepsRunningWithASilentEmulatedPtu) {
