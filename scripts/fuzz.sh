@@ -57,10 +57,18 @@ for t in "${targets[@]}"; do
   seeds=""
   for d in "fuzz/corpus/$t" "fuzz/regressions/$t"; do [ -d "$d" ] && seeds="$seeds $d"; done
   log="$build/findings/$t.log"
+  # The longest input tried. The YAML parser costs per byte (yaml-cpp scans character by
+  # character, and every node is an allocation under ASan): with 64 KiB allowed, the
+  # corpus grows to multi-KiB configurations and robot_config fell from 3 000 to about
+  # 200 executions/s. Every key fits in 1 KiB (the seeds: one per section and all.yml).
+  case "$t" in
+    robot_config) max_len=1024 ;;
+    *) max_len=65536 ;;
+  esac
   start=$(date +%s)
   set +e
   "$build/fuzz/${t}_fuzzer" -runs="$runs" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$found/" -print_final_stats=1 \
+    -rss_limit_mb=2048 -max_len="$max_len" -artifact_prefix="$found/" -print_final_stats=1 \
     "$work" $seeds >"$log" 2>&1
   rc=$?
   set -e

@@ -1,0 +1,3 @@
+output:
+  summary: run-summary.json
+  render_every: 25
