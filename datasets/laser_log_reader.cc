@@ -236,6 +236,9 @@ std::string LaserLogReport::Summary() const {
     s << scans << " scans (ROS bag, " << lines << " records), " << ignored << " messages of other topics, "
       << skipped << " records skipped, " << invalid_ranges << " NaN/inf/non-positive readings"
       << (truncated ? ", TRUNCATED" : "");
+    if (!poses.empty()) s << ", poses from " << poses;
+    if (!mount_from.empty()) s << ", mount from " << mount_from;
+    if (outside_poses) s << ", " << outside_poses << " scans outside the poses' time span dropped";
     return s.str();
   }
   s << scans << " scans, " << odometry << " odometry records, " << skipped << " lines skipped"

@@ -38,6 +38,12 @@ struct LaserLogReadOptions {
   Pose2D mount;                      // laser pose in the robot frame
   bool apply_mount_to_robotlaser = false;  // see the header comment
   std::string ros_topic;                   // ROS bags: the LaserScan topic (empty: the only one)
+  // ROS bags, the robot poses (datasets/ros_bag_reader.h): auto (nav_msgs/Odometry, else
+  // /tf ros_odom_frame -> ros_base_frame, else none), odom, tf or none (the origin).
+  std::string ros_pose = "auto";
+  std::string ros_odom_topic;              // empty: the bag's only nav_msgs/Odometry topic
+  std::string ros_odom_frame = "odom";
+  std::string ros_base_frame = "base_link";  // with odometry: its child_frame_id instead
   int max_problems_kept = 20;
 };
 
@@ -53,6 +59,9 @@ struct LaserLogReport {
   int64_t bad_pose = 0;       // non-finite pose values
   int64_t invalid_ranges = 0; // NaN, inf, negative or zero readings kept as invalid/no return
   bool truncated = false;     // the file ended inside a record or a gzip stream broke
+  std::string poses;          // ROS bags: where the robot poses came from (empty: none, the origin)
+  std::string mount_from;     // ROS bags: "tf base -> laser" when the mount is the bag's
+  int64_t outside_poses = 0;  // ROS bags: scans dropped, outside the time span of the poses
   std::vector<std::string> problems;  // the first max_problems_kept, "file:line: reason"
 
   std::string Summary() const;  // one line: counts of what was read and skipped

@@ -8,6 +8,7 @@
 #include <boost/iostreams/filtering_stream.hpp>
 #include <lz4frame.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -69,6 +70,39 @@ class Cursor {
     i_ += k;
     return true;
   }
+  bool F64(double* v) {
+    if (n_ - i_ < 8) return false;
+    std::memcpy(v, p_ + i_, 8);
+    i_ += 8;
+    return true;
+  }
+  bool String(std::string* v) {
+    uint32_t len;
+    if (!U32(&len) || n_ - i_ < len) return false;
+    v->assign(p_ + i_, len);
+    i_ += len;
+    return true;
+  }
+  // std_msgs/Header: seq, stamp, frame_id (a leading '/', old tf's, is dropped).
+  bool Header(double* stamp, std::string* frame) {
+    uint32_t seq, sec, nsec;
+    if (!U32(&seq) || !U32(&sec) || !U32(&nsec) || !String(frame)) return false;
+    *stamp = sec + 1e-9 * nsec;
+    if (!frame->empty() && frame->front() == '/') frame->erase(0, 1);
+    return true;
+  }
+  // geometry_msgs Point/Vector3 then Quaternion, as a planar pose (yaw of the rotation).
+  bool PlanarPose(Pose2D* pose) {
+    double x, y, z, qx, qy, qz, qw;
+    if (!F64(&x) || !F64(&y) || !F64(&z) || !F64(&qx) || !F64(&qy) || !F64(&qz) || !F64(&qw)) return false;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(qx) || !std::isfinite(qy) || !std::isfinite(qz) ||
+        !std::isfinite(qw))
+      return false;
+    pose->x = x;
+    pose->y = y;
+    pose->theta = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
+    return true;
+  }
   bool Floats(uint32_t count, std::vector<float>* out) {
     if ((n_ - i_) / 4 < count) return false;
     out->resize(count);
@@ -80,6 +114,15 @@ class Cursor {
  private:
   const char* p_;
   size_t n_, i_ = 0;
+};
+
+struct StampedPose {
+  double t = 0;
+  Pose2D pose;
+};
+struct OdometrySeries {
+  std::string child;  // child_frame_id of the first message: the robot's base frame
+  std::vector<StampedPose> poses;
 };
 
 class BagParser {
@@ -155,6 +198,7 @@ class BagParser {
     out.topic = topic;
     out.log = std::move(log_);
     out.log.scans = std::move(it->second);
+    ApplyPoses(topic, &out.log);
     out.log.report.scans = static_cast<int64_t>(out.log.scans.size());
     // Messages of the other topics were read but are not this log's.
     for (const auto& t : topics_)
@@ -318,30 +362,192 @@ class BagParser {
     }
     for (auto& t : topics_)
       if (t.name == conn->second.topic) ++t.messages;
-    if (conn->second.type != "sensor_msgs/LaserScan") return;
-    // Only the chosen topic is kept when one was named (a multi-laser bag's others cost
-    // memory for nothing).
-    if (!options_.ros_topic.empty() && conn->second.topic != options_.ros_topic) return;
     double record_time = 0;
     if (const auto t = fields.find("time"); t != fields.end() && t->second.size() == 8)
       record_time = U32(t->second.data()) + 1e-9 * U32(t->second.data() + 4);
+    const std::string& type = conn->second.type;
+    if (type == "nav_msgs/Odometry") return Odometry(at, conn->second.topic, data, record_time);
+    if (type == "tf2_msgs/TFMessage" || type == "tf/tfMessage")
+      return Transforms(at, conn->second.topic, data, record_time);
+    if (type != "sensor_msgs/LaserScan") return;
+    // Only the chosen topic is kept when one was named (a multi-laser bag's others cost
+    // memory for nothing).
+    if (!options_.ros_topic.empty() && conn->second.topic != options_.ros_topic) return;
     lookout::LaserScan s;
-    if (!LaserScan(data, record_time, &s)) {
+    std::string frame;
+    if (!LaserScan(data, record_time, &s, &frame)) {
       ++log_.report.skipped;
       Problem(at, "message on " + conn->second.topic + " does not parse as a sensor_msgs/LaserScan (" +
                       std::to_string(data.size()) + " bytes)");
       return;
     }
     for (float r : s.ranges) log_.report.invalid_ranges += !(std::isfinite(r) && r > 0);
+    if (laser_frames_[conn->second.topic].empty()) laser_frames_[conn->second.topic] = frame;
     scans_[conn->second.topic].push_back(std::move(s));
   }
 
-  bool LaserScan(std::string_view data, double record_time, lookout::LaserScan* s) const {
+  void Odometry(uint64_t at, const std::string& topic, std::string_view data, double record_time) {
     Cursor cur(data.data(), data.size());
-    uint32_t seq, sec, nsec, frame_len, n, m;
+    StampedPose p;
+    std::string frame, child;
+    if (!cur.Header(&p.t, &frame) || !cur.String(&child) || !cur.PlanarPose(&p.pose)) {
+      ++log_.report.skipped;
+      Problem(at, "message on " + topic + " does not parse as a nav_msgs/Odometry (" + std::to_string(data.size()) +
+                      " bytes)");
+      return;
+    }
+    if (p.t == 0) p.t = record_time;
+    if (!child.empty() && child.front() == '/') child.erase(0, 1);
+    OdometrySeries& o = odometry_[topic];
+    if (o.child.empty()) o.child = child;
+    o.poses.push_back(p);
+  }
+
+  void Transforms(uint64_t at, const std::string& topic, std::string_view data, double record_time) {
+    Cursor cur(data.data(), data.size());
+    uint32_t n = 0;
+    bool ok = cur.U32(&n);
+    for (uint32_t i = 0; ok && i < n; ++i) {
+      StampedPose p;
+      std::string parent, child;
+      ok = cur.Header(&p.t, &parent) && cur.String(&child) && cur.PlanarPose(&p.pose);
+      if (!ok) break;
+      if (p.t == 0) p.t = record_time;
+      if (!child.empty() && child.front() == '/') child.erase(0, 1);
+      if (topic == "/tf_static") static_tf_[child] = {parent, p.pose};
+      else tf_[{parent, child}].push_back(p);
+    }
+    if (!ok) {
+      ++log_.report.skipped;
+      Problem(at, "message on " + topic + " does not parse as a tf2_msgs/TFMessage (" + std::to_string(data.size()) +
+                      " bytes)");
+    }
+  }
+
+  // The robot poses (odometry or /tf) and the laser mount (options, or the bag's tf) on
+  // the chosen topic's scans; see the header.
+  void ApplyPoses(const std::string& topic, LaserLog* log) {
+    const std::string mode = options_.ros_pose.empty() ? "auto" : options_.ros_pose;
+    if (mode != "auto" && mode != "odom" && mode != "tf" && mode != "none")
+      throw std::invalid_argument("pose source '" + mode + "': expected auto, odom, tf or none");
+    std::string base = options_.ros_base_frame;
+    const std::vector<StampedPose>* series = nullptr;
+    LaserLogReport& report = log->report;
+    if (mode == "auto" || mode == "odom") {
+      const OdometrySeries* odom = nullptr;
+      std::string odom_topic = options_.ros_odom_topic;
+      if (!odom_topic.empty()) {
+        const auto it = odometry_.find(odom_topic);
+        if (it == odometry_.end() || it->second.poses.empty())
+          throw std::runtime_error(name_ + ": no nav_msgs/Odometry messages on topic '" + odom_topic + "'");
+        odom = &it->second;
+      } else if (odometry_.size() == 1) {
+        odom_topic = odometry_.begin()->first;
+        odom = &odometry_.begin()->second;
+      } else if (odometry_.size() > 1) {
+        std::string list;
+        for (const auto& [t, o] : odometry_) list += (list.empty() ? "" : ", ") + t;
+        throw std::runtime_error(name_ + ": several nav_msgs/Odometry topics: " + list + "; choose one (--odom-topic)");
+      }
+      if (odom) {
+        series = &odom->poses;
+        if (!odom->child.empty()) base = odom->child;
+        report.poses = odom_topic + " (nav_msgs/Odometry)";
+      } else if (mode == "odom") {
+        throw std::runtime_error(name_ + ": no nav_msgs/Odometry topic (the robot poses; --pose-source tf or none)");
+      }
+    }
+    if (!series && (mode == "auto" || mode == "tf")) {
+      const auto it = tf_.find({options_.ros_odom_frame, base});
+      if (it != tf_.end() && !it->second.empty()) {
+        series = &it->second;
+        report.poses = "/tf " + options_.ros_odom_frame + " -> " + base;
+      } else if (mode == "tf") {
+        throw std::runtime_error(name_ + ": no /tf transform " + options_.ros_odom_frame + " -> " + base +
+                                 " (the robot poses)");
+      }
+    }
+    // The mount: the options' unless they are the identity, then the bag's tf from the
+    // base frame to the scans' frame (static transforms, else the latest of /tf).
+    Pose2D mount = options_.mount;
+    const std::string& laser_frame = laser_frames_[topic];
+    if (mount.x == 0 && mount.y == 0 && mount.theta == 0 && !laser_frame.empty() && laser_frame != base) {
+      Pose2D m;
+      std::string frame = laser_frame;
+      for (int hop = 0; hop < 16 && frame != base; ++hop) {
+        std::string parent;
+        Pose2D step;
+        if (const auto st = static_tf_.find(frame); st != static_tf_.end()) {
+          parent = st->second.first;
+          step = st->second.second;
+        } else {
+          for (const auto& [edge, poses] : tf_)
+            if (edge.second == frame && !poses.empty()) {
+              parent = edge.first;
+              step = poses.back().pose;
+            }
+        }
+        if (parent.empty() || parent == options_.ros_odom_frame) break;
+        m = step.Compose(m);
+        frame = parent;
+      }
+      if (frame == base) {
+        mount = m;
+        report.mount_from = "tf " + base + " -> " + laser_frame;
+      }
+    }
+    std::vector<lookout::LaserScan> kept;
+    kept.reserve(log->scans.size());
+    std::vector<StampedPose> sorted;
+    if (series) {
+      sorted = *series;
+      std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+    }
+    for (auto& scan : log->scans) {
+      scan.robot_pose = {0, 0, 0};
+      if (series && !PoseAt(sorted, scan.timestamp, &scan.robot_pose)) {
+        ++report.outside_poses;
+        continue;
+      }
+      scan.laser_pose = scan.robot_pose.Compose(mount);
+      kept.push_back(std::move(scan));
+    }
+    log->scans = std::move(kept);
+    if (log->scans.empty())
+      throw std::runtime_error(name_ + ": no LaserScan on topic '" + topic + "' falls within the time span of the poses (" +
+                               report.poses + ")");
+  }
+
+  // The pose at time t, linear between the two poses around it (theta along the shorter
+  // way); at an end, the end's pose when it is at most kPoseEndSlack_s away.
+  static constexpr double kPoseEndSlack_s = 0.1;
+  static bool PoseAt(const std::vector<StampedPose>& poses, double t, Pose2D* out) {
+    const auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const StampedPose& p, double v) { return p.t < v; });
+    if (it == poses.end()) {
+      if (t - poses.back().t > kPoseEndSlack_s) return false;
+      *out = poses.back().pose;
+      return true;
+    }
+    if (it->t == t || it == poses.begin()) {
+      if (it->t - t > kPoseEndSlack_s) return false;
+      *out = it->pose;
+      return true;
+    }
+    const StampedPose& a = *(it - 1);
+    const StampedPose& b = *it;
+    const double f = (t - a.t) / (b.t - a.t);
+    out->x = a.pose.x + f * (b.pose.x - a.pose.x);
+    out->y = a.pose.y + f * (b.pose.y - a.pose.y);
+    out->theta = Pose2D::NormalizeAngle(a.pose.theta + f * Pose2D::NormalizeAngle(b.pose.theta - a.pose.theta));
+    return true;
+  }
+
+  bool LaserScan(std::string_view data, double record_time, lookout::LaserScan* s, std::string* frame) const {
+    Cursor cur(data.data(), data.size());
+    uint32_t seq, sec, nsec, n, m;
     float angle_min, angle_max, increment, time_increment, scan_time, range_min, range_max;
-    if (!cur.U32(&seq) || !cur.U32(&sec) || !cur.U32(&nsec) || !cur.U32(&frame_len) || !cur.Skip(frame_len))
-      return false;
+    if (!cur.U32(&seq) || !cur.U32(&sec) || !cur.U32(&nsec) || !cur.String(frame)) return false;
+    if (!frame->empty() && frame->front() == '/') frame->erase(0, 1);
     if (!cur.F32(&angle_min) || !cur.F32(&angle_max) || !cur.F32(&increment) || !cur.F32(&time_increment) ||
         !cur.F32(&scan_time) || !cur.F32(&range_min) || !cur.F32(&range_max))
       return false;
@@ -372,6 +578,10 @@ class BagParser {
   std::map<uint32_t, Conn> conns_;
   std::vector<RosBagTopic> topics_;
   std::map<std::string, std::vector<lookout::LaserScan>> scans_;
+  std::map<std::string, std::string> laser_frames_;  // topic -> frame_id of its first scan
+  std::map<std::string, OdometrySeries> odometry_;   // topic -> its poses
+  std::map<std::pair<std::string, std::string>, std::vector<StampedPose>> tf_;  // (parent, child) on /tf
+  std::map<std::string, std::pair<std::string, Pose2D>> static_tf_;  // child -> (parent, pose) on /tf_static
 };
 
 }  // namespace

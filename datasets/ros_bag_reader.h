@@ -1,6 +1,10 @@
-// Reads sensor_msgs/LaserScan messages from a ROS1 bag (format 2.0) without ROS: the
-// recordings robots running ROS make (the paper's system is ROS based), read directly
-// instead of through a CARMEN export.
+// Reads sensor_msgs/LaserScan messages from a ROS1 bag (format 2.0) without ROS, with the
+// robot's poses from nav_msgs/Odometry or /tf and the laser's mount from /tf_static or
+// /tf: the recordings robots running ROS make (the paper's system is ROS based), read
+// directly instead of through a CARMEN export. Hand-written rather than rosbag_storage:
+// it needs no ROS install (the program and its tests build everywhere), steps over
+// damaged stretches and cut-off files, and is tested against bags Debian's rosbag writes
+// (tests/datasets/ros_bag_reader_test.cc, tests/tools/track_command_test.cc).
 //
 // Format (wiki.ros.org/Bags/Format/2.0): "#ROSBAG V2.0\n", then records, each
 // <int32 header_len><header: <int32 len>name=value ...><int32 data_len><data>. Read here:
@@ -13,8 +17,21 @@
 // LaserScan -> LaserScan: start_angle = angle_min, angle_increment, min/max_range
 // = range_min/range_max, ranges as recorded (REP 117: +inf no return, -inf and NaN
 // invalid; LaserScan::Kind applies the same rules and treats readings >= range_max
-// as no return), timestamp = header.stamp (the record's time when the stamp is 0). A bag
-// has no odometry here: the robot is at the origin and the laser pose is the mount.
+// as no return), timestamp = header.stamp (the record's time when the stamp is 0).
+//
+// Poses (options.ros_pose; the yaw of each quaternion, the planar part of each pose):
+//  - auto: the nav_msgs/Odometry topic (options.ros_odom_topic, or the bag's only one;
+//    several and none chosen is an error that lists them), whose child_frame_id is the
+//    robot's base frame; else the /tf transforms ros_odom_frame -> ros_base_frame
+//    ("odom" -> "base_link"); else none;
+//  - odom, tf: only that one (an error when the bag has none); none: the origin.
+//  The robot pose of a scan is the poses' linear interpolation at its timestamp (theta the
+//  shorter way round), the nearest end's within 0.1 s of either end; scans outside are
+//  dropped (report.outside_poses). Without poses the robot is at the origin.
+// Mount: options.mount unless it is the identity; then, when the bag has it, the chain of
+// transforms from the base frame to the scans' header.frame_id (tf2_msgs/TFMessage on
+// /tf_static, else the latest on /tf), composed in the plane; else the identity. The
+// laser pose of a scan is robot pose ∘ mount. report.poses / mount_from say which.
 //
 // Topic: options.topic, or the bag's only LaserScan topic; several and none chosen is an
 // error that lists them. Bad input never throws past the opening: a message that does not

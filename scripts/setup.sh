@@ -18,6 +18,8 @@ packages=(
   libboost-program-options-dev libboost-iostreams-dev libboost-dev
   nlohmann-json3-dev libyaml-cpp-dev zlib1g-dev libbz2-dev liblz4-dev
   libgtest-dev libgmock-dev python3-numpy
+  # Debian's rosbag and message modules: the tests write ROS1 bags with odometry and tf
+  python3-rosbag python3-sensor-msgs python3-nav-msgs python3-tf2-msgs python3-geometry-msgs
 )
 missing=()
 for p in "${packages[@]}"; do

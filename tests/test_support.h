@@ -52,6 +52,15 @@ struct CommandResult {
 // `env` (shell assignments, e.g. "LOOKOUT_SIMD=avx2") in its environment.
 CommandResult RunLookout(const std::string& args, const std::string& env = "");
 
+// The built `lookout` program started in the background with `args` (one argument each,
+// no shell), its stdout and stderr into `log`; the child's pid (-1: it could not start).
+// End it with kill() and collect it with WaitForExit.
+pid_t SpawnLookout(const std::vector<std::string>& args, const std::filesystem::path& log);
+// Waits up to timeout_s for the child `pid` to end; its exit status (WEXITSTATUS), 128 +
+// the signal when a signal killed it, or -1 when it was still running (it is then killed
+// with SIGKILL and collected).
+int WaitForExit(pid_t pid, double timeout_s);
+
 // The subcommands `lookout --help` lists, in its order; the two-word ones ("bench hog")
 // as two words, as they are typed.
 std::vector<std::string> ListedCommands();

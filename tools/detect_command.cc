@@ -1,8 +1,9 @@
 // `lookout detect`: the runtime pedestrian detector on an image, a folder of images, a
 // video file or a camera index. Writes annotated images (or an annotated video) with
-// --out, JSON lines of detections with --json; the last line printed is "N frames/s",
-// the detector's own rate (decoding and drawing excluded; the end-to-end rate is the
-// line before).
+// --out, JSON lines of detections with --jsonl (written and flushed frame by frame; '-':
+// stdout, the report lines then go to stderr); the last line printed is "N frames/s", the
+// detector's own rate (decoding and drawing excluded; the end-to-end rate is the line
+// before). SIGINT / SIGTERM stop after the frame in progress, with the report printed.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -18,9 +19,11 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "common/output_stream.h"
 #include "tools/command.h"
 #include "tools/detector_flags.h"
 #include "tools/hog_flags.h"
+#include "tools/interrupt.h"
 
 namespace {
 
@@ -116,7 +119,7 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
       ("input", po::value(&input)->required(), "PATH: image, folder of images, video file or camera index")
       ("max-frames", po::value(&max_frames)->default_value(0), "stop after N frames [frames] (0: all)")
       ("size", po::value(&size), "WxH: resize frames first [px] (572x434: the paper's size)")
-      ("jsonl", po::value(&json_path), "FILE: write JSON lines of detections, one line per frame")
+      ("jsonl", po::value(&json_path), "FILE: write JSON lines of detections, one line per frame, as they come ('-': stdout)")
       ("out", po::value(&out_dir), "DIR: folder for annotated images (or detections.avi for a video)");
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
@@ -133,7 +136,11 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
   const auto detector = lookout::tools::MakeDetector(vm, &rule);
   FrameSource source(input);
   if (!out_dir.empty()) fs::create_directories(out_dir);
-  std::string jsonl;
+  lookout::LineWriter jsonl;
+  if (!json_path.empty()) jsonl = lookout::LineWriter(json_path);
+  // The report goes where the JSON lines do not.
+  std::FILE* report = lookout::IsStandardOutput(json_path) ? stderr : stdout;
+  lookout::tools::InstallInterruptHandler();
   cv::VideoWriter writer;
   cv::Mat frame;
   std::string name;
@@ -141,7 +148,8 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
   int64_t detections = 0;
   double detect_s = 0;
   const auto start = std::chrono::steady_clock::now();
-  while ((max_frames == 0 || frames < max_frames) && source.Next(&frame, &name)) {
+  while ((max_frames == 0 || frames < max_frames) && !lookout::tools::Interrupted() &&
+         source.Next(&frame, &name)) {
     if (w > 0) cv::resize(frame, frame, {w, h}, 0, 0, cv::INTER_AREA);
     const auto t0 = std::chrono::steady_clock::now();
     const auto dets = detector.Detect(frame);
@@ -156,7 +164,7 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
         line["detections"].push_back({{"x", d.box.x}, {"y", d.box.y}, {"w", d.box.width},
                                       {"h", d.box.height}, {"score", d.score},
                                       {"scale", d.scale}});
-      jsonl += line.dump() + "\n";
+      jsonl.Write(line.dump());
     }
     if (!out_dir.empty()) {
       Draw(frame, dets);
@@ -175,15 +183,15 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
     }
   }
   if (frames == 0) throw std::runtime_error(input + ": no frame could be read");
-  if (!json_path.empty()) lookout::WriteFileAtomically(json_path, jsonl);
+  if (lookout::tools::Interrupted()) std::fprintf(stderr, "interrupted after %d frames\n", frames);
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%d frames, %lld detections, rule %s, %d thread(s)%s\n", frames,
+  std::fprintf(report, "%d frames, %lld detections, rule %s, %d thread(s)%s\n", frames,
               (long long)detections, rule == lookout::cascade::CascadeRule::kWeighted ? "weighted" : "classical",
               detector.options().threads,
               source.skipped() ? (", " + std::to_string(source.skipped()) + " skipped").c_str() : "");
   if (rule == lookout::cascade::CascadeRule::kWeighted)
-    std::printf("weighted score: %s\n", lookout::cascade::WeightedScoreName(detector.cascade()->weighted_score()));
-  std::printf("end to end (decode, resize, detect, write): %.1f frames/s\n", frames / total_s);
-  std::printf("%.1f frames/s\n", frames / detect_s);
+    std::fprintf(report, "weighted score: %s\n", lookout::cascade::WeightedScoreName(detector.cascade()->weighted_score()));
+  std::fprintf(report, "end to end (decode, resize, detect, write): %.1f frames/s\n", frames / total_s);
+  std::fprintf(report, "%.1f frames/s\n", frames / detect_s);
   return 0;
 }

@@ -7,6 +7,7 @@
 #include "tools/run/robot_config.h"
 #include "tools/run/robot_session.h"
 #include "tools/command.h"
+#include "tools/interrupt.h"
 
 LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, camera fusion") {
   namespace po = lookout::tools::po;
@@ -21,8 +22,8 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("config", po::value(&config_file), "FILE: robot configuration (YAML; lookout run --print-config writes every key)")
       ("scenario", po::value(&scenario), "static|moving|crowded|loop: the simulated robot (simulator, its camera, emulated PTU, shipped model)")
       ("people-crops", po::value(&crops), "FILE: crop list (as in ../shared/datasets) for the simulated camera")
-      ("jsonl", po::value(&json), "FILE: per-cycle JSON lines")
-      ("summary", po::value(&summary), "FILE: the summary, one JSON document")
+      ("jsonl", po::value(&json), "FILE: per-cycle JSON lines, written as the run goes ('-': stdout)")
+      ("summary", po::value(&summary), "FILE: the summary, one JSON document ('-': stdout)")
       ("render", po::value(&render), "DIR: folder for side-by-side PNG renders")
       ("rule", po::value(&rule), "pointing rule: paper|predictive (overrides the config)")
       ("column-model", po::value(&column_model), "linear|pinhole (overrides the config)")
@@ -113,10 +114,14 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     return 0;
   }
 
+  // SIGINT / SIGTERM end the run after the cycle in progress; the lines written so far
+  // and the summary stay (a second signal ends the program at once).
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());
-  const lr::SessionResult r = lr::RunRobotSession(c, console.Callback());
+  const lr::SessionResult r = lr::RunRobotSession(c, console.Callback(), lookout::tools::InterruptStop());
   console.Finish();
   for (const auto& n : r.notes) std::cerr << "note: " << n << "\n";
-  std::cout << r.summary_json.dump(2) << "\n";
+  // The summary is printed on stdout, unless stdout already carries JSON (--jsonl - or
+  // --summary -): then on stderr, or not again.
+  if (c.summary != "-") (c.json == "-" ? std::cerr : std::cout) << r.summary_json.dump(2) << "\n";
   return 0;
 }

@@ -16,6 +16,7 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "common/output_stream.h"
 #include "datasets/laser_ground_truth.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
@@ -25,6 +26,7 @@
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
 #include "tools/command.h"
+#include "tools/interrupt.h"
 
 namespace {
 
@@ -65,11 +67,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
-      ("log", po::value(&log_path)->required(), "FILE: laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag of sensor_msgs/LaserScan)")
+      ("log", po::value(&log_path)->required(), "FILE: laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag: sensor_msgs/LaserScan, poses from nav_msgs/Odometry or /tf, the mount from /tf_static)")
       ("topic", po::value(&read.ros_topic), "ROS bag: the LaserScan topic (default: the bag's only one)")
+      ("pose-source", lookout::tools::Defaulted(&read.ros_pose), "ROS bag: robot poses from auto | odom (nav_msgs/Odometry) | tf (odom -> base_link) | none (the origin)")
+      ("odom-topic", po::value(&read.ros_odom_topic), "ROS bag: the nav_msgs/Odometry topic (default: the bag's only one)")
       ("gt", po::value(&gt_path), "FILE: ground-truth CSV (scan_index, x_odom,y_odom or x_laser,y_laser)")
-      ("json", po::value(&json_path), "FILE: write the metrics as one JSON document")
-      ("jsonl", po::value(&objects_path), "FILE: write per-scan moving objects as JSON lines ('-': stdout)")
+      ("json", po::value(&json_path), "FILE: write the metrics as one JSON document ('-': stdout)")
+      ("jsonl", po::value(&objects_path), "FILE: write per-scan moving objects as JSON lines, scan by scan ('-': stdout)")
       ("render", po::value(&render_dir), "DIR: write PNG frames of the grid into this folder")
       ("video", po::value(&video_path), "FILE: write the rendered frames as an MJPG .avi")
       ("render-every", lookout::tools::Defaulted(&render_every), "render every Nth scan [scans]")
@@ -79,7 +83,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
       ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
-      ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags [m, m, deg]")
+      ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
       ("origin", po::value(&origin_text), "x0,y0: grid corner [m] (default: the first laser pose minus half the size)")
       ("width", lookout::tools::Defaulted(&g.width_m), "grid width [m]")
       ("height", lookout::tools::Defaulted(&g.height_m), "grid height [m]")
@@ -145,6 +149,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     const auto v = ParseList("roi", roi_text, 4);
     score.roi = Eigen::Vector4d(v[0], v[1], v[2], v[3]);
   }
+  if (read.ros_pose != "auto" && read.ros_pose != "odom" && read.ros_pose != "tf" && read.ros_pose != "none")
+    throw lookout::tools::UsageError("--pose-source '" + read.ros_pose + "': expected auto, odom, tf or none");
   if (!mount_text.empty()) {
     const auto v = ParseList("mount-deg", mount_text, 3);
     read.mount = {v[0], v[1], v[2] * std::numbers::pi / 180};
@@ -194,20 +200,20 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   pipeline_options.objects = m;
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
-  std::ofstream objects_file;
-  std::ostream* objects = nullptr;
-  if (objects_path == "-") objects = &std::cout;
-  else if (!objects_path.empty()) {
-    objects_file.open(objects_path);
-    if (!objects_file) throw std::runtime_error(objects_path + ": cannot write");
-    objects = &objects_file;
-  }
+  lookout::LineWriter objects;
+  if (!objects_path.empty()) objects = lookout::LineWriter(objects_path);
+  // The report lines go to stderr when stdout carries JSON.
+  std::ostream& report = lookout::IsStandardOutput(objects_path) || lookout::IsStandardOutput(json_path)
+                             ? std::cerr : std::cout;
+  // SIGINT / SIGTERM: stop after the scan in progress; the metrics cover the scans read.
+  lookout::tools::InstallInterruptHandler();
   cv::VideoWriter video;
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
   int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0;
-  for (size_t k = 0; k < log.scans.size(); ++k) {
+  size_t processed = 0;
+  for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
     const auto t0 = std::chrono::steady_clock::now();
     const lg::MovingDetection& det = pipeline.Process(scan);
@@ -220,7 +226,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       centroids.push_back(o.centroid);
       if (static_map.NearStatic(o.centroid, static_radius)) ++static_false;
     }
-    if (objects) {
+    if (objects.is_open()) {
       nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp},
                              {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
@@ -230,7 +236,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
                        {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}}});
-      *objects << line.dump() << "\n";
+      objects.Write(line.dump());
     }
     if (gt) {
       const auto it = gt->by_scan.find(static_cast<int64_t>(k));
@@ -259,18 +265,20 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ++frames;
     }
   }
-  const double n = static_cast<double>(log.scans.size());
-  const double rate = busy_s > 0 ? n / busy_s : 0.0;
-  std::cout << log.scans.size() << " scans, " << rate << " scans/s (grid + moving objects, one thread), "
+  const bool interrupted = processed < log.scans.size();
+  if (interrupted) std::cerr << "interrupted after " << processed << " of " << log.scans.size() << " scans\n";
+  const double n = static_cast<double>(std::max<size_t>(processed, 1));
+  const double rate = busy_s > 0 ? processed / busy_s : 0.0;
+  report << processed << " scans, " << rate << " scans/s (grid + moving objects, one thread), "
             << total_objects / n << " objects/scan, " << static_false / n
             << " objects/scan on static structure";
-  if (skipped_pose) std::cout << ", " << skipped_pose << " scans skipped (laser outside the grid)";
-  if (frames) std::cout << ", " << frames << " frames rendered";
-  std::cout << "\n";
+  if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
+  if (frames) report << ", " << frames << " frames rendered";
+  report << "\n";
   nlohmann::json j;
   if (gt) {
     const auto s = scorer.Result();
-    std::cout << "precision " << s.precision << " recall " << s.recall << " f1 " << s.f1
+    report << "precision " << s.precision << " recall " << s.recall << " f1 " << s.f1
               << " median error " << s.median_position_error_m << " m over " << s.scored_scans
               << " scored scans (match radius " << score.match_radius_m << " m)\n";
     j["precision"] = Number(s.precision);
@@ -286,7 +294,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     j["scored_scans"] = 0;
   }
   j["match_radius_m"] = score.match_radius_m;
-  j["scans"] = log.scans.size();
+  j["scans"] = processed;
+  j["interrupted"] = interrupted;
   j["scans_per_second"] = rate;
   j["objects_per_scan"] = total_objects / n;
   j["static_false_objects_per_scan"] = static_false / n;
@@ -302,6 +311,6 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
-  if (!json_path.empty()) lookout::WriteFileAtomically(json_path, j.dump(2) + "\n");
+  if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");
   return 0;
 }

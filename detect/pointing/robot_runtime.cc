@@ -183,7 +183,7 @@ std::vector<cv::Rect> RobotRuntime::Detect(const cv::Mat& image, const TargetVie
 }
 
 RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& on_cycle,
-                                 const ProgressCallback& progress) {
+                                 const ProgressCallback& progress, const std::function<bool()>& stop) {
   RuntimeSummary s;
   grid::ObjectTracker tracker(options_.tracker);
   const auto wall0 = Clock::now();
@@ -206,6 +206,10 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
 
   for (;;) {
     if (options_.max_cycles > 0 && s.cycles >= options_.max_cycles) break;
+    if (stop && stop()) {
+      s.stopped = true;
+      break;
+    }
     auto t0 = Clock::now();
     if (!laser_.Next(&lf)) break;
     s.laser_seconds += Since(t0);

@@ -150,6 +150,7 @@ struct RuntimeSummary {
   double detect_seconds = 0;       // time in the detector
   double camera_seconds = 0;       // time grabbing frames
   double laser_seconds = 0;        // time in the laser source (simulation, grid)
+  bool stopped = false;            // Run's stop callback ended the run
 
   double target_correct_fraction() const;
   double target_in_view_fraction() const;
@@ -166,8 +167,12 @@ class RobotRuntime {
                FrameDetector detector, devices::PanUnit& ptu,
                std::function<void(double)> set_time = {});
 
+  // Runs until the laser source ends, max_cycles, or `stop` (when given; polled before
+  // each cycle, e.g. a flag a signal handler sets) returns true; the summary then covers
+  // the cycles run (RuntimeSummary::stopped says so).
   RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
-                     const ProgressCallback& progress = {});
+                     const ProgressCallback& progress = {},
+                     const std::function<bool()>& stop = {});
 
   const CameraGeometry& camera_geometry() const { return geometry_; }
 

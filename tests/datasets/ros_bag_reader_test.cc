@@ -129,9 +129,9 @@ std::filesystem::path Write(const std::string& bytes, const std::string& name) {
   return p;
 }
 
-// /scan: 4 LaserScans (the third with a zero stamp), /odom: 3 messages of another type.
+// /scan: 4 LaserScans (the third with a zero stamp), /imu: 3 messages of another type.
 std::string TwoTopicRecords() {
-  std::string r = Connection(0, "/scan", "sensor_msgs/LaserScan") + Connection(1, "/odom", "nav_msgs/Odometry");
+  std::string r = Connection(0, "/scan", "sensor_msgs/LaserScan") + Connection(1, "/imu", "sensor_msgs/Imu");
   for (uint32_t k = 0; k < 4; ++k) {
     Scan s;
     s.sec = k == 2 ? 0 : 100 + k;
@@ -143,7 +143,114 @@ std::string TwoTopicRecords() {
   return r;
 }
 
+void PutD(std::string* s, double v) { s->append(reinterpret_cast<const char*>(&v), 8); }
+void PutString(std::string* s, const std::string& v) {
+  Put32(s, static_cast<uint32_t>(v.size()));
+  *s += v;
+}
+// std_msgs/Header, then a planar pose as geometry_msgs Point/Vector3 + Quaternion (yaw).
+void PutHeader(std::string* d, uint32_t sec, uint32_t nsec, const std::string& frame) {
+  Put32(d, 1);
+  Put32(d, sec);
+  Put32(d, nsec);
+  PutString(d, frame);
+}
+void PutPose(std::string* d, double x, double y, double yaw) {
+  PutD(d, x);
+  PutD(d, y);
+  PutD(d, 0.3);  // z: not planar, ignored
+  PutD(d, 0);
+  PutD(d, 0);
+  PutD(d, std::sin(yaw / 2));
+  PutD(d, std::cos(yaw / 2));
+}
+std::string OdometryBytes(uint32_t sec, double x, double y, double yaw) {
+  std::string d;
+  PutHeader(&d, sec, 0, "odom");
+  PutString(&d, "base_link");
+  PutPose(&d, x, y, yaw);
+  for (int i = 0; i < 36 + 6 + 36; ++i) PutD(&d, 0);  // covariance, twist, its covariance
+  return d;
+}
+struct Transform {
+  std::string parent, child;
+  double x, y, yaw;
+};
+std::string TfBytes(uint32_t sec, const std::vector<Transform>& ts) {
+  std::string d;
+  Put32(&d, static_cast<uint32_t>(ts.size()));
+  for (const auto& t : ts) {
+    PutHeader(&d, sec, 0, t.parent);
+    PutString(&d, t.child);
+    PutPose(&d, t.x, t.y, t.yaw);
+  }
+  return d;
+}
+
 }  // namespace
+
+// Odometry and the mount from tf, written by hand after the message definitions: the robot
+// pose is interpolated at each scan's stamp, the laser pose is robot ∘ mount (the chain
+// base_link -> plate -> laser), and a scan outside the poses' time span is dropped.
+TEST(RosBagReaderTest, PosesFromOdometryOrTfAndTheMountFromTf) {
+  const double kPi = std::acos(-1.0);
+  for (const std::string source : {"odom", "tf"}) {
+    SCOPED_TRACE(source);
+    std::string r = TwoTopicRecords() + Connection(2, "/tf_static", "tf2_msgs/TFMessage") +
+                    Connection(3, "/tf", "tf2_msgs/TFMessage");
+    r += Message(2, 99, TfBytes(99, {{"/base_link", "plate", 0.2, 0.0, 0.0}}));
+    r += Message(3, 99, TfBytes(99, {{"plate", "laser", 0.0, 0.1, kPi / 2}}));
+    const double poses[3][4] = {{100, 0, 0, 0}, {102, 2, 1, kPi / 2}, {104, 2, 3, kPi}};
+    if (source == "odom") {
+      r += Connection(4, "/odom", "nav_msgs/Odometry");
+      for (const auto& p : poses) r += Message(4, 1, OdometryBytes(uint32_t(p[0]), p[1], p[2], p[3]));
+    } else {
+      for (const auto& p : poses) r += Message(3, 1, TfBytes(uint32_t(p[0]), {{"odom", "base_link", p[1], p[2], p[3]}}));
+    }
+    const auto path = Write(Bag({Chunk(r, "lz4")}), source + ".bag");
+    const LaserLog log = ReadLaserLog(path);
+    EXPECT_EQ(log.report.poses, source == "odom" ? "/odom (nav_msgs/Odometry)" : "/tf odom -> base_link");
+    EXPECT_EQ(log.report.mount_from, "tf base_link -> laser");
+    EXPECT_EQ(log.report.skipped, 0);
+    // Scans at 100.25, 101.25, 202.5 (its record time: outside, dropped) and 103.25.
+    EXPECT_EQ(log.report.outside_poses, 1);
+    ASSERT_EQ(log.scans.size(), 3u);
+    const LaserScan& s = log.scans[1];
+    EXPECT_DOUBLE_EQ(s.timestamp, 101.25);
+    EXPECT_NEAR(s.robot_pose.x, 1.25, 1e-12);
+    EXPECT_NEAR(s.robot_pose.y, 0.625, 1e-12);
+    EXPECT_NEAR(s.robot_pose.theta, 0.625 * kPi / 2, 1e-12);
+    // mount: (0.2, 0.1, pi/2) in the base frame.
+    const Pose2D expect = s.robot_pose.Compose({0.2, 0.1, kPi / 2});
+    EXPECT_NEAR(s.laser_pose.x, expect.x, 1e-12);
+    EXPECT_NEAR(s.laser_pose.y, expect.y, 1e-12);
+    EXPECT_NEAR(s.laser_pose.theta, expect.theta, 1e-12);
+    // 103.25: theta from pi/2 towards pi (not wrapped the long way round).
+    EXPECT_NEAR(log.scans[2].robot_pose.theta, kPi / 2 + 0.625 * kPi / 2, 1e-12);
+    EXPECT_NE(log.report.Summary().find("poses from "), std::string::npos) << log.report.Summary();
+
+    // An explicit mount wins over the bag's; pose source none puts the robot at the origin.
+    LaserLogReadOptions o;
+    o.mount = {0.5, 0, 0};
+    o.ros_pose = "none";
+    const LaserLog fixed = ReadLaserLog(path, o);
+    ASSERT_EQ(fixed.scans.size(), 4u);
+    EXPECT_EQ(fixed.report.poses, "");
+    EXPECT_EQ(fixed.report.mount_from, "");
+    EXPECT_DOUBLE_EQ(fixed.scans[1].laser_pose.x, 0.5);
+    EXPECT_DOUBLE_EQ(fixed.scans[1].robot_pose.x, 0.0);
+  }
+  // Asking for odometry that the bag does not carry is an error naming the file.
+  LaserLogReadOptions o;
+  o.ros_pose = "odom";
+  const auto plain = Write(Bag({Chunk(TwoTopicRecords(), "none")}), "plain.bag");
+  try {
+    ReadLaserLog(plain, o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("plain.bag: no nav_msgs/Odometry"), std::string::npos) << e.what();
+  }
+}
 
 TEST(RosBagReaderTest, ReadsTheOnlyLaserScanTopicWithRep117Ranges) {
   LaserLogReadOptions o;
@@ -153,8 +260,8 @@ TEST(RosBagReaderTest, ReadsTheOnlyLaserScanTopicWithRep117Ranges) {
   const RosBagLaserLog bag = ReadRosBagLaserScans(path, o);
   EXPECT_EQ(bag.topic, "/scan");
   ASSERT_EQ(bag.topics.size(), 2u);
-  EXPECT_EQ(bag.topics[1].name, "/odom");
-  EXPECT_EQ(bag.topics[1].type, "nav_msgs/Odometry");
+  EXPECT_EQ(bag.topics[1].name, "/imu");
+  EXPECT_EQ(bag.topics[1].type, "sensor_msgs/Imu");
   EXPECT_EQ(bag.topics[0].messages, 4);
   EXPECT_EQ(bag.topics[1].messages, 3);
   const LaserLog& log = bag.log;

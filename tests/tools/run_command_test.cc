@@ -2,8 +2,14 @@
 // tests/tools/run/robot_session_test.cc).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +32,90 @@ TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
   const std::string lines = ReadFile(dir / "c.jsonl");
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
+}
+
+// Ctrl-C on a live run: `lookout run --jsonl F` on a live laser (the emulated UTM-30LX
+// of `lookout laser-emulator`, streaming the moving scenario in real time, for as long as
+// it runs) is sent SIGINT once N cycles are in F. The run ends cleanly (exit 0): F holds
+// only whole lines, each one JSON object, cycles 0, 1, 2, ... with none missing, at least
+// the N seen before the signal, and the summary is written and counts exactly those.
+TEST(RunCommandTest, SigintEndsALiveRunWithCompleteLinesAndTheSummary) {
+  const auto dir = testing::ScratchDir("sigint");
+  const pid_t laser = testing::SpawnLookout(
+      {"laser-emulator", "--scenario", "moving", "--path-file", (dir / "pty").string()}, dir / "laser.log");
+  ASSERT_GT(laser, 0);
+  std::string device;
+  for (int i = 0; i < 400 && device.empty(); ++i) {
+    std::ifstream in(dir / "pty");
+    std::getline(in, device);
+    if (device.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  ASSERT_FALSE(device.empty()) << "the laser emulator wrote no pseudo-terminal path";
+  WriteFileAtomically(dir / "robot.yml", "laser: {source: hokuyo, device: " + device +
+                                             "}\ncamera: {source: none}\ndetector: {peer: none}\n");
+  const auto jsonl = dir / "c.jsonl", summary = dir / "s.json";
+  const pid_t run = testing::SpawnLookout({"run", "--config", (dir / "robot.yml").string(), "--quiet", "--jsonl",
+                                           jsonl.string(), "--summary", summary.string()},
+                                          dir / "run.log");
+  ASSERT_GT(run, 0);
+  constexpr long kSeen = 30;  // about 0.75 s of scans at 40 Hz
+  long seen = 0;
+  for (int i = 0; i < 3000 && seen < kSeen; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ifstream in(jsonl);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    seen = std::count(text.begin(), text.end(), '\n');
+  }
+  ASSERT_EQ(::kill(run, SIGINT), 0);
+  const int code = testing::WaitForExit(run, 30);
+  ::kill(laser, SIGTERM);
+  testing::WaitForExit(laser, 10);
+  const std::string log = ReadFile(dir / "run.log");
+  ASSERT_GE(seen, kSeen) << "the run wrote too few lines in 30 s: " << log;
+  ASSERT_EQ(code, 0) << log;
+
+  const std::string text = ReadFile(jsonl);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "the last line is cut off";
+  std::istringstream in(text);
+  std::string line;
+  long lines = 0;
+  while (std::getline(in, line)) {
+    nlohmann::json j;
+    ASSERT_NO_THROW(j = nlohmann::json::parse(line)) << "line " << lines << ": " << line;
+    ASSERT_TRUE(j.is_object());
+    EXPECT_EQ(j.at("cycle").get<long>(), lines);
+    EXPECT_TRUE(j.contains("tracks"));
+    ++lines;
+  }
+  EXPECT_GE(lines, kSeen);
+  const auto s = nlohmann::json::parse(ReadFile(summary));
+  EXPECT_EQ(s.at("cycles").get<long>(), lines);
+  EXPECT_EQ(s.at("interrupted"), true);
+  EXPECT_GT(s.at("laser_seconds").get<double>(), 0.0);
+  EXPECT_NE(log.find("interrupted after " + std::to_string(lines) + " cycles"), std::string::npos) << log;
+}
+
+// An uninterrupted run says so; '-' sends the JSON lines to stdout (and the summary, which
+// stdout then cannot carry, to stderr).
+TEST(RunCommandTest, DashWritesTheJsonLinesToStdout) {
+  const auto dir = testing::ScratchDir("dash");
+  const auto r = testing::RunLookout("run --scenario static --duration 1 --quiet --ptu emulator --jsonl - --summary '" +
+                                     (dir / "s.json").string() + "' 2>'" + (dir / "err").string() +
+                                     "'; exit $?");  // RunLookout's 2>&1 then applies to `exit`
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream in(r.output);
+  std::string line;
+  long lines = 0;
+  while (std::getline(in, line)) {
+    ASSERT_NO_THROW(nlohmann::json::parse(line)) << line;
+    ++lines;
+  }
+  EXPECT_EQ(lines, 40);  // 1 s at 40 Hz, nothing else on stdout
+  EXPECT_NE(ReadFile(dir / "err").find("\"cycles\": 40"), std::string::npos) << "no summary on stderr";
+  const auto s = nlohmann::json::parse(ReadFile(dir / "s.json"));
+  EXPECT_EQ(s.at("cycles"), 40);
+  EXPECT_EQ(s.at("interrupted"), false);
 }
 
 // A bundle carries the settings a model was evaluated with: `run --bundle` decides exactly

@@ -35,14 +35,16 @@ ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate
   };
 }
 
-ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options) {
+ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options,
+                       std::function<bool()> stop) {
   auto first_t = std::make_shared<double>(-1);
-  return [read = std::move(read), options, first_t](LaserScan* scan, std::vector<pointing::TruthPerson>* truth,
-                                                    bool* has_truth) {
+  return [read = std::move(read), options, first_t, stop = std::move(stop)](
+             LaserScan* scan, std::vector<pointing::TruthPerson>* truth, bool* has_truth) {
     truth->clear();
     *has_truth = false;
     const auto silent_since = std::chrono::steady_clock::now();
     while (!read(scan)) {
+      if (stop && stop()) return false;
       // A dead or unplugged sensor: the driver reconnects on its own; the run gives up
       // only after a long silence (each read is bounded by the driver's timeout).
       if (std::chrono::duration<double>(std::chrono::steady_clock::now() - silent_since).count() >=

@@ -39,7 +39,10 @@ struct LiveScanOptions {
   double max_silence_s = 5;
   double retry_pause_s = 0.002;
 };
-ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options);
+// `stop` (when given) is polled between failed reads: a run told to stop while the sensor
+// is silent ends without waiting out max_silence_s.
+ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options,
+                       std::function<bool()> stop = {});
 
 struct GridLaserSourceOptions {
   grid::OccupancyGridOptions grid;

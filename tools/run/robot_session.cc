@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "common/output_stream.h"
 #include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/scorer_factory.h"
 #include "tools/run/bundle.h"
@@ -137,7 +138,8 @@ std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig&
   return vision::PedestrianDetector(std::move(scorer), RuntimeDetectorOptions(config));
 }
 
-SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress) {
+SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress,
+                              const std::function<bool()>& stop) {
   config.Validate();
   SessionResult result;
 
@@ -163,7 +165,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           s->laser_pose = mount;  // the robot at the origin: the laser at its mount
           return true;
         },
-        lo);
+        lo, stop);
     result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.hokuyo.device);
   } else {
     log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, config.log_read));
@@ -237,13 +239,14 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
 
   RobotRuntime runtime(ro, laser, camera.get(), detector, ptu,
                        [sim_time](double t) { sim_time->store(t); });
-  std::string lines;
-  const bool want_json = !config.json.empty();
+  // Opened before the loop: a path that cannot be written fails the run at once.
+  LineWriter lines;
+  if (!config.json.empty()) lines = LineWriter(config.json);
   const bool want_render = !config.render.empty();
   int camera_cycles = 0;
   result.summary = runtime.Run(
       [&](const CycleRecord& r) {
-        if (want_json) lines += CycleJson(r).dump() + "\n";
+        lines.Write(CycleJson(r).dump());
         if (want_render && r.camera_frame && camera_cycles++ % config.render_every == 0) {
           const cv::Mat view = laser.RenderView(
               r.robot, r.target_id >= 0 ? std::optional<Eigen::Vector2d>(r.target_position)
@@ -256,7 +259,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           ++result.renders;
         }
       },
-      progress);
+      progress, stop);
+  const bool interrupted = result.summary.stopped || (stop && stop());
+  if (interrupted) result.notes.push_back("interrupted after " + std::to_string(result.summary.cycles) + " cycles");
   if (emulator) emulator->Stop();
   if (hokuyo) {
     const HokuyoStats& hs = hokuyo->stats();
@@ -287,10 +292,10 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   j["camera_seconds"] = s.camera_seconds;
   j["detect_seconds"] = s.detect_seconds;
   j["realtime_factor"] = s.realtime_factor();
+  j["interrupted"] = interrupted;
   j["notes"] = result.notes;
   result.summary_json = j;
-  if (want_json) WriteFileAtomically(config.json, lines);
-  if (!config.summary.empty()) WriteFileAtomically(config.summary, j.dump(2) + "\n");
+  if (!config.summary.empty()) WriteOutput(config.summary, j.dump(2) + "\n");
   return result;
 }
 

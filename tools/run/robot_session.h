@@ -1,14 +1,15 @@
 // One `lookout run`: builds the sources a RobotConfig names (simulator or log through the
 // grid, simulated camera / video / camera index, the detector, the emulated PTU on a
 // pseudo-terminal running on the simulation's clock, or a serial device), runs the
-// RobotRuntime, and writes the per-cycle JSON lines, the summary JSON and the renders
-// (all through WriteFileAtomically).
+// RobotRuntime, and writes the per-cycle JSON lines (streamed, common/output_stream.h), the
+// summary JSON and the renders (through WriteFileAtomically).
 //
 // Thread safety: one session at a time per thread; it starts the emulator's thread itself.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,13 @@ vision::DetectorOptions RuntimeDetectorOptions(const RobotConfig& config);
 // Throws what the scorer factory throws for a missing or damaged model file.
 std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig& config);
 
-SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress = {});
+// Runs the session. The per-cycle JSON lines (config.json; "-": standard output) are
+// written and flushed cycle by cycle as the loop goes, so an interrupted run keeps every
+// cycle it ran, each line whole; the summary (config.summary, "-": standard output) is
+// written at the end, also when `stop` (polled before each cycle and while a live laser is
+// silent; e.g. a flag that the tool's SIGINT handler sets) ended the run early: its
+// "cycles" then counts the lines written and "interrupted" is true.
+SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress = {},
+                              const std::function<bool()>& stop = {});
 
 }  // namespace lookout::run
