@@ -40,7 +40,8 @@ fi
 
 build="${LOOKOUT_FUZZ_BUILD_DIR:-build-fuzz}"
 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DLOOKOUT_FUZZ=ON -DLOOKOUT_BUILD_TESTS="${LOOKOUT_FUZZ_TESTS:-OFF}" -DLOOKOUT_NATIVE=OFF >/dev/null
+  -DLOOKOUT_FUZZ=ON -DLOOKOUT_BUILD_TESTS="${LOOKOUT_FUZZ_TESTS:-OFF}" -DLOOKOUT_NATIVE=OFF \
+  -DLOOKOUT_ROS=OFF >/dev/null  # the ROS libraries are not instrumented (and leak at exit)
 if ((${#targets[@]} == 0)); then
   for f in fuzz/*_fuzzer.cc; do n=$(basename "$f" _fuzzer.cc); targets+=("$n"); done
 fi

@@ -18,8 +18,15 @@ packages=(
   libboost-program-options-dev libboost-iostreams-dev libboost-dev
   nlohmann-json3-dev libyaml-cpp-dev zlib1g-dev libbz2-dev liblz4-dev
   libgtest-dev libgmock-dev python3-numpy
-  # Debian's rosbag and message modules: the tests write ROS1 bags with odometry and tf
-  python3-rosbag python3-sensor-msgs python3-nav-msgs python3-tf2-msgs python3-geometry-msgs
+  # ROS 1 (Debian 12 packages it): lookout_node (ros/) builds when these are found, and its
+  # test runs roscore, rosbag play and a rospy recorder; the bag tests write bags with
+  # Debian's rosbag. Without them everything else builds and tests (those tests skip).
+  # rviz (to look at the node's topics) is left to the user: apt install rviz.
+  libroscpp-dev libtf2-ros-dev libcv-bridge-dev libimage-transport-dev
+  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-msgs-dev
+  python3-rosbag python3-roslaunch python3-rosparam python3-rospy
+  python3-sensor-msgs python3-nav-msgs python3-tf2-msgs python3-geometry-msgs
+  python3-visualization-msgs python3-std-msgs
 )
 missing=()
 for p in "${packages[@]}"; do

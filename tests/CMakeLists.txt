@@ -18,6 +18,15 @@ lookout_tests(NAME tools    DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools    DEPS lookou
   lookout::devices ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 lookout_tests(NAME run      DIR ${CMAKE_CURRENT_SOURCE_DIR}/tools/run DEPS lookout::run lookout::emulation
   lookout::datasets)
+# lookout_node on a ROS master (skips in one line when the node was not built).
+lookout_tests(NAME ros      DIR ${CMAKE_CURRENT_SOURCE_DIR}/ros      DEPS lookout::datasets lookout::common
+  nlohmann_json::nlohmann_json)
+if(LOOKOUT_ROS_NODE)
+  target_compile_definitions(ros_tests PRIVATE LOOKOUT_NODE_BINARY="$<TARGET_FILE:lookout_node>")
+  add_dependencies(ros_tests lookout_node)
+else()
+  target_compile_definitions(ros_tests PRIVATE LOOKOUT_NODE_BINARY="")
+endif()
 
 # The layer check fails on a forbidden include, naming file and line.
 add_test(NAME CheckLayersTest.ForbiddenIncludeFailsNamingFileAndLine

@@ -10,7 +10,8 @@ laser sits at MOUNT (metres, radians) on it: robot = laser o mount^-1. Written t
               odom -> base_link, one per scan at its stamp), /tf_static (base_link -> laser)
   tf.bag      the same with the poses on /tf (odom -> base_link) instead of /odom
   carmen.log  ROBOTLASER1: the same ranges, angles (float32, as the bag holds them), the
-              robot poses, laser = robot o mount (the project's Pose2D::Compose), stamps.
+              robot poses, laser = robot o mount (the project's Pose2D::Compose), stamps
+              (a log starting at time 0 is shifted by 1000 s: ROS times start after 0).
 Exit 3 (with one line) when rosbag or the message modules are missing.
 """
 import gzip
@@ -104,6 +105,11 @@ def main(argv):
     if not scans:
         print("%s: no ROBOTLASER1 record" % log)
         return 1
+    # ROS times start after 0 (rosbag's C++ reader drops a message at time 0): a log that
+    # starts at 0 (lookout sim) is shifted by 1000 s, in the bags and the export alike.
+    if scans[0]["stamp"] < 1:
+        for r in scans:
+            r["stamp"] += 1000.0
     odom_bag = rosbag.Bag(out + "/odom.bag", "w")
     tf_bag = rosbag.Bag(out + "/tf.bag", "w")
     carmen = open(out + "/carmen.log", "w")

@@ -139,7 +139,7 @@ std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig&
 }
 
 SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress,
-                              const std::function<bool()>& stop) {
+                              const std::function<bool()>& stop, SessionHooks* hooks) {
   config.Validate();
   SessionResult result;
 
@@ -148,7 +148,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   std::shared_ptr<datasets::LaserLog> log;
   std::unique_ptr<HokuyoDriver> hokuyo;
   ScanProvider provider;
-  if (config.laser_source == "simulator") {
+  if (hooks && hooks->laser) {
+    provider = hooks->laser;
+  } else if (config.laser_source == "simulator") {
     simulator = std::make_unique<datasets::Simulator>(config.simulator);
     provider = SimulatorScans(*simulator);
   } else if (config.laser_source == "hokuyo") {
@@ -178,7 +180,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   SimulatedCameraOptions sco = config.camera;
   sco.mount = config.runtime.camera.mount;  // the camera rides on the PTU
   std::unique_ptr<CameraSource> camera;
-  if (config.camera_source == "simulated") {
+  if (hooks && hooks->camera) {
+    camera = std::move(hooks->camera);
+  } else if (config.camera_source == "simulated") {
     std::vector<cv::Mat> crops;
     if (!config.people_crops.empty()) {
       int skipped = 0;
@@ -190,6 +194,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           "no person crops given (--people-crops): the simulated camera renders no people, "
           "identified_fraction is null");
     }
+    if (!simulator) throw std::invalid_argument("camera.source simulated needs the simulator's scans (laser.source simulator)");
     camera = std::make_unique<SimulatedCamera>(sco, simulator->scenario(), std::move(crops));
   } else if (config.camera_source == "video") {
     camera = std::make_unique<VideoCameraSource>(config.video, config.camera.width, config.camera.height);
@@ -247,6 +252,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   result.summary = runtime.Run(
       [&](const CycleRecord& r) {
         lines.Write(CycleJson(r).dump());
+        if (hooks && hooks->on_cycle) hooks->on_cycle(r, laser);
         if (want_render && r.camera_frame && camera_cycles++ % config.render_every == 0) {
           const cv::Mat view = laser.RenderView(
               r.robot, r.target_id >= 0 ? std::optional<Eigen::Vector2d>(r.target_position)
@@ -273,7 +279,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
 
   const RuntimeSummary& s = result.summary;
   nlohmann::json j;
-  j["scenario"] = config.laser_source == "simulator" ? nlohmann::json(datasets::ScenarioName(config.simulator.scenario)) : nlohmann::json();
+  j["scenario"] = simulator ? nlohmann::json(datasets::ScenarioName(config.simulator.scenario)) : nlohmann::json();
   j["rule"] = ToString(config.runtime.planner.rule);
   j["column_model"] = ToString(config.runtime.camera.column_model);
   j["cycles"] = s.cycles;

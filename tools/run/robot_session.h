@@ -10,11 +10,13 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/progress.h"
+#include "tools/run/grid_laser_source.h"
 #include "tools/run/robot_config.h"
 #include "detect/pointing/robot_runtime.h"
 #include "detect/vision/pedestrian_detector.h"
@@ -47,7 +49,17 @@ std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig&
 // written at the end, also when `stop` (polled before each cycle and while a live laser is
 // silent; e.g. a flag that the tool's SIGINT handler sets) ended the run early: its
 // "cycles" then counts the lines written and "interrupted" is true.
+//
+// `hooks` (optional) is for a host that owns inputs and outputs itself (the ROS node,
+// ros/lookout_node.cc): its scans and camera replace the configuration's laser and camera
+// sources, and on_cycle sees every cycle with the laser side (its grid) after the JSON
+// line is written.
+struct SessionHooks {
+  ScanProvider laser;                              // set: replaces laser.source
+  std::unique_ptr<pointing::CameraSource> camera;  // set: replaces camera.source
+  std::function<void(const pointing::CycleRecord&, const GridLaserSource&)> on_cycle;
+};
 SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress = {},
-                              const std::function<bool()>& stop = {});
+                              const std::function<bool()>& stop = {}, SessionHooks* hooks = nullptr);
 
 }  // namespace lookout::run
