@@ -5,12 +5,13 @@
 
 Subscribes to NODE's tracks (geometry_msgs/PoseArray), target (PointStamped),
 target_is_person (Bool), pan_command and pan (JointState), grid (OccupancyGrid) and
-objects (MarkerArray) and writes one line per message: {"topic", "stamp", "wall", ...}.
+objects (MarkerArray), and the robot's /odom (nav_msgs/Odometry), and writes one line per message: {"topic", "stamp", "wall", ...}.
 Ends after SECONDS of wall time (or at Ctrl-C). Needs rospy and the message modules
 (python3-rospy, python3-geometry-msgs, python3-nav-msgs, python3-sensor-msgs,
 python3-visualization-msgs): exit 3 with one line when they are missing.
 """
 import json
+import math
 import sys
 import threading
 import time
@@ -18,7 +19,7 @@ import time
 try:
     import rospy
     from geometry_msgs.msg import PointStamped, PoseArray
-    from nav_msgs.msg import OccupancyGrid
+    from nav_msgs.msg import OccupancyGrid, Odometry
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Bool
     from visualization_msgs.msg import MarkerArray
@@ -64,6 +65,11 @@ def main(argv):
         write("objects", m.markers[0].header.stamp if m.markers else rospy.Time(0),
               markers=[[k.ns, k.id, k.type, k.pose.position.x, k.pose.position.y] for k in m.markers if k.action == 0])
 
+    def odom(m):
+        q = m.pose.pose.orientation
+        yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+        write("odom", m.header.stamp, pose=[m.pose.pose.position.x, m.pose.pose.position.y, yaw])
+
     rospy.init_node("lookout_recorder", anonymous=True, disable_signals=True)
     rospy.Subscriber("/%s/tracks" % node, PoseArray, tracks, queue_size=100)
     rospy.Subscriber("/%s/target" % node, PointStamped, target, queue_size=100)
@@ -72,6 +78,7 @@ def main(argv):
     rospy.Subscriber("/%s/pan" % node, JointState, joint("pan"), queue_size=100)
     rospy.Subscriber("/%s/grid" % node, OccupancyGrid, grid, queue_size=5)
     rospy.Subscriber("/%s/objects" % node, MarkerArray, objects, queue_size=100)
+    rospy.Subscriber("/odom", Odometry, odom, queue_size=100)
     try:
         while time.time() - start < seconds and not rospy.is_shutdown():
             time.sleep(0.05)
