@@ -21,6 +21,18 @@ cv::Mat Noise(int w, int h, uint32_t seed) {
   return m;
 }
 
+// Runs `command` (which writes its --json to `json`) and expects the JSON of `earlier`,
+// the seconds apart.
+void ExpectSameRunWithOneThread(const std::string& command, const std::filesystem::path& json,
+                                nlohmann::json earlier) {
+  const auto again = testing::RunLookout(command);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  auto j = nlohmann::json::parse(ReadFile(json));
+  j.erase("seconds");
+  earlier.erase("seconds");
+  EXPECT_EQ(j, earlier);
+}
+
 std::filesystem::path WriteWindowSet() {
   const auto dir = testing::ScratchDir("set");
   std::ofstream pos(dir / "pos.lst"), neg(dir / "neg.lst");
@@ -74,16 +86,10 @@ TEST(EvalCommandTest, WindowLevelWritesJsonPlotAndCsv) {
   EXPECT_FALSE(cv::imread((d / "det.png").string()).empty());
   EXPECT_TRUE(std::filesystem::exists(d / "det.csv"));
   // Exactly reproducible, whatever the thread count.
-  const auto again = testing::RunLookout(
+  ExpectSameRunWithOneThread(
       "eval --peer opencv-default --pos-list " + (d / "pos.lst").string() + " --pos-root " +
       d.string() + " --neg-list " + (d / "neg.lst").string() + " --neg-root " + d.string() +
-      " --json " + (d / "r1.json").string() + " --threads 1 --quiet");
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
-  auto j2 = j;
-  j1.erase("seconds");
-  j2.erase("seconds");
-  EXPECT_EQ(j1, j2);
+      " --json " + (d / "r1.json").string() + " --threads 1 --quiet", d / "r1.json", j);
 }
 
 TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
@@ -118,16 +124,29 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
   double log_sum = 0;
   for (const auto& p : ref) log_sum += std::log(std::max(1e-10, p[1].get<double>()));
   EXPECT_NEAR(j["log_average_miss_rate"].get<double>(), std::exp(log_sum / 9), 1e-12);
+  // The contract's keys (issue 14), each the reference point at that FPPI.
+  for (const char* k : {"1e-2", "1e-1", "1"}) EXPECT_TRUE(j["miss_rate_at_fppi"].contains(k)) << k;
+  EXPECT_EQ(j["miss_rate_at_fppi"]["1"], ref[8][1]);
+  EXPECT_EQ(j["miss_rate_at_fppi"]["1e-2"], ref[0][1]);
+  // The same ground truth as a PASCAL v1 list (boxes counted from (1, 1), as Penn-Fudan's)
+  // gives the same evaluation.
+  std::ofstream(d / "a.txt") << "Image filename : \"a.png\"\n# Top left pixel co-ordinates : (1, 1)\n"
+                                "Bounding box for object 1 \"PASperson\" (Xmin, Ymin) - (Xmax, Ymax) : "
+                                "(41, 41) - (80, 140)\n";
+  std::ofstream(d / "b.txt") << "Image filename : \"b.png\"\n";
+  std::ofstream(d / "a.lst") << "a.txt\nb.txt\n";
+  const auto lst = testing::RunLookout("eval --peer opencv-default --annotations " +
+                                       (d / "a.lst").string() + " --json " + (d / "lst.json").string() +
+                                       " --quiet");
+  ASSERT_EQ(lst.exit_code, 0) << lst.output;
+  auto jl = nlohmann::json::parse(ReadFile(d / "lst.json"));
+  for (const char* k : {"log_average_miss_rate", "miss_rate_at_fppi", "det_curve", "images", "positives",
+                        "true_positives", "false_positives"})
+    EXPECT_EQ(jl[k], j[k]) << k;
   // Exactly reproducible, whatever the thread count.
-  const auto again = testing::RunLookout("eval --peer opencv-default --annotations " +
+  ExpectSameRunWithOneThread("eval --peer opencv-default --annotations " +
                                          (d / "a.csv").string() + " --json " +
-                                         (d / "r1.json").string() + " --threads 1 --quiet");
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  auto j1 = nlohmann::json::parse(ReadFile(d / "r1.json"));
-  auto j2 = j;
-  j1.erase("seconds");
-  j2.erase("seconds");
-  EXPECT_EQ(j1, j2);
+                                         (d / "r1.json").string() + " --threads 1 --quiet", d / "r1.json", j);
 }
 
 // A hand-computed case: one person, no detector output beyond a score floor above every
