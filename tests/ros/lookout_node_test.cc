@@ -85,6 +85,9 @@ TEST(LookoutNodeTest, PublishesMovingObjectsAndPanCommandsDuringABagReplay) {
   for (const char* tool : {"roscore", "rosbag"})
     if (Shell(std::string("command -v ") + tool + " >/dev/null") != 0)
       GTEST_SKIP() << tool << " not installed (python3-roslaunch, python3-rosbag; scripts/setup.sh)";
+  if (Shell(Python() + " -c 'import rospy, geometry_msgs.msg, nav_msgs.msg, sensor_msgs.msg, std_msgs.msg, "
+                       "visualization_msgs.msg' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "rospy or the ROS message modules missing (python3-rospy, python3-*-msgs; scripts/setup.sh)";
   const auto dir = testing::ScratchDir("ros");
   const fs::path src(LOOKOUT_SOURCE_DIR);
   // 12 s of the moving scenario, as a bag with odometry and the laser mount on tf.

@@ -85,6 +85,21 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
 
 // --weighted-score ranks the windows the weighted rule accepts; it never changes which
 // windows those are. Without NMS the two scores give the same boxes with other scores.
+// --jsonl -: the JSON lines, and only they, on stdout (the report lines go to stderr); the
+// same lines as written to a file.
+TEST(DetectCommandTest, DashWritesTheJsonLinesAloneToStdout) {
+  const auto frames = Frames();
+  const auto out = testing::ScratchDir("dash");
+  const std::string args = "detect --model '" + Model().string() + "' --input '" + frames.string() +
+                           "' --min-size 100 --threads 1 --jsonl ";
+  const auto file = testing::RunLookout(args + "'" + (out / "d.jsonl").string() + "'");
+  ASSERT_EQ(file.exit_code, 0) << file.output;
+  const auto dash = testing::RunLookout(args + "- 2>'" + (out / "err").string() + "'; exit $?");
+  ASSERT_EQ(dash.exit_code, 0) << dash.output;
+  EXPECT_EQ(dash.output, ReadFile(out / "d.jsonl"));
+  EXPECT_NE(ReadFile(out / "err").find("3 frames"), std::string::npos) << ReadFile(out / "err");
+}
+
 TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
   const auto frames = Frames();
   const auto out = testing::ScratchDir("score");
