@@ -35,16 +35,18 @@ ScanProvider LogScans(std::shared_ptr<const datasets::LaserLog> log, double rate
   };
 }
 
-ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options) {
+ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options,
+                       std::function<bool()> stop) {
   auto first_t = std::make_shared<double>(-1);
   auto scans = std::make_shared<long>(0);
-  return [read = std::move(read), options, first_t, scans](LaserScan* scan, std::vector<pointing::TruthPerson>* truth,
-                                                           bool* has_truth) {
+  return [read = std::move(read), options, first_t, scans, stop = std::move(stop)](
+             LaserScan* scan, std::vector<pointing::TruthPerson>* truth, bool* has_truth) {
     if (options.max_scans > 0 && *scans >= options.max_scans) return false;
     truth->clear();
     *has_truth = false;
     const auto silent_since = std::chrono::steady_clock::now();
     while (!read(scan)) {
+      if (stop && stop()) return false;
       // A dead or unplugged sensor: the driver reconnects on its own; the run gives up
       // only after a long silence (each read is bounded by the driver's timeout).
       if (std::chrono::duration<double>(std::chrono::steady_clock::now() - silent_since).count() >=

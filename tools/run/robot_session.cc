@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
+#include "common/output_stream.h"
 #include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/scorer_factory.h"
 #include "tools/run/bundle.h"
@@ -137,7 +138,8 @@ std::optional<vision::PedestrianDetector> MakeRuntimeDetector(const RobotConfig&
   return vision::PedestrianDetector(std::move(scorer), RuntimeDetectorOptions(config));
 }
 
-SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress) {
+SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback& progress,
+                              const std::function<bool()>& stop, SessionHooks* hooks) {
   config.Validate();
   SessionResult result;
 
@@ -146,7 +148,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   std::shared_ptr<datasets::LaserLog> log;
   std::unique_ptr<HokuyoDriver> hokuyo;
   ScanProvider provider;
-  if (config.laser_source == "simulator") {
+  if (hooks && hooks->laser) {
+    provider = hooks->laser;
+  } else if (config.laser_source == "simulator") {
     simulator = std::make_unique<datasets::Simulator>(config.simulator);
     provider = SimulatorScans(*simulator);
   } else if (config.laser_source == "hokuyo") {
@@ -163,7 +167,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           s->laser_pose = mount;  // the robot at the origin: the laser at its mount
           return true;
         },
-        lo);
+        lo, stop);
     result.notes.push_back("laser: UTM-30LX (SCIP 2.0) on " + config.hokuyo.device);
   } else {
     log = std::make_shared<datasets::LaserLog>(datasets::ReadLaserLog(config.log, config.log_read));
@@ -176,7 +180,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   SimulatedCameraOptions sco = config.camera;
   sco.mount = config.runtime.camera.mount;  // the camera rides on the PTU
   std::unique_ptr<CameraSource> camera;
-  if (config.camera_source == "simulated") {
+  if (hooks && hooks->camera) {
+    camera = std::move(hooks->camera);
+  } else if (config.camera_source == "simulated") {
     std::vector<cv::Mat> crops;
     if (!config.people_crops.empty()) {
       int skipped = 0;
@@ -188,6 +194,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           "no person crops given (--people-crops): the simulated camera renders no people, "
           "identified_fraction is null");
     }
+    if (!simulator) throw std::invalid_argument("camera.source simulated needs the simulator's scans (laser.source simulator)");
     camera = std::make_unique<SimulatedCamera>(sco, simulator->scenario(), std::move(crops));
   } else if (config.camera_source == "video") {
     camera = std::make_unique<VideoCameraSource>(config.video, config.camera.width, config.camera.height);
@@ -237,13 +244,15 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
 
   RobotRuntime runtime(ro, laser, camera.get(), detector, ptu,
                        [sim_time](double t) { sim_time->store(t); });
-  std::string lines;
-  const bool want_json = !config.json.empty();
+  // Opened before the loop: a path that cannot be written fails the run at once.
+  LineWriter lines;
+  if (!config.json.empty()) lines = LineWriter(config.json);
   const bool want_render = !config.render.empty();
   int camera_cycles = 0;
   result.summary = runtime.Run(
       [&](const CycleRecord& r) {
-        if (want_json) lines += CycleJson(r).dump() + "\n";
+        lines.Write(CycleJson(r).dump());
+        if (hooks && hooks->on_cycle) hooks->on_cycle(r, laser);
         if (want_render && r.camera_frame && camera_cycles++ % config.render_every == 0) {
           const cv::Mat view = laser.RenderView(
               r.robot, r.target_id >= 0 ? std::optional<Eigen::Vector2d>(r.target_position)
@@ -256,7 +265,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
           ++result.renders;
         }
       },
-      progress);
+      progress, stop);
+  const bool interrupted = result.summary.stopped || (stop && stop());
+  if (interrupted) result.notes.push_back("interrupted after " + std::to_string(result.summary.cycles) + " cycles");
   if (emulator) emulator->Stop();
   if (hokuyo) {
     const HokuyoStats& hs = hokuyo->stats();
@@ -268,7 +279,7 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
 
   const RuntimeSummary& s = result.summary;
   nlohmann::json j;
-  j["scenario"] = config.laser_source == "simulator" ? nlohmann::json(datasets::ScenarioName(config.simulator.scenario)) : nlohmann::json();
+  j["scenario"] = simulator ? nlohmann::json(datasets::ScenarioName(config.simulator.scenario)) : nlohmann::json();
   j["rule"] = ToString(config.runtime.planner.rule);
   j["column_model"] = ToString(config.runtime.camera.column_model);
   j["cycles"] = s.cycles;
@@ -287,10 +298,10 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   j["camera_seconds"] = s.camera_seconds;
   j["detect_seconds"] = s.detect_seconds;
   j["realtime_factor"] = s.realtime_factor();
+  j["interrupted"] = interrupted;
   j["notes"] = result.notes;
   result.summary_json = j;
-  if (want_json) WriteFileAtomically(config.json, lines);
-  if (!config.summary.empty()) WriteFileAtomically(config.summary, j.dump(2) + "\n");
+  if (!config.summary.empty()) WriteOutput(config.summary, j.dump(2) + "\n");
   return result;
 }
 
