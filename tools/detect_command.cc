@@ -163,7 +163,8 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
       for (const auto& d : dets)
         line["detections"].push_back({{"x", d.box.x}, {"y", d.box.y}, {"w", d.box.width},
                                       {"h", d.box.height}, {"score", d.score},
-                                      {"scale", d.scale}});
+                                      {"scale", d.scale},
+                                      {"window", {d.window.x, d.window.y, d.window.width, d.window.height}}});
       jsonl.Write(line.dump());
     }
     if (!out_dir.empty()) {

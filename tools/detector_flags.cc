@@ -35,8 +35,9 @@ void AddDetectorFlags(po::options_description& options) {
       ("approximate-levels", po::value<int>()->default_value(vision::DetectorOptions{}.approximate_levels),
        "approximated feature pyramid: after each exact level this many levels resample its HOG "
        "cells (Dollar et al. 2014; faster, docs/BENCHMARKS.md gives the accuracy cost; 0: exact)")
-      ("box", po::value<std::string>()->default_value("window"),
-       "reported box: window | person (INRIA H96: the middle 0.75 of the window's height, 0.41 wide)")
+      ("box", po::value<std::string>()->default_value("person"),
+       "reported box: person (INRIA H96: the middle 0.75 of the window's height, 0.41 wide; "
+       "the window itself is kept next to it) | window")
       ("max-candidates", po::value<int>()->default_value(vision::DetectorOptions{}.max_candidates),
        "only the highest-scoring this many windows go to NMS (0: all)")
       ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")

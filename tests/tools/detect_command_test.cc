@@ -68,11 +68,19 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
     EXPECT_EQ(j["frame"], n);
     EXPECT_EQ(j["width"], 320);
     for (const auto& d : j["detections"]) {
-      // The window itself (64 x 128 scaled): people from 100 px, the window's aspect.
-      EXPECT_GE(d["h"].get<double>(), 100.0 * 0.99);
-      EXPECT_NEAR(d["w"].get<double>(), d["h"].get<double>() / 2, 1.0);
-      EXPECT_GE(d["x"].get<double>(), 0.0);
-      EXPECT_LE(d["x"].get<double>() + d["w"].get<double>(), 320.0 + 1e-6);
+      // The window (64 x 128 scaled): people from 100 px, the window's aspect, inside the frame.
+      const auto& w = d["window"];
+      ASSERT_EQ(w.size(), 4u);
+      EXPECT_GE(w[3].get<double>(), 100.0 * 0.99);
+      EXPECT_NEAR(w[2].get<double>(), w[3].get<double>() / 2, 1.0);
+      EXPECT_GE(w[0].get<double>(), 0.0);
+      EXPECT_LE(w[0].get<double>() + w[2].get<double>(), 320.0 + 1e-6);
+      // The reported box is the person in it (the default convention): the middle 0.75 of
+      // the window's height, 0.41 as wide, about the window's centre.
+      EXPECT_NEAR(d["h"].get<double>(), 0.75 * w[3].get<double>(), 1e-6);
+      EXPECT_NEAR(d["w"].get<double>(), 0.41 * d["h"].get<double>(), 1e-6);
+      EXPECT_NEAR(d["x"].get<double>() + d["w"].get<double>() / 2, w[0].get<double>() + w[2].get<double>() / 2, 1e-6);
+      EXPECT_NEAR(d["y"].get<double>() + d["h"].get<double>() / 2, w[1].get<double>() + w[3].get<double>() / 2, 1e-6);
     }
     detections += j["detections"].size();
     ++n;
