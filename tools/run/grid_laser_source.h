@@ -43,7 +43,10 @@ struct LiveScanOptions {
   // does not depend on how fast the host is (tests; no configuration key).
   long max_scans = 0;        // 0: no limit
 };
-ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options);
+// `stop` (when given) is polled between failed reads: a run told to stop while the sensor
+// is silent ends without waiting out max_silence_s.
+ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptions& options,
+                       std::function<bool()> stop = {});
 
 struct GridLaserSourceOptions {
   grid::OccupancyGridOptions grid;
