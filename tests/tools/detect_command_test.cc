@@ -76,11 +76,13 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
       EXPECT_GE(w[0].get<double>(), 0.0);
       EXPECT_LE(w[0].get<double>() + w[2].get<double>(), 320.0 + 1e-6);
       // The reported box is the person in it (the default convention): the middle 0.75 of
-      // the window's height, 0.41 as wide, about the window's centre.
-      EXPECT_NEAR(d["h"].get<double>(), 0.75 * w[3].get<double>(), 1e-6);
+      // the window's height, 0.41 as wide, about the window's centre. (The window is mapped
+      // back by the level's rounded size, the person box by its exact factor: up to a
+      // pixel apart.)
+      EXPECT_NEAR(d["h"].get<double>(), 0.75 * w[3].get<double>(), 1.0);
       EXPECT_NEAR(d["w"].get<double>(), 0.41 * d["h"].get<double>(), 1e-6);
-      EXPECT_NEAR(d["x"].get<double>() + d["w"].get<double>() / 2, w[0].get<double>() + w[2].get<double>() / 2, 1e-6);
-      EXPECT_NEAR(d["y"].get<double>() + d["h"].get<double>() / 2, w[1].get<double>() + w[3].get<double>() / 2, 1e-6);
+      EXPECT_NEAR(d["x"].get<double>() + d["w"].get<double>() / 2, w[0].get<double>() + w[2].get<double>() / 2, 1.0);
+      EXPECT_NEAR(d["y"].get<double>() + d["h"].get<double>() / 2, w[1].get<double>() + w[3].get<double>() / 2, 1.0);
     }
     detections += j["detections"].size();
     ++n;
