@@ -10,22 +10,25 @@
 namespace lookout::run {
 namespace {
 
-// A minute of simulated time with a fault every 3 s: every kind hits both devices (the
-// first 12 faults are one round of the bag), every fault is recovered from before the
-// next, memory is sampled and stays flat. Under AddressSanitizer the loop computes several
+// 100 simulated seconds with a fault every 5 s (as `lookout soak` is run): every kind
+// hits both devices (the first 12 faults are one round of the bag), every fault is
+// recovered from before the next, memory is sampled and stays flat. (A fault every 3 s
+// left as little as 1.8 s after a fault's end, while recovering may take a reconnect
+// interval, 1 s, plus a driver timeout, and on a loaded machine the laser's unexplained
+// timeout of a healthy sensor, docs/RELIABILITY.md, adds another interval: CI saw 19 of 20.) Under AddressSanitizer the loop computes several
 // times slower, so simulated time runs 5 (not 20) times faster than real time: relative to
 // its sensors the loop is then as fast as in the Release build, and the same counts hold.
 TEST(SoakSessionTest, AShortSoakWithEveryFaultKindRecoversFromEach) {
   SoakOptions o;
-  o.simulated_s = 60;
+  o.simulated_s = 100;
   o.time_scale = testing::kUnderAddressSanitizer ? 5 : 20;
   o.faults.first_s = 2;
-  o.faults.every_s = 3;
+  o.faults.every_s = 5;
   o.faults.max_duration_s = 1.2;
-  o.rss_first_s = 30;
+  o.rss_first_s = 50;
   // The laser's silence limit, and a run that ends early, would show as simulated_s < 59.
   const SoakReport r = RunSoak(o);
-  EXPECT_GE(r.simulated_s, 59.0);
+  EXPECT_GE(r.simulated_s, 99.0);
   EXPECT_GT(r.cycles, 500);
   for (size_t k = 0; k < devices::kFaultKindCount; ++k) {
     EXPECT_GE(r.laser_faults[k], 1) << devices::ToString(devices::kAllFaultKinds[k]);
