@@ -22,6 +22,7 @@
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
 #include "detect/grid/grid_renderer.h"
+#include "detect/grid/leg_classifier.h"
 #include "detect/grid/laser_pipeline.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
@@ -58,11 +59,12 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   namespace ds = lookout::datasets;
   namespace lg = lookout::grid;
   std::string log_path, gt_path, json_path, render_dir, objects_path, video_path, roi_text, origin_text,
-      mount_text, candidates = "hit", static_rule = "either";
+      mount_text, candidates = "hit", static_rule = "either", leg_model_path;
   lg::OccupancyGridOptions g;
   lg::MovingObjectOptions m;
   ds::TrackScoreOptions score;
   ds::LaserLogReadOptions read;
+  lg::PersonLegOptions legs;
   int render_every = 10;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
@@ -116,9 +118,23 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("lost-max-scans", lookout::tools::Defaulted(&m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
       ("lost-gate-growth", lookout::tools::Defaulted(&m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
       ("min-support", lookout::tools::Defaulted(&m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
-      ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
+      ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)")
+      ("leg-model", po::value(&leg_model_path), "FILE: leg classifier (.lkleg, lookout train-legs): score each object's person-likeness and, with --legs, report leg-like segments near moving people")
+      ("leg-reach", lookout::tools::Defaulted(&legs.reach_m), "--legs: a leg-like segment this close to a moving object is reported [m]")
+      ("leg-memory", lookout::tools::Defaulted(&legs.memory_s), "--legs: ... to a moving object of this recent past [s]")
+      ("leg-same-object", lookout::tools::Defaulted(&legs.same_object_m), "a segment this close to an object's extent is on it [m]")
+      ("leg-track-gate", lookout::tools::Defaulted(&legs.track_gate_m), "--legs: an added leg is kept while a leg-like segment lies this close to it [m] (0: off)")
+      ("leg-track-max", lookout::tools::Defaulted(&legs.track_max_s), "--legs: ... for at most this long [s] (0: no limit)")
+      ("leg-chain-offset", lookout::tools::Defaulted(&legs.chain_score_offset), "--legs: a chain of leg-like segments continues on scores this far below the model's threshold (<= 0)")
+      ("leg-min-travel", lookout::tools::Defaulted(&legs.min_travel_m), "--legs: a chain of leg-like segments this far from its start is a moving person [m] (0: off)")
+      ("leg-structure-fraction", lookout::tools::Defaulted(&legs.structure_min_fraction), "--legs: a segment on bins hit in this fraction of the recent scans is structure, not reported anew (0: off)")
+      ("leg-structure-memory", lookout::tools::Defaulted(&legs.structure_memory_s), "--legs: the recent past of that fraction (exponential) [s]")
+      ("leg-travel-min-free", lookout::tools::Defaulted(&legs.travel_min_free_fraction), "--legs: fraction of a travelled chain's segment's returns in cells observed free in the last J scans (0: no test)")
+      ("leg-min-free", lookout::tools::Defaulted(&legs.min_free_fraction), "--legs: fraction of a segment's returns in cells observed free in the last J scans (0: no test)");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
+  lookout::tools::AddSwitch(opts, "leg-detector-chains", "--legs: a person-like object of the detector starts a reported chain", &legs.detector_chains);
+  lookout::tools::AddSwitch(opts, "legs", "with --leg-model: report leg-like segments near moving people as moving objects (the stance leg)", &legs.add_legs);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
   // The old --mount took radians for theta; the dialect's angles are degrees.
   const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
@@ -161,6 +177,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   ro.metres_per_pixel = render_mpp;
   try {
     m.Validate();
+    legs.Validate();
     score.Validate();
     ro.Validate();
   } catch (const std::invalid_argument& e) {
@@ -198,6 +215,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   lg::LaserPipelineOptions pipeline_options;
   pipeline_options.grid = g;
   pipeline_options.objects = m;
+  if (!leg_model_path.empty()) legs.model = std::make_shared<const lg::LegModel>(lg::LoadLegModel(leg_model_path));
+  pipeline_options.legs = legs;
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   lookout::LineWriter objects;
@@ -211,7 +230,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
-  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, legs_added = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -221,6 +240,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
     total_objects += static_cast<int64_t>(det.objects.size());
+    legs_added += pipeline.legs_added();
     std::vector<Eigen::Vector2d> centroids;
     for (const auto& o : det.objects) {
       centroids.push_back(o.centroid);
@@ -231,11 +251,22 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}};
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split},
+                             {"legs_added", pipeline.legs_added()}};
       auto& arr = line["objects"] = nlohmann::json::array();
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
-                       {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}}});
+                       {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}},
+                       {"person_score", Number(o.person_score)}, {"from_legs", o.from_legs},
+                       {"on_static", static_map.NearStatic(o.centroid, static_radius)}});
+      if (legs.model) {
+        auto& segs = line["segments"] = nlohmann::json::array();
+        for (size_t i = 0; i < pipeline.segments().size(); ++i) {
+          const auto& sg = pipeline.segments()[i];
+          segs.push_back({{"x", sg.centroid.x()}, {"y", sg.centroid.y()}, {"points", sg.points.size()},
+                          {"score", pipeline.segment_scores()[i]}});
+        }
+      }
       objects.Write(line.dump());
     }
     if (gt) {
@@ -272,6 +303,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   report << processed << " scans, " << rate << " scans/s (grid + moving objects, one thread), "
             << total_objects / n << " objects/scan, " << static_false / n
             << " objects/scan on static structure";
+  if (legs.model) report << ", " << legs_added / n << " leg objects/scan added";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
   if (frames) report << ", " << frames << " frames rendered";
   report << "\n";
@@ -299,6 +331,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["scans_per_second"] = rate;
   j["objects_per_scan"] = total_objects / n;
   j["static_false_objects_per_scan"] = static_false / n;
+  j["legs_added_per_scan"] = legs_added / n;
   j["skipped_lines"] = log.report.skipped;
   j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},
                   {"candidates", candidates}, {"neighbour_radius", m.static_neighbour_radius}, {"static_min_probability", m.static_min_probability}, {"static_max_free", m.static_max_free},
@@ -308,7 +341,11 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
-                  {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
+                  {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
+                  {"leg_model", leg_model_path}, {"legs", legs.add_legs}, {"leg_reach_m", legs.reach_m}, {"leg_memory_s", legs.memory_s},
+                  {"leg_same_object_m", legs.same_object_m}, {"leg_min_free_fraction", legs.min_free_fraction},
+                  {"leg_track_gate_m", legs.track_gate_m}, {"leg_track_max_s", legs.track_max_s},
+                  {"leg_chain_score_offset", legs.chain_score_offset}, {"leg_structure_min_fraction", legs.structure_min_fraction}, {"leg_structure_memory_s", legs.structure_memory_s}, {"leg_min_travel_m", legs.min_travel_m}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");

@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+
 namespace lookout::grid {
 
 struct MovingObject {
@@ -15,6 +17,13 @@ struct MovingObject {
   // evidence (continued from hit, non-static cells or kept by the hysteresis gate with
   // continuation on; moving_object_detector.h).
   int coasted = 0;
+  // Person-likeness (LaserPipelineOptions::legs): the highest leg-classifier score of the
+  // scan's segments on this object (leg_classifier.h; >= the model's decision threshold:
+  // leg-like); NaN when no classifier ran or no segment lies on it.
+  float person_score = std::numeric_limits<float>::quiet_NaN();
+  // Added by the pipeline's leg rule: a leg-like segment near a moving person (the stance
+  // leg that Eq. 3 sees as static), not by the detector.
+  bool from_legs = false;
 };
 
 }  // namespace lookout::grid
