@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "datasets/simulator.h"
@@ -80,6 +82,58 @@ TEST(LaserPipelineTest, ValidateNamesTheComponentsField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
   }
+  EXPECT_THROW(LaserPipeline{o}, std::invalid_argument);
+}
+
+// With the shipped leg classifier: the detector's objects are the same, each with the score
+// of the segment on it; the leg rules only append objects, marked from_legs. (The simulated
+// legs, ideal discs seen by 1081 beams, score below the threshold: the model knows the
+// real logs' legs only, docs/GRID.md.)
+TEST(LaserPipelineTest, LegModelScoresObjectsAndOnlyAppendsLegs) {
+  const auto scans = StaticScenario(3.0);
+  const auto model = std::make_shared<const LegModel>(
+      LoadLegModel(std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "legs_v1.lkleg"));
+  LaserPipelineOptions scored = Options(), added = Options();
+  scored.legs.model = added.legs.model = model;
+  scored.legs.add_legs = false;
+  LaserPipeline plain(Options()), a(scored), b(added);
+  int objects = 0, with_score = 0;
+  for (const auto& s : scans) {
+    const MovingDetection& want = plain.Process(s.scan);
+    const MovingDetection& got = a.Process(s.scan);
+    const MovingDetection& more = b.Process(s.scan);
+    ASSERT_EQ(got.objects.size(), want.objects.size());
+    ASSERT_GE(more.objects.size(), want.objects.size());
+    EXPECT_EQ(a.legs_added(), 0);
+    EXPECT_EQ(b.legs_added(), static_cast<int>(more.objects.size() - want.objects.size()));
+    for (size_t i = 0; i < want.objects.size(); ++i) {
+      EXPECT_EQ(got.objects[i].centroid, want.objects[i].centroid);
+      EXPECT_EQ(more.objects[i].centroid, want.objects[i].centroid);
+      EXPECT_TRUE(std::isnan(want.objects[i].person_score));
+      ++objects;
+      with_score += std::isfinite(got.objects[i].person_score);
+    }
+    for (size_t i = want.objects.size(); i < more.objects.size(); ++i) {
+      EXPECT_TRUE(more.objects[i].from_legs);
+      EXPECT_GE(more.objects[i].person_score, model->decision_threshold + scored.legs.chain_score_offset);
+    }
+    EXPECT_EQ(a.segments().size(), a.segment_scores().size());
+  }
+  ASSERT_GT(objects, 100);
+  EXPECT_GT(with_score, objects * 9 / 10);
+}
+
+TEST(LaserPipelineTest, LegOptionsValidateNamesTheField) {
+  LaserPipelineOptions o;
+  o.legs.min_free_fraction = 2;
+  try {
+    o.Validate();
+    FAIL() << "a fraction of 2 passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_free_fraction"), std::string::npos) << e.what();
+  }
+  o.legs = {};
+  o.legs.chain_score_offset = 0.5;
   EXPECT_THROW(LaserPipeline{o}, std::invalid_argument);
 }
 
