@@ -1,7 +1,6 @@
 #include "detect/devices/hokuyo_driver.h"
 
 #include <fcntl.h>
-#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -263,14 +262,7 @@ bool HokuyoDriver::ParseScanBlock(const std::vector<std::string>& lines, LaserSc
   return true;
 }
 
-void HokuyoDriver::PullAvailable() {
-  const int fd = line_.native_handle();
-  int n = 0;
-  if (ioctl(fd, FIONREAD, &n) != 0 || n <= 0) return;
-  auto space = line_.buffer().prepare(static_cast<size_t>(n));
-  const ssize_t got = ::read(fd, space.data(), static_cast<size_t>(n));
-  if (got > 0) line_.buffer().commit(static_cast<size_t>(got));
-}
+void HokuyoDriver::PullAvailable() { line_.ReadAvailable(); }
 
 bool HokuyoDriver::BlockBuffered() const {
   const auto data = line_.buffer().data();

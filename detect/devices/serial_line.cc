@@ -1,6 +1,8 @@
 #include "detect/devices/serial_line.h"
 
+#include <sys/ioctl.h>
 #include <termios.h>
+#include <unistd.h>
 
 #include <boost/asio/read_until.hpp>
 #include <boost/asio/write.hpp>
@@ -28,6 +30,7 @@ void SerialLine::Open(const std::string& device, unsigned baud_rate) {
   port_->set_option(asio::serial_port::stop_bits(asio::serial_port::stop_bits::one), ec);
   port_->set_option(asio::serial_port::flow_control(asio::serial_port::flow_control::none), ec);
   tcflush(port_->native_handle(), TCIOFLUSH);
+  if (clock_) clock_->Discarded();
 }
 
 void SerialLine::Close() {
@@ -41,12 +44,28 @@ void SerialLine::Close() {
 
 void SerialLine::DiscardInput() {
   buffer_.consume(buffer_.size());
-  if (is_open()) tcflush(port_->native_handle(), TCIFLUSH);
+  if (is_open()) {
+    tcflush(port_->native_handle(), TCIFLUSH);
+    if (clock_) clock_->Discarded();
+  }
+}
+
+size_t SerialLine::ReadAvailable() {
+  const int fd = port_->native_handle();
+  int n = 0;
+  if (ioctl(fd, FIONREAD, &n) != 0 || n <= 0) return 0;
+  auto space = buffer_.prepare(static_cast<size_t>(n));
+  const ssize_t got = ::read(fd, space.data(), static_cast<size_t>(n));
+  if (got <= 0) return 0;
+  buffer_.commit(static_cast<size_t>(got));
+  if (clock_) clock_->Received(static_cast<size_t>(got));
+  return static_cast<size_t>(got);
 }
 
 bool SerialLine::Write(std::string_view bytes, std::string* error) {
   boost::system::error_code ec;
-  asio::write(*port_, asio::buffer(bytes.data(), bytes.size()), ec);
+  const size_t n = asio::write(*port_, asio::buffer(bytes.data(), bytes.size()), ec);
+  if (clock_ && n > 0) clock_->Sent(n);
   if (ec && error) *error = ec.message();
   return !ec;
 }
@@ -57,6 +76,14 @@ SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time
   if (left <= Clock::duration::zero()) return Wait::kTimeout;
   bool done = false;
   boost::system::error_code read_ec;
+  // The wait and what it took from the device as it comes, for a simulated clock
+  // (device_clock.h).
+  size_t reported = buffer_.size();
+  const auto report = [&] {
+    if (clock_ && buffer_.size() > reported) clock_->Received(buffer_.size() - reported);
+    reported = buffer_.size();
+  };
+  if (clock_) clock_->Waiting(true);
   io_.restart();
   asio::async_read_until(*port_, buffer_, delimiter, [&](const boost::system::error_code& e, size_t) {
     read_ec = e;
@@ -64,16 +91,21 @@ SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time
   });
   // On a clock of its own (device_clock.h) the deadline is that clock's: wait again
   // until it has passed there (a simulated clock may run slower than it promised).
-  for (auto wait = left; !done && wait > Clock::duration::zero(); wait = deadline - Now())
+  for (auto wait = left; !done && wait > Clock::duration::zero(); wait = deadline - Now()) {
     io_.run_for(clock_ ? clock_->RealFor(wait) : wait);
-  if (!done) {
+    report();
+  }
+  const bool timed_out = !done;
+  if (timed_out) {
     // Cancel and let the aborted handler run before its captures go out of scope.
     boost::system::error_code ec;
     port_->cancel(ec);
     io_.restart();
     io_.run();
-    return Wait::kTimeout;
   }
+  report();
+  if (clock_) clock_->Waiting(false);
+  if (timed_out) return Wait::kTimeout;
   if (read_ec) {
     if (error) *error = read_ec.message();
     return Wait::kError;

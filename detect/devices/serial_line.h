@@ -46,6 +46,9 @@ class SerialLine {
   bool Write(std::string_view bytes, std::string* error);
   // Waits until buffer() holds `delimiter` or `deadline` passes. kError: *error says why.
   Wait ReadUntil(const std::string& delimiter, Clock::time_point deadline, std::string* error);
+  // Appends to buffer() what the OS holds for this line now (never waits); returns the
+  // bytes read. Requires is_open().
+  size_t ReadAvailable();
   boost::asio::streambuf& buffer() { return buffer_; }
   const boost::asio::streambuf& buffer() const { return buffer_; }
   int native_handle() { return port_->native_handle(); }  // requires is_open()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -49,9 +50,12 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 class SoakClock : public devices::DeviceClock {
  public:
   static constexpr int kLoop = 2;  // participants 0, 1: the emulators
-  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, double compute_lead_s, bool pause)
+  static constexpr int kLaserLink = 0, kPtuLink = 1;  // the links: emulator i -> its driver
+  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, double compute_lead_s, bool pause,
+            double transit_cap_real_s)
       : scale_(scale), lead_{emulator_lead_s, emulator_lead_s, loop_lead_s}, loop_lead_s_(loop_lead_s),
-        compute_lead_s_(compute_lead_s), pause_(pause) {}
+        compute_lead_s_(compute_lead_s), pause_(pause), transit_cap_(std::chrono::duration_cast<Clock::duration>(
+                                                                   std::chrono::duration<double>(transit_cap_real_s))) {}
   double Seconds() const {
     std::lock_guard lock(mu_);
     return AdvanceLocked();
@@ -74,13 +78,14 @@ class SoakClock : public devices::DeviceClock {
     const double sim = std::min(std::chrono::duration<double>(d).count(), lead_[kLoop] / 2);
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sim / scale_));
   }
-  // The loop's thread enters / leaves a driver call; returns the time.
+  // The loop's thread enters a driver call / leaves it; returns the time.
   double Enter() {
     std::lock_guard lock(mu_);
     running_ = true;
     const double t = AdvanceLocked();
     seen_[kLoop] = t;
     lead_[kLoop] = loop_lead_s_;
+    in_call_ = true;
     return t;
   }
   double Leave() {
@@ -88,22 +93,113 @@ class SoakClock : public devices::DeviceClock {
     const double t = AdvanceLocked();
     seen_[kLoop] = t;
     lead_[kLoop] = compute_lead_s_;
+    in_call_ = false;
     if (pause_) running_ = false;
     return t;
+  }
+  // Bytes on their way (device_clock.h), per link and direction: emulator `link` queued n
+  // bytes for its terminal (negative: dropped n unsent) / its driver took n from the line;
+  // the driver wrote n to the device / the emulator read n (its replies queued); the
+  // driver dropped what was pending. And the emulator's next scan (+inf: none).
+  void Written(int link, std::ptrdiff_t n) { Add(&transit_[static_cast<size_t>(link)].to_driver, n); }
+  void Received(int link, size_t n) const { Take(&transit_[static_cast<size_t>(link)].to_driver, n); }
+  void Sent(int link, size_t n) const { Add(&transit_[static_cast<size_t>(link)].to_device, static_cast<std::ptrdiff_t>(n)); }
+  void Consumed(int link, size_t n) { Take(&transit_[static_cast<size_t>(link)].to_device, n); }
+  void Discarded(int link) const {
+    std::lock_guard lock(mu_);
+    // Open flushes both directions, DiscardInput the input; bytes an emulator has yet to
+    // read are not waited for either way (at worst a timeout that is not held back).
+    for (Flow* f : {&transit_[static_cast<size_t>(link)].to_driver, &transit_[static_cast<size_t>(link)].to_device})
+      f->taken = f->put;
+  }
+  void NextEvent(int link, double t) {
+    std::lock_guard lock(mu_);
+    Transit& tr = transit_[static_cast<size_t>(link)];
+    if (t != tr.due_s) tr.due_real = Clock::now();
+    tr.due_s = t;
+  }
+  // Inside a driver call the loop's thread lets time run while it waits to retry a sensor.
+  void RetryWait(bool waiting) {
+    std::lock_guard lock(mu_);
+    AdvanceLocked();
+    retry_wait_ = waiting;
+  }
+  void Waiting(int link, bool waiting) const {
+    std::lock_guard lock(mu_);
+    AdvanceLocked();
+    wait_link_ = waiting ? link : -1;
+    wait_real_start_ = Clock::now();
   }
   double held_back_s() const {
     std::lock_guard lock(mu_);
     return held_back_s_;
   }
+  long transits_given_up() const {
+    std::lock_guard lock(mu_);
+    return transits_given_up_;
+  }
 
  private:
+  // Bytes put into one direction of a link and taken out at its other end. Not clamped:
+  // the reader may take bytes before their writer has counted them.
+  struct Flow {
+    int64_t put = 0, taken = 0;
+    double since_s = 0;            // simulated time of the oldest byte not yet taken
+    Clock::time_point since_real;  // ...in real time
+    bool pending() const { return put > taken; }
+  };
+  struct Transit {
+    Flow to_driver, to_device;
+    double due_s = std::numeric_limits<double>::infinity();  // the emulator's next scan
+    Clock::time_point due_real;
+  };
+  void Add(Flow* f, std::ptrdiff_t n) const {
+    std::lock_guard lock(mu_);
+    if (!f->pending()) {
+      f->since_s = AdvanceLocked();
+      f->since_real = Clock::now();
+    }
+    f->put += n;
+  }
+  void Take(Flow* f, size_t n) const {
+    std::lock_guard lock(mu_);
+    f->taken += static_cast<int64_t>(n);
+  }
+  // The latest time a pending flow allows while its reader waits: a loop lead past its
+  // oldest byte; a flow pending for longer than transit_cap_ of real time waiting is given
+  // up (its bytes count as lost: a terminal closed under them).
+  double FlowLimitLocked(Flow& f, Clock::time_point now) const {
+    if (!f.pending()) return std::numeric_limits<double>::infinity();
+    if (now - std::max(f.since_real, wait_real_start_) > transit_cap_) {
+      f.taken = f.put;
+      ++transits_given_up_;
+      return std::numeric_limits<double>::infinity();
+    }
+    return f.since_s + lead_[kLoop];
+  }
   double AdvanceLocked() const {
     const auto now = Clock::now();
     if (started_) {
-      const double step = running_ ? std::chrono::duration<double>(now - last_).count() * scale_ : 0.0;
+      // Inside a driver call time runs only while the driver waits (for bytes, or to retry
+      // a sensor): its own computing (parsing a backlog of scans) is the robot computer's,
+      // not the device's, and would be the scale times too slow here.
+      const bool flowing = running_ && (!in_call_ || wait_link_ >= 0 || retry_wait_);
+      const double step = flowing ? std::chrono::duration<double>(now - last_).count() * scale_ : 0.0;
       double next = t_ + step;
       for (size_t i = 0; i < seen_.size(); ++i)
         if (active_[i]) next = std::min(next, seen_[i] + lead_[i]);
+      // While a driver waits on a link, bytes already on their way in either direction
+      // hold time a loop lead past their sending, until their reader has them: the
+      // kernel's hand-over and the threads' wake-ups are not the device's delay.
+      if (wait_link_ >= 0) {
+        Transit& tr = transit_[static_cast<size_t>(wait_link_)];
+        next = std::min({next, FlowLimitLocked(tr.to_driver, now), FlowLimitLocked(tr.to_device, now)});
+      }
+      // An emulator's next scan holds time at its moment until the emulator has queued it
+      // (it then names the next one): a sensor keeps its rhythm whatever its thread's
+      // scheduling. Not beyond transit_cap_ of real time (an emulator stopped).
+      for (const Transit& tr : transit_)
+        if (now - tr.due_real <= transit_cap_) next = std::min(next, std::max(tr.due_s, t_));
       next = std::max(t_, next);
       held_back_s_ += t_ + step - next;
       t_ = next;
@@ -119,11 +215,34 @@ class SoakClock : public devices::DeviceClock {
   std::array<bool, 3> active_{true, true, true};
   double loop_lead_s_, compute_lead_s_;
   bool pause_;
+  Clock::duration transit_cap_;
+  mutable std::array<Transit, 2> transit_{};
+  mutable int wait_link_ = -1;
+  bool in_call_ = false, retry_wait_ = false;
+  mutable Clock::time_point wait_real_start_{};
+  mutable long transits_given_up_ = 0;
   mutable bool started_ = false;
   mutable Clock::time_point last_;
   mutable double t_ = 0;
   mutable double held_back_s_ = 0;
   bool running_ = false;
+};
+
+// The drivers' view of the soak's clock: one per link, so that what a line receives and
+// drops is counted on its own link.
+class LinkClock : public devices::DeviceClock {
+ public:
+  LinkClock(std::shared_ptr<SoakClock> clock, int link) : clock_(std::move(clock)), link_(link) {}
+  Clock::time_point Now() const override { return clock_->Now(); }
+  Clock::duration RealFor(Clock::duration d) const override { return clock_->RealFor(d); }
+  void Waiting(bool waiting) const override { clock_->Waiting(link_, waiting); }
+  void Sent(size_t bytes) const override { clock_->Sent(link_, bytes); }
+  void Received(size_t bytes) const override { clock_->Received(link_, bytes); }
+  void Discarded() const override { clock_->Discarded(link_); }
+
+ private:
+  std::shared_ptr<SoakClock> clock_;
+  int link_;
 };
 
 // A PanUnit that counts the real time spent in the driver's calls (the loop's waits).
@@ -228,6 +347,8 @@ void SoakOptions::Validate() const {
     if (v < 1) bad(name, std::to_string(v), "must be >= 1");
   if (!(loop_lead_s > 0 && loop_lead_s <= 1)) bad("loop_lead_s", Fixed(loop_lead_s), "must be in (0, 1]");
   if (!(compute_lead_s > 0 && compute_lead_s <= 10)) bad("compute_lead_s", Fixed(compute_lead_s), "must be in (0, 10]");
+  if (!(transit_cap_real_s > 0 && transit_cap_real_s <= 10))
+    bad("transit_cap_real_s", Fixed(transit_cap_real_s), "must be in (0, 10]");
   if (!(rss_first_s > 0)) bad("rss_first_s", Fixed(rss_first_s), "must be > 0");
   if (!(max_rss_growth >= 0)) bad("max_rss_growth", Fixed(max_rss_growth), "must be >= 0");
   if (!(progress_every_s > 0)) bad("progress_every_s", Fixed(progress_every_s), "must be > 0");
@@ -243,6 +364,7 @@ nlohmann::json SoakReport::ToJson() const {
   j["time_scale"] = time_scale;
   j["cycles"] = cycles;
   j["held_back_s"] = held_back_s;
+  j["transits_given_up"] = transits_given_up;
   j["scan_period_s"] = scan_period_s;
   j["laser_timeout_s"] = laser_timeout_s;
   j["laser_reconnect_interval_s"] = laser_reconnect_s;
@@ -276,7 +398,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   o.Validate();
   const double k = o.time_scale;
   auto clock = std::make_shared<SoakClock>(k, 1.0 / o.scan_rate_hz, o.loop_lead_s, o.compute_lead_s,
-                                           o.pause_while_computing);
+                                           o.pause_while_computing, o.transit_cap_real_s);
   const auto schedule = std::make_shared<const FaultSchedule>(o.faults);
 
   SoakReport rep;
@@ -313,6 +435,9 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   he.scan_rate_hz = o.scan_rate_hz;
   he.link_path = (folder.path / "laser").string();
   he.clock = [clock] { return clock->SecondsFor(0); };
+  he.sending = [clock](std::ptrdiff_t n) { clock->Written(SoakClock::kLaserLink, n); };
+  he.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kLaserLink, n); };
+  he.next_event = [clock](double t) { clock->NextEvent(SoakClock::kLaserLink, t); };
   he.faults = schedule;
   he.poll_interval_s = poll_s;
   const double rate = o.scan_rate_hz;
@@ -326,6 +451,8 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   pe.resolution_arcsec = pd.resolution_arcsec;
   pe.link_path = (folder.path / "ptu").string();
   pe.clock = [clock] { return clock->SecondsFor(1); };
+  pe.written = [clock](size_t n) { clock->Written(SoakClock::kPtuLink, static_cast<std::ptrdiff_t>(n)); };
+  pe.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kPtuLink, n); };
   pe.faults = schedule;
   pe.poll_interval_s = poll_s;
   devices::HokuyoEmulator laser_unit(he);
@@ -339,12 +466,12 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   hd.timeout_ms = o.laser_timeout_ms;
   hd.reconnect_interval_ms = o.laser_reconnect_interval_ms;
   hd.cluster = o.laser_cluster;
-  hd.clock = clock;
+  hd.clock = std::make_shared<LinkClock>(clock, SoakClock::kLaserLink);
   devices::HokuyoDriver hokuyo(hd);
   pd.device = pe.link_path;
   pd.timeout_ms = o.ptu_timeout_ms;
   pd.reconnect_interval_ms = o.ptu_reconnect_interval_ms;
-  pd.clock = clock;
+  pd.clock = std::make_shared<LinkClock>(clock, SoakClock::kPtuLink);
   devices::PtuDriver ptu(pd);
   clock->Enter();
   try {
@@ -373,10 +500,12 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
                                            bool ok = hokuyo.ReadScan(s);
                                            // Waiting to reconnect fails at once: let a
                                            // scan period pass before the next try.
+                                           if (!ok) clock->RetryWait(true);
                                            while (!ok && clock->Seconds() - a < rep.scan_period_s) {
                                              std::this_thread::sleep_for(slice);
                                              clock->Now();  // seen: time may go on
                                            }
+                                           if (!ok) clock->RetryWait(false);
                                            const double call_s = clock->Leave() - a;
                                            waited_s += call_s;
                                            longest_read_s = std::max(longest_read_s, call_s);
@@ -480,6 +609,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   rep.wall_s = Seconds(Clock::now() - wall0);
   rep.laser = hokuyo.stats();
   rep.held_back_s = clock->held_back_s();
+  rep.transits_given_up = clock->transits_given_up();
   rep.longest_laser_call_s = longest_read_s;
   rep.longest_ptu_call_s = timed_ptu.longest_call_s();
   rep.ptu_timeouts = ptu.timeouts();

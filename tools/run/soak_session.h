@@ -6,17 +6,18 @@
 // time; and what came of it (SoakReport).
 //
 // Time: a simulated clock (a devices::DeviceClock) that runs time_scale times faster than
-// real time while the loop waits in a driver call (and while it lets a scan period pass
-// before retrying a sensor that is waiting to reconnect), and stands still while the loop
-// computes. The emulators run on it (scan pacing, PTU motion, the fault schedule), and so
-// do the drivers (reply timeouts, reconnect intervals, scan stamps): every figure is in
-// simulated seconds. Chosen over a plain scaled clock (simulated = real x scale) because
-// on a loaded machine the scheduler's delays to a busy loop, scaled up, would be the
-// stalls measured; here computing costs no simulated time (as on a robot whose computer
-// keeps up with its 40 Hz laser), and only the waits are scaled. The drivers themselves
-// run unchanged, on real terminals, with real blocking reads. The cost: the loop handles
-// every scan, so the wall time is about cycles x (its compute per scan + period /
-// time_scale).
+// real time, except that it never runs past what a participant has not seen yet: each
+// emulator's thread (a scan period), the loop's thread (inside a driver call: 5 ms, and
+// time stands still while the driver computes rather than waits; between calls:
+// compute_lead_s), the laser emulator's next scan (time waits at its moment until the
+// scan is queued), and, while a driver waits on a link, the bytes already on their way on
+// it in either direction (until their reader has them; device_clock.h's Sent / Received
+// hooks and the emulators' sending / consumed callbacks). A thread kept off the CPU, or a
+// pseudo-terminal's kernel hand-over delayed by the machine's load, thus holds time back
+// instead of becoming a device's timeout. The drivers themselves run unchanged, on real
+// terminals, with real blocking reads. The loop's own computing between calls runs on
+// simulated time (up to compute_lead_s a cycle): relative to its sensors it runs
+// time_scale times slower than on the robot and skips scans as a slow computer would.
 //
 // Measures (simulated seconds):
 //  - stall: for each gap between two consecutive laser cycles that no laser fault
@@ -58,6 +59,11 @@ struct SoakOptions {
   double loop_lead_s = 0.005;
   // ...and while it computes between driver calls [s] (a few scan periods).
   double compute_lead_s = 0.1;
+  // Bytes a device sent hold simulated time (a loop lead past their sending) while the
+  // loop waits on that device and they are still in the kernel (a pseudo-terminal hands
+  // them over in a worker thread whose delay, times the scale, would be a timeout); after
+  // this long in real time they count as lost (a terminal closed under them) [s].
+  double transit_cap_real_s = 0.1;
   devices::FaultScheduleOptions faults;  // every_s 5 by default
   datasets::ScenarioKind scenario = datasets::ScenarioKind::kStatic;  // replayed in a loop
   uint64_t scenario_seed = 1;
@@ -82,6 +88,7 @@ struct SoakReport {
   double time_scale = 0;
   long cycles = 0;
   double held_back_s = 0;      // simulated time the clock waited for a lagging emulator thread
+  long transits_given_up = 0;  // sent bytes that never reached the driver within transit_cap_real_s
   double scan_period_s = 0, laser_timeout_s = 0, laser_reconnect_s = 0;
   double ptu_timeout_s = 0, ptu_reconnect_s = 0;
   // Faults begun, per device and kind (FaultKind's order), as counted by the emulators.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <limits>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -308,6 +309,12 @@ std::string HokuyoEmulator::Poll() {
   return Reply(echo, "99", ScanDataLocked(now, values));
 }
 
+double HokuyoEmulator::NextScanDue() const {
+  std::lock_guard lock(mu_);
+  if (silent_ || fault_silent_ || !md_active_) return std::numeric_limits<double>::infinity();
+  return next_scan_;
+}
+
 void HokuyoEmulator::Start() {
   if (running_) return;
   PseudoTerminal pty = OpenPseudoTerminal("Hokuyo emulator", options_.link_path);
@@ -335,6 +342,15 @@ void HokuyoEmulator::Stop() {
 void HokuyoEmulator::Run() {
   char buf[512];
   std::string queued;  // bytes not yet accepted by the terminal
+  // Queues bytes for the terminal / drops those not sent, telling options_.sending.
+  const auto queue = [&](std::string bytes) {
+    if (options_.sending && !bytes.empty()) options_.sending(static_cast<std::ptrdiff_t>(bytes.size()));
+    queued += bytes;
+  };
+  const auto drop_queued = [&] {
+    if (options_.sending && !queued.empty()) options_.sending(-static_cast<std::ptrdiff_t>(queued.size()));
+    queued.clear();
+  };
   const timespec wait{0, static_cast<long>(options_.poll_interval_s * 1e9)};
   while (!stop_) {
     const double now = Now();
@@ -348,9 +364,10 @@ void HokuyoEmulator::Run() {
         std::lock_guard lock(mu_);
         ClosePseudoTerminal(&pty_, options_.link_path);
         ResetLocked();
-        queued.clear();
+        drop_queued();
         injector_.Clear();
       }
+      if (options_.next_event) options_.next_event(std::numeric_limits<double>::infinity());
       nanosleep(&wait, nullptr);
       continue;
     }
@@ -370,7 +387,10 @@ void HokuyoEmulator::Run() {
     const int r = ppoll(&p, 1, &wait, nullptr);
     if (r > 0 && (p.revents & POLLIN)) {
       const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
-      if (n > 0) queued += injector_.Outgoing(now, Feed(std::string_view(buf, static_cast<size_t>(n))));
+      if (n > 0) {
+        queue(injector_.Outgoing(now, Feed(std::string_view(buf, static_cast<size_t>(n)))));
+        if (options_.consumed) options_.consumed(static_cast<size_t>(n));
+      }
     }
     std::string scan = Poll();
     if (!scan.empty()) {
@@ -378,11 +398,12 @@ void HokuyoEmulator::Run() {
         std::lock_guard lock(mu_);
         ++scans_dropped_;
       } else {
-        queued += injector_.Outgoing(now, std::move(scan));
+        queue(injector_.Outgoing(now, std::move(scan)));
       }
     }
-    queued += injector_.Due(now);
-    if (silent_ || fault_silent_) queued.clear();
+    queue(injector_.Due(now));
+    if (silent_ || fault_silent_) drop_queued();
+    if (options_.next_event) options_.next_event(NextScanDue());
     if (!queued.empty()) {
       const ssize_t w = write(pty_.master_fd, queued.data(), queued.size());
       if (w > 0) queued.erase(0, static_cast<size_t>(w));

@@ -45,6 +45,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -71,6 +72,15 @@ struct HokuyoEmulatorOptions {
   std::string serial = "H0000001";
   std::string link_path;       // when set, a symlink to the slave device
   std::function<double()> clock;  // seconds, monotonic; empty: steady_clock
+  // Told, from the emulator's thread, of the bytes it queues for the terminal (+n: on their
+  // way, whether or not the terminal has room yet) and of queued bytes it drops unsent
+  // (-n: silence, unplugging). A simulation's clock holds its time while bytes are on their
+  // way and their reader waits (device_clock.h).
+  std::function<void(std::ptrdiff_t bytes)> sending;
+  // Told of the bytes it read from the terminal, once their replies are queued; and of
+  // the clock's time of its next scan (+inf: none due, not streaming or silent).
+  std::function<void(size_t bytes)> consumed;
+  std::function<void(double t)> next_event;
   std::function<bool(double t, LaserScan* scan)> source;  // empty: 1000 + step mm
   size_t max_queued_bytes = 64 * 1024;
   std::shared_ptr<const FaultSchedule> faults;  // null: none
@@ -119,6 +129,8 @@ class HokuyoEmulator {
   // Returns the MD scan block that became due at the clock's time, if any (at most one
   // per call; when the clock jumped past several periods the missed ones are skipped).
   std::string Poll();
+  // The clock's time at which Poll() will return the next scan (+inf: none).
+  double NextScanDue() const;
 
  private:
   double Now() const;

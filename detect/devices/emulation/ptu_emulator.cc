@@ -304,8 +304,9 @@ void PtuEmulator::Run() {
     pollfd p{pty_.master_fd, POLLIN, 0};
     const int r = ppoll(&p, 1, &wait, nullptr);
     std::string out;
+    ssize_t n = 0;
     if (r > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
+      n = read(pty_.master_fd, buf, sizeof buf);
       if (n > 0) out = Feed(std::string_view(buf, static_cast<size_t>(n)));
     }
     out += Poll();
@@ -314,8 +315,9 @@ void PtuEmulator::Run() {
     if (!out.empty()) {
       // Non-blocking: with no reader the output is dropped, as a real unit's would be lost.
       const ssize_t w = write(pty_.master_fd, out.data(), out.size());
-      (void)w;
+      if (w > 0 && options_.written) options_.written(static_cast<size_t>(w));
     }
+    if (n > 0 && options_.consumed) options_.consumed(static_cast<size_t>(n));
   }
 }
 

@@ -43,6 +43,12 @@ struct PtuEmulatorOptions {
   bool verbose = true;                  // verbose feedback ("FV"), the power-up default
   std::string link_path;                // when set, a symlink to the slave device
   std::function<double()> clock;        // seconds; empty: steady_clock
+  // Told, from the emulator's thread, how many bytes each write to the terminal took (the
+  // rest of a reply the terminal has no room for is lost, as a real unit's would be): a
+  // simulation's clock holds its time while they are on their way (device_clock.h).
+  std::function<void(size_t bytes)> written;
+  // Told of the bytes it read from the terminal, once their replies are written.
+  std::function<void(size_t bytes)> consumed;
   std::shared_ptr<const FaultSchedule> faults;  // null: none
   // The longest the thread sleeps between looks at the clock [s, real time].
   double poll_interval_s = 0.002;
