@@ -140,8 +140,9 @@ class SoakClock : public devices::DeviceClock {
   }
 
  private:
-  // Bytes put into one direction of a link and taken out at its other end. Not clamped:
-  // the reader may take bytes before their writer has counted them.
+  // Bytes put into one direction of a link and taken out at its other end. The reader may
+  // take bytes a moment before their writer has counted them: at worst a flow that stays
+  // pending, which a wait gives up after transit_cap_.
   struct Flow {
     int64_t put = 0, taken = 0;
     double since_s = 0;            // simulated time of the oldest byte not yet taken
@@ -155,6 +156,9 @@ class SoakClock : public devices::DeviceClock {
   };
   void Add(Flow* f, std::ptrdiff_t n) const {
     std::lock_guard lock(mu_);
+    // Bytes taken beyond those put came from before a discard (flushed, yet delivered):
+    // they must not stand for bytes yet to come.
+    if (f->put < f->taken) f->taken = f->put;
     if (!f->pending()) {
       f->since_s = AdvanceLocked();
       f->since_real = Clock::now();
