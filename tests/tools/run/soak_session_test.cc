@@ -14,8 +14,7 @@ namespace {
 // hits both devices (the first 12 faults are one round of the bag), every fault is
 // recovered from before the next, memory is sampled and stays flat. (A fault every 3 s
 // left as little as 1.8 s after a fault's end, while recovering may take a reconnect
-// interval, 1 s, plus a driver timeout, and on a loaded machine the laser's unexplained
-// timeout of a healthy sensor, docs/RELIABILITY.md, adds another interval: CI saw 19 of 20.) Under AddressSanitizer the loop computes several
+// interval, 1 s, plus a driver timeout: CI saw 19 of 20.) Under AddressSanitizer the loop computes several
 // times slower, so simulated time runs 5 (not 20) times faster than real time: relative to
 // its sensors the loop is then as fast as in the Release build, and the same counts hold.
 TEST(SoakSessionTest, AShortSoakWithEveryFaultKindRecoversFromEach) {
@@ -50,9 +49,13 @@ TEST(SoakSessionTest, AShortSoakWithEveryFaultKindRecoversFromEach) {
   } else {
     EXPECT_LE(r.rss_growth, 0.10);
   }
-  // The timing criteria (stall, PTU back within one interval) are reported, not asserted:
-  // on a loaded machine they are missed now and then (docs/RELIABILITY.md, not done).
-  EXPECT_GT(r.stall_bound_s, 0.0);
+  // The stall: the soak's clock holds time for bytes in flight and the laser's next scan
+  // (soak_session.h), so a loaded machine no longer turns into timeouts of healthy
+  // devices, and the loop waits at most one PTU timeout plus one scan period per gap.
+  EXPECT_LE(r.max_stall_s, r.stall_bound_s) << "after " << r.stall_after << " at " << r.stall_at_s << " s";
+  // PTU back within one interval (plus a period) is reported, not asserted: the soak's
+  // loop, time_scale times slower relative to its sensors, asks the unit every ~70 ms, not
+  // every scan, and misses it by tens of ms now and then (docs/RELIABILITY.md).
   EXPECT_GT(r.max_ptu_recovery_s, 0.0);
   const auto j = r.ToJson();
   EXPECT_EQ(j["cycles"], r.cycles);
