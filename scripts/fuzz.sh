@@ -28,15 +28,8 @@ while (($#)); do
 done
 
 need=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
-missing=()
-for p in "${need[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  sudo=""; [ "$(id -u)" != 0 ] && sudo="sudo"
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+. scripts/lib/ensure_packages.sh
+ensure_packages fuzz.sh "${need[@]}"
 
 build="${LOOKOUT_FUZZ_BUILD_DIR:-build-fuzz}"
 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
