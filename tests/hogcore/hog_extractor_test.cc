@@ -10,19 +10,13 @@
 #include <random>
 
 #include "hogcore/hog_reference.h"
+#include "tests/hogcore/random_image.h"
 #include "tests/test_support.h"
 
 namespace lookout::hog {
 namespace {
 
-cv::Mat RandomImage(int w, int h, int type, uint32_t seed) {
-  cv::Mat img(h, w, type);
-  cv::RNG rng(seed);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
-  // Smooth part of it so that gradients are not all noise.
-  cv::GaussianBlur(img(cv::Rect(0, 0, w / 2, h)), img(cv::Rect(0, 0, w / 2, h)), {5, 5}, 1.5);
-  return img;
-}
+using test_images::RandomImage;
 
 float MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
   EXPECT_EQ(a.size(), b.size());

@@ -10,20 +10,14 @@
 #include "hogcore/hog_extractor.h"
 #include "hogcore/hog_reference.h"
 #include "hogcore/linear_resize.h"
+#include "tests/hogcore/random_image.h"
 #include "tests/test_support.h"
 
 namespace lookout::hog {
 namespace {
 
 cv::Mat RandomImage(int w, int h, int type, uint32_t seed) {
-  cv::Mat img(h, w, type);
-  cv::RNG rng(seed);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(img(cv::Rect(0, 0, w / 2, h)), img(cv::Rect(0, 0, w / 2, h)), {5, 5}, 1.5);
-  // A flat patch and a saturated one: zero gradients, clipped values.
-  img(cv::Rect(w / 2, 0, w / 4, h / 3)).setTo(cv::Scalar::all(200));
-  img(cv::Rect(w / 2, h / 2, w / 5, h / 4)).setTo(cv::Scalar::all(255));
-  return img;
+  return test_images::RandomImage(w, h, type, seed, /*flat_patches=*/true);
 }
 
 std::vector<float> GridValues(const HogGrid& g) {
