@@ -61,9 +61,8 @@ bool KillWhileWriting(const std::filesystem::path& path, const std::string& byte
   return started && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
-pid_t SpawnLookout(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  std::vector<std::string> argv_s = {LOOKOUT_BINARY};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
+pid_t SpawnProcess(const std::vector<std::string>& args, const std::filesystem::path& log, bool own_group) {
+  std::vector<std::string> argv_s = args;
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -71,10 +70,23 @@ pid_t SpawnLookout(const std::vector<std::string>& args, const std::filesystem::
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  if (own_group) {
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
+  }
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, LOOKOUT_BINARY, &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   return rc == 0 ? pid : -1;
+}
+
+pid_t SpawnLookout(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> argv = {LOOKOUT_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return SpawnProcess(argv, log);
 }
 
 int WaitForExit(pid_t pid, double timeout_s) {

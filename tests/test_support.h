@@ -52,6 +52,12 @@ struct CommandResult {
 // `env` (shell assignments, e.g. "LOOKOUT_SIMD=avx2") in its environment.
 CommandResult RunLookout(const std::string& args, const std::string& env = "");
 
+// Starts argv[0] (searched in PATH) with `args`, stdout and stderr to `log`; with
+// `own_group`, in a process group of its own (so that its children end with it). -1 when
+// it cannot start.
+pid_t SpawnProcess(const std::vector<std::string>& args, const std::filesystem::path& log,
+                   bool own_group = false);
+
 // The built `lookout` program started in the background with `args` (one argument each,
 // no shell), its stdout and stderr into `log`; the child's pid (-1: it could not start).
 // End it with kill() and collect it with WaitForExit.
