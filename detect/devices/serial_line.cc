@@ -96,12 +96,17 @@ SerialLine::Wait SerialLine::ReadUntil(const std::string& delimiter, Clock::time
     report();
   }
   const bool timed_out = !done;
-  if (timed_out) {
-    // Cancel and let the aborted handler run before its captures go out of scope.
+  // Cancel and let the aborted handler run before its captures go out of scope. One
+  // cancel is not enough: when the time ran out between two steps of the composed read
+  // (a read finished, its continuation queued, no read pending), cancel() finds nothing,
+  // and running the continuation starts a new read that a silent device never ends
+  // (a hang seen in the soak and in HokuyoDriverTest). So: cancel, run one handler,
+  // until the read is over.
+  while (!done) {
     boost::system::error_code ec;
     port_->cancel(ec);
     io_.restart();
-    io_.run();
+    io_.run_one();
   }
   report();
   if (clock_) clock_->Waiting(false);
