@@ -17,6 +17,7 @@ laser:
   resolution_m: 0.03              # runtime grid cell [m] (the paper's 1 cm is lookout track's default)
   neighbour_radius: 1             # static-neighbour filter [cells]
   track_gate_m: 0.25              # hysteresis gate of the moving objects [m]
+  scan_matching: true             # correct each scan's odometry pose against the map before the grid (false: the poses as given)
 camera:
   source: simulated               # simulated | video | index | none
   video: ""                       # source video: a file, e.g. /usr/share/doc/opencv-doc/examples/data/vtest.avi

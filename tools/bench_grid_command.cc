@@ -56,6 +56,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   lg::OccupancyGridOptions g;
   lg::MovingObjectOptions m;
   int repeat = 3;
+  bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
   po::options_description opts("options");
   opts.add_options()
       ("scenario", lookout::tools::Defaulted(&scenario), "simulated scenario: static | moving | crowded | loop")
@@ -64,6 +65,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
       ("resolution", lookout::tools::Defaulted(&g.resolution_m), "cell side [m]")
       ("history", lookout::tools::Defaulted(&g.history_scans), "J: scans the counters remember [scans]")
       ("repeat", lookout::tools::Defaulted(&repeat), "runs of each measurement, interleaved; the best counts");
+  lookout::tools::AddSwitch(opts, "scan-matching", "the pipeline corrects each scan's pose against the map first (scan matcher)", &scan_matching);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "bench grid [options]", opts, vm)) return 0;
   try {
@@ -85,7 +87,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
   std::unique_ptr<lg::LaserPipeline> grid;  // the first run's, for its memory figures
-  int64_t cells = 0, objects = 0, bare_cells = 0, queued = 0, jumped = 0;
+  int64_t cells = 0, objects = 0, bare_cells = 0, queued = 0, jumped = 0, matched = 0;
   double huge_alone_mib = 0;
   double ours_s = 1e300, grid_s = 1e300, bare_s = 1e300, rss_ours = 0, huge_mib = 0, bare_mib = 0;
   for (int rep = 0; rep < repeat; ++rep) {
@@ -93,8 +95,9 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
       lg::LaserPipelineOptions pipeline_options;
       pipeline_options.grid = g;
       pipeline_options.objects = m;
+      pipeline_options.scan_matching = scan_matching;
       auto pipeline = std::make_unique<lg::LaserPipeline>(pipeline_options);
-      cells = objects = queued = jumped = 0;
+      cells = objects = queued = jumped = matched = 0;
       const auto t0 = Clock::now();
       for (const auto& s : scans) {
         objects += static_cast<int64_t>(pipeline->Process(s).objects.size());
@@ -102,6 +105,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
         cells += st.cells_visited;
         queued += st.cells_queued;
         jumped += st.tiles_jumped;
+        matched += pipeline->match().matched;
       }
       ours_s = std::min(ours_s, seconds(t0));
       if (rep == 0) {
@@ -134,7 +138,8 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
             << "log: simulated '" << scenario << "' scenario, " << scans.size() << " scans x "
             << (scans.empty() ? 0 : scans[0].ranges.size()) << " beams; grid " << g.width_m << " x "
             << g.height_m << " m at " << g.resolution_m * 100 << " cm, J = " << g.history_scans << ", one thread\n"
-            << "pipeline (grid, counters, Eq. 3, filter, clusters): " << ours << " scans/s  ("
+            << "pipeline (" << (scan_matching ? "scan matching (" + std::to_string(matched) + " scans matched), " : std::string("no scan matching, "))
+            << "grid, counters, Eq. 3, filter, clusters): " << ours << " scans/s  ("
             << std::setprecision(2) << cells / n / 1e6 << " M cells/scan, " << ours_s * 1e9 / cells
             << " ns/cell, " << objects / n << " objects/scan)\n"
             << "walk: " << 100.0 * queued / std::max<int64_t>(cells, 1)

@@ -64,6 +64,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   ds::TrackScoreOptions score;
   ds::LaserLogReadOptions read;
   int render_every = 10;
+  bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
@@ -119,6 +120,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
+  lookout::tools::AddSwitch(opts, "scan-matching", "correct each scan's odometry pose against the map before the grid (scan matcher)", &scan_matching);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
   // The old --mount took radians for theta; the dialect's angles are degrees.
   const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
@@ -198,6 +200,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   lg::LaserPipelineOptions pipeline_options;
   pipeline_options.grid = g;
   pipeline_options.objects = m;
+  pipeline_options.scan_matching = scan_matching;
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   lookout::LineWriter objects;
@@ -211,7 +214,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
-  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -220,15 +223,20 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     const lg::ScanInsertStats& stats = pipeline.insert_stats();
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
+    matched += pipeline.match().matched;
     total_objects += static_cast<int64_t>(det.objects.size());
+    // The objects are in the map frame (odometry corrected by the scan matcher); the static
+    // map and a ground truth in the log's odometry frame map through the correction.
+    const lookout::Pose2D correction = pipeline.correction();
+    const lookout::Pose2D& laser = pipeline.laser_pose();
     std::vector<Eigen::Vector2d> centroids;
     for (const auto& o : det.objects) {
       centroids.push_back(o.centroid);
-      if (static_map.NearStatic(o.centroid, static_radius)) ++static_false;
+      if (static_map.NearStatic(correction.ToLocal(o.centroid), static_radius)) ++static_false;
     }
     if (objects.is_open()) {
       nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp},
-                             {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
+                             {"laser", {laser.x, laser.y, laser.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
                              {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}};
@@ -243,14 +251,15 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       if (it != gt->by_scan.end()) {
         std::vector<Eigen::Vector2d> truths;
         for (const auto& p : it->second)
-          truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? scan.laser_pose.ToParent(p.position)
-                                                                     : p.position);
-        scorer.AddScan({scan.laser_pose.x, scan.laser_pose.y}, truths, centroids);
+          truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? laser.ToParent(p.position)
+                                                                     : correction.ToParent(p.position));
+        scorer.AddScan({laser.x, laser.y}, truths, centroids);
       }
     }
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
-      ro.center = {scan.robot_pose.x, scan.robot_pose.y};
-      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, scan.robot_pose, ro);
+      const lookout::Pose2D& robot = pipeline.robot_pose();
+      ro.center = {robot.x, robot.y};
+      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, robot, ro);
       if (!render_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06zu.png", k);
@@ -273,6 +282,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
             << total_objects / n << " objects/scan, " << static_false / n
             << " objects/scan on static structure";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
+  if (scan_matching) report << ", " << matched << " scans matched";
   if (frames) report << ", " << frames << " frames rendered";
   report << "\n";
   nlohmann::json j;
@@ -298,6 +308,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["interrupted"] = interrupted;
   j["scans_per_second"] = rate;
   j["objects_per_scan"] = total_objects / n;
+  j["matched_scans"] = matched;
   j["static_false_objects_per_scan"] = static_false / n;
   j["skipped_lines"] = log.report.skipped;
   j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},
@@ -308,7 +319,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
-                  {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
+                  {"scan_matching", scan_matching}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");

@@ -6,15 +6,24 @@ void LaserPipelineOptions::Validate() const {
   grid.Validate();
   objects.Validate();
   tracker.Validate();
+  if (scan_matching) matcher.Validate();
 }
 
 LaserPipeline::LaserPipeline(const LaserPipelineOptions& options)
-    : options_(options), grid_(options.grid), detector_(options.objects), tracker_(options.tracker) {}
+    : options_(options), grid_(options.grid), detector_(options.objects), tracker_(options.tracker) {
+  if (options_.scan_matching) matcher_.emplace(options_.matcher, options_.grid);
+}
 
 const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
-  insert_stats_ = grid_.InsertScan(scan);
-  detection_ = detector_.Detect(grid_, {scan.laser_pose.x, scan.laser_pose.y});
-  if (options_.track) tracker_.Update(scan.timestamp, Centroids());
+  scan_ = scan;  // reuses the ranges' storage
+  if (matcher_) {
+    match_ = matcher_->Correct(scan);
+    scan_.laser_pose = match_.laser_pose;
+    scan_.robot_pose = match_.robot_pose;
+  }
+  insert_stats_ = grid_.InsertScan(scan_);
+  detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
+  if (options_.track) tracker_.Update(scan_.timestamp, Centroids());
   return detection_;
 }
 

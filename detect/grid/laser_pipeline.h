@@ -1,4 +1,5 @@
-// The laser side in one object (SPEC §2-4): each scan is inserted into the occupancy grid,
+// The laser side in one object (SPEC §2-4): each scan's pose is corrected by the scan
+// matcher (scan_matcher.h; when scan_matching), the scan is inserted into the occupancy grid,
 // the moving objects are extracted from the laser's position (the line-of-sight shape test
 // needs it), and, when tracking is on, their centroids feed the ObjectTracker. `lookout
 // track`, `lookout bench grid` and the `run` laser source (tools/run/grid_laser_source)
@@ -9,12 +10,14 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 #include "common/laser_scan.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/object_tracker.h"
 #include "detect/grid/occupancy_grid.h"
+#include "detect/grid/scan_matcher.h"
 
 namespace lookout::grid {
 
@@ -25,6 +28,11 @@ struct LaserPipelineOptions {
   // Track the objects here (ObjectTracker at each scan's time). The runtime tracks in its
   // own loop (pointing::RobotRuntime) and leaves this off; `track` scores the objects.
   bool track = false;
+  // Correct each scan's odometry pose against the map before the grid update (issue 19):
+  // on real robots odometry drift smears walls into "moving" cells. A static sensor is
+  // never moved (the matcher's motion filter). Off: the scans' poses as given.
+  bool scan_matching = true;
+  ScanMatcherOptions matcher;
 
   // Throws std::invalid_argument naming the field (the components' Validate()).
   void Validate() const;
@@ -34,12 +42,22 @@ class LaserPipeline {
  public:
   explicit LaserPipeline(const LaserPipelineOptions& options);
 
-  // Insert, detect (and track): one scan. Returns the scan's moving objects.
+  // Correct, insert, detect (and track): one scan, its poses odometry. Returns the scan's
+  // moving objects (map frame: odometry moved by correction()).
   const MovingDetection& Process(const LaserScan& scan);
 
   // Of the latest scan.
   const ScanInsertStats& insert_stats() const { return insert_stats_; }
   const MovingDetection& detection() const { return detection_; }
+  // The latest scan's corrected poses (its own poses when scan matching is off), what the
+  // grid, the tracker and the pointing geometry use.
+  const Pose2D& laser_pose() const { return scan_.laser_pose; }
+  const Pose2D& robot_pose() const { return scan_.robot_pose; }
+  // map <- odometry after the latest scan (identity when scan matching is off); points
+  // given in the scans' odometry frame (ground truth) map through it.
+  Pose2D correction() const { return matcher_ ? matcher_->correction() : Pose2D{}; }
+  // The latest scan's match (default when scan matching is off).
+  const ScanMatchResult& match() const { return match_; }
   std::vector<Eigen::Vector2d> Centroids() const;
   // Confirmed and tentative tracks (empty unless options.track).
   const std::vector<Track>& tracks() const { return tracker_.tracks(); }
@@ -52,6 +70,9 @@ class LaserPipeline {
   OccupancyGrid grid_;
   MovingObjectDetector detector_;
   ObjectTracker tracker_;
+  std::optional<ScanMatcher> matcher_;
+  LaserScan scan_;  // the latest scan, corrected
+  ScanMatchResult match_;
   ScanInsertStats insert_stats_;
   MovingDetection detection_;
 };

@@ -66,6 +66,8 @@ grid::LaserPipelineOptions PipelineOptions(const GridLaserSourceOptions& options
   grid::LaserPipelineOptions p;
   p.grid = options.grid;
   p.objects = options.objects;
+  p.scan_matching = options.scan_matching;
+  p.matcher = options.matcher;
   return p;
 }
 
@@ -80,11 +82,14 @@ bool GridLaserSource::Next(pointing::LaserFrame* frame) {
   if (!provider_(&scan_, &truth, &has_truth)) return false;
   const grid::MovingDetection& detection = pipeline_.Process(scan_);
   frame->t = scan_.timestamp;
-  frame->robot = scan_.robot_pose;
+  frame->robot = pipeline_.robot_pose();  // corrected by the scan matcher
   frame->objects.clear();
   for (const auto& o : detection.objects) frame->objects.push_back(o.centroid);
   frame->has_truth = has_truth;
   frame->truth = std::move(truth);
+  // The truth is in the scans' odometry frame; the objects are in the map frame.
+  const Pose2D correction = pipeline_.correction();
+  for (auto& p : frame->truth) p.position = correction.ToParent(p.position);
   return true;
 }
 

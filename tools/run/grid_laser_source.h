@@ -51,6 +51,10 @@ ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptio
 struct GridLaserSourceOptions {
   grid::OccupancyGridOptions grid;
   grid::MovingObjectOptions objects;
+  // Correct the scans' poses against the map before the grid (laser.scan_matching; the
+  // corrected robot pose is the frame's, so the pointing geometry uses it too).
+  bool scan_matching = true;
+  grid::ScanMatcherOptions matcher;
   double view_width_m = 20;       // render window around the robot
   double view_metres_per_pixel = 0.04;
 };

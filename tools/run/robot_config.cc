@@ -171,6 +171,8 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "static-neighbour filter [cells]"));
   k.push_back(Field("laser", "track_gate_m", [](auto& c) -> auto& { return c.grid.objects.track_gate_m; },
                     "hysteresis gate of the moving objects [m]"));
+  k.push_back(Field("laser", "scan_matching", [](auto& c) -> auto& { return c.grid.scan_matching; },
+                    "correct each scan's odometry pose against the map before the grid (false: the poses as given)"));
   // camera
   k.push_back(Field("camera", "source", [](auto& c) -> auto& { return c.camera_source; },
                     "simulated | video | index | none"));
@@ -292,6 +294,7 @@ std::vector<RobotConfigKey> MakeKeys() {
     key.bundled = key.section == "pointing" ||
                   (key.section == "detector" && key.key != "model" && key.key != "bundle" && key.key != "peer") ||
                   id == "laser.resolution_m" || id == "laser.neighbour_radius" || id == "laser.track_gate_m" ||
+                  id == "laser.scan_matching" ||
                   id == "camera.width" || id == "camera.height" || id == "camera.fov_deg" ||
                   (key.section == "ptu" && key.key != "device" && key.key != "timeout_ms" &&
                    key.key != "reconnect_interval_ms");

@@ -75,7 +75,7 @@ struct RobotConfig {
   // live.max_silence_s (laser.max_silence_s).
   devices::HokuyoDriverOptions hokuyo;
   LiveScanOptions live;
-  GridLaserSourceOptions grid = RuntimeGrid();  // laser.resolution_m, neighbour_radius, track_gate_m
+  GridLaserSourceOptions grid = RuntimeGrid();  // laser.resolution_m, neighbour_radius, track_gate_m, scan_matching
   // camera
   std::string camera_source = "simulated";  // simulated | video | index | none
   std::string video;
