@@ -18,6 +18,7 @@ laser:
   neighbour_radius: 1             # static-neighbour filter [cells]
   track_gate_m: 0.25              # hysteresis gate of the moving objects [m]
   scan_matching: true             # correct each scan's odometry pose against the map before the grid (false: the poses as given)
+  track_motion: false             # report only objects whose track moved consistently (false: every moving cluster)
 camera:
   source: simulated               # simulated | video | index | none
   video: ""                       # source video: a file, e.g. /usr/share/doc/opencv-doc/examples/data/vtest.avi

@@ -65,6 +65,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   ds::LaserLogReadOptions read;
   int render_every = 10;
   bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
+  lg::ObjectEvidenceOptions evidence;
+  lg::ObjectTrackerOptions tracker;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
@@ -117,10 +119,15 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("lost-max-scans", lookout::tools::Defaulted(&m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
       ("lost-gate-growth", lookout::tools::Defaulted(&m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
       ("min-support", lookout::tools::Defaulted(&m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
-      ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)");
+      ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)")
+      ("merge-distance", lookout::tools::Defaulted(&evidence.merge_distance_m), "merge objects whose extents are this close into one [m] (0: off)")
+      ("merge-max-extent", lookout::tools::Defaulted(&evidence.merge_max_extent_m), "... when the merged object is at most this long [m]")
+      ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
+      ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "scan-matching", "correct each scan's odometry pose against the map before the grid (scan matcher)", &scan_matching);
+  lookout::tools::AddSwitch(opts, "track-motion", "report only objects whose track moved consistently (distance and speed since it was born)", &evidence.require_track_motion);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
   // The old --mount took radians for theta; the dialect's angles are degrees.
   const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
@@ -163,6 +170,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   ro.metres_per_pixel = render_mpp;
   try {
     m.Validate();
+    evidence.Validate();
+    tracker.Validate();
     score.Validate();
     ro.Validate();
   } catch (const std::invalid_argument& e) {
@@ -201,6 +210,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   pipeline_options.grid = g;
   pipeline_options.objects = m;
   pipeline_options.scan_matching = scan_matching;
+  pipeline_options.evidence = evidence;
+  pipeline_options.tracker = tracker;
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   lookout::LineWriter objects;
@@ -214,7 +225,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
-  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -224,6 +235,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
     matched += pipeline.match().matched;
+    merged += pipeline.merged();
+    held_back += pipeline.held_back();
     total_objects += static_cast<int64_t>(det.objects.size());
     // The objects are in the map frame (odometry corrected by the scan matcher); the static
     // map and a ground truth in the log's odometry frame map through the correction.
@@ -239,7 +252,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"laser", {laser.x, laser.y, laser.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}};
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()}};
+      if (scan_matching)
+        line["match"] = {{"moved", pipeline.match().moved}, {"matched", pipeline.match().matched},
+                         {"points", pipeline.match().points}, {"score", pipeline.match().score}};
       auto& arr = line["objects"] = nlohmann::json::array();
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
@@ -283,6 +299,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
             << " objects/scan on static structure";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
   if (scan_matching) report << ", " << matched << " scans matched";
+  if (evidence.require_track_motion) report << ", " << held_back / n << " objects/scan held back (track not moving)";
+  if (merged) report << ", " << merged / n << " merged/scan";
   if (frames) report << ", " << frames << " frames rendered";
   report << "\n";
   nlohmann::json j;
@@ -309,6 +327,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["scans_per_second"] = rate;
   j["objects_per_scan"] = total_objects / n;
   j["matched_scans"] = matched;
+  j["held_back_objects_per_scan"] = held_back / n;
+  j["merged_objects_per_scan"] = merged / n;
   j["static_false_objects_per_scan"] = static_false / n;
   j["skipped_lines"] = log.report.skipped;
   j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},
@@ -319,7 +339,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
-                  {"scan_matching", scan_matching}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
+                  {"scan_matching", scan_matching}, {"track_motion", evidence.require_track_motion},
+                  {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps},
+                  {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max}};
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");

@@ -7,10 +7,12 @@ void LaserPipelineOptions::Validate() const {
   objects.Validate();
   tracker.Validate();
   if (scan_matching) matcher.Validate();
+  evidence.Validate();
 }
 
 LaserPipeline::LaserPipeline(const LaserPipelineOptions& options)
     : options_(options), grid_(options.grid), detector_(options.objects), tracker_(options.tracker) {
+  options_.evidence.Validate();
   if (options_.scan_matching) matcher_.emplace(options_.matcher, options_.grid);
 }
 
@@ -23,7 +25,12 @@ const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
   }
   insert_stats_ = grid_.InsertScan(scan_);
   detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
-  if (options_.track) tracker_.Update(scan_.timestamp, Centroids());
+  const ObjectEvidenceOptions& e = options_.evidence;
+  merged_ = MergeFragments(detection_.objects, e.merge_distance_m, e.merge_max_extent_m);
+  if (options_.track || e.require_track_motion) tracker_.Update(scan_.timestamp, Centroids());
+  held_back_ = e.require_track_motion
+                   ? KeepMovingTracks(detection_, tracker_.tracks(), options_.grid.resolution_m, grid_)
+                   : 0;
   return detection_;
 }
 

@@ -1,7 +1,9 @@
 // The laser side in one object (SPEC §2-4): each scan's pose is corrected by the scan
 // matcher (scan_matcher.h; when scan_matching), the scan is inserted into the occupancy grid,
 // the moving objects are extracted from the laser's position (the line-of-sight shape test
-// needs it), and, when tracking is on, their centroids feed the ObjectTracker. `lookout
+// needs it), fragments are merged and, when tracking or require_track_motion is on, their
+// centroids feed the ObjectTracker; with require_track_motion only the objects of tracks
+// that moved consistently are reported (object_evidence.h). `lookout
 // track`, `lookout bench grid` and the `run` laser source (tools/run/grid_laser_source)
 // all drive the grid through it, so that the three see the same stages in the same order.
 //
@@ -15,6 +17,7 @@
 
 #include "common/laser_scan.h"
 #include "detect/grid/moving_object_detector.h"
+#include "detect/grid/object_evidence.h"
 #include "detect/grid/object_tracker.h"
 #include "detect/grid/occupancy_grid.h"
 #include "detect/grid/scan_matcher.h"
@@ -33,6 +36,7 @@ struct LaserPipelineOptions {
   // never moved (the matcher's motion filter). Off: the scans' poses as given.
   bool scan_matching = true;
   ScanMatcherOptions matcher;
+  ObjectEvidenceOptions evidence;
 
   // Throws std::invalid_argument naming the field (the components' Validate()).
   void Validate() const;
@@ -60,7 +64,10 @@ class LaserPipeline {
   const ScanMatchResult& match() const { return match_; }
   std::vector<Eigen::Vector2d> Centroids() const;
   // Confirmed and tentative tracks (empty unless options.track).
-  const std::vector<Track>& tracks() const { return tracker_.tracks(); }
+  const std::vector<Track>& tracks() const { return options_.track ? tracker_.tracks() : no_tracks_; }
+  // Objects of the latest scan merged into others / held back for want of consistent motion.
+  int merged() const { return merged_; }
+  int held_back() const { return held_back_; }
 
   const OccupancyGrid& grid() const { return grid_; }
   const LaserPipelineOptions& options() const { return options_; }
@@ -74,6 +81,8 @@ class LaserPipeline {
   LaserScan scan_;  // the latest scan, corrected
   ScanMatchResult match_;
   ScanInsertStats insert_stats_;
+  std::vector<Track> no_tracks_;
+  int merged_ = 0, held_back_ = 0;
   MovingDetection detection_;
 };
 

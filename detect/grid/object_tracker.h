@@ -11,6 +11,13 @@
 // coasted; an unmatched centroid starts a tentative track, confirmed after
 // `confirm_hits` measurements.
 //
+// Consistent motion (issue 19): a track is `moving` once it is confirmed and its filtered
+// position has moved at least moving_min_displacement_m from where it was born, at a net
+// speed (that distance over its age) of at least moving_min_speed_mps; it stays moving for
+// the rest of its life. Ghosts on structure (walls smeared by drift, grazing surfaces)
+// flicker around one spot or jump between spots, and do not pass; a walker does within
+// ~0.3 s.
+//
 // Thread safety: none; one thread owns a tracker. Predict() is const.
 #pragma once
 
@@ -28,6 +35,10 @@ struct ObjectTrackerOptions {
   double initial_speed_std = 1.5;    // velocity std of a new track, m/s
   double max_coast_s = 1.0;          // dropped after this long without a measurement
   int confirm_hits = 3;              // measurements before a track is confirmed
+  // Track::moving (above); 0 and 0: every confirmed track is moving. 0.3 m: more than a
+  // leg's swing or a ghost's jitter on a wall at 3 cm, less than a walker's 0.3 s.
+  double moving_min_displacement_m = 0.3;
+  double moving_min_speed_mps = 0.2;  // slower than a slow walker (0.3 m/s), faster than a ghost's drift
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
@@ -44,6 +55,9 @@ struct Track {
   bool confirmed = false;
   bool measured = false;            // associated with a centroid in the latest Update
   int measurement_index = -1;       // that centroid's index in the latest Update, or -1
+  Eigen::Vector2d born{0, 0};       // its first measurement
+  double born_time = 0;             // ... and that time
+  bool moving = false;              // moved consistently (see above); stays true
 };
 
 class ObjectTracker {

@@ -227,17 +227,23 @@ ScanMatchResult ScanMatcher::Correct(const LaserScan& scan) {
     return r;
   r.moved = true;
   CollectPoints(scan);
-  if (static_cast<int>(points_.size()) < options_.min_points) return r;
+  r.points = static_cast<int>(points_.size());
+  if (r.points < options_.min_points) return r;
   const Pose2D found = Refine(Search(r.laser_pose));
   const double score = Evaluate(found, nullptr, nullptr);
-  if (score < options_.min_score) return r;
+  r.score = score;
+  if (score < options_.min_score) {
+    // New ground (the map does not hold enough of the scan yet): the prediction goes into
+    // the map, so the next scans find their walls; the correction is kept.
+    last_matched_odom_ = odom;
+    Insert(r.laser_pose);
+    return r;
+  }
   correction_ = found.Compose(odom.Inverse());
   correction_.theta = Pose2D::NormalizeAngle(correction_.theta);
   last_matched_odom_ = odom;
   Insert(found);
   r.matched = true;
-  r.points = static_cast<int>(points_.size());
-  r.score = score;
   r.laser_pose = found;
   r.robot_pose = correction_.Compose(scan.robot_pose);
   return r;

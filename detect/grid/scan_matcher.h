@@ -11,7 +11,8 @@
 // cell offsets: exhaustive, one rotation of the points per angle) is refined by Gauss-
 // Newton on the bilinear field, and the result, when good enough (mean likelihood >=
 // min_score over >= min_points points), updates the correction and is inserted into the
-// map. The corrected laser pose and robot pose are the odometry poses moved by the
+// map; a scan of new ground (a lower score) goes into the map at its prediction, the
+// correction unchanged, so that the map grows with the robot. The corrected laser pose and robot pose are the odometry poses moved by the
 // correction, so the robot pose follows the laser's.
 //
 // Motion filter: a scan is matched only when odometry moved by min_translation_m or
@@ -75,8 +76,8 @@ struct ScanMatchResult {
   Pose2D robot_pose;     // corrected (map frame)
   bool matched = false;  // this scan updated the correction
   bool moved = false;    // the motion filter let it through
-  int points = 0;        // points used (0 when not matched)
-  double score = 0;      // mean likelihood at the refined pose, 0..1
+  int points = 0;        // points of the scan, when moved (0 otherwise)
+  double score = 0;      // mean likelihood at the refined pose, 0..1 (0 when not searched)
 };
 
 class ScanMatcher {

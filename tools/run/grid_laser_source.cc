@@ -68,6 +68,8 @@ grid::LaserPipelineOptions PipelineOptions(const GridLaserSourceOptions& options
   p.objects = options.objects;
   p.scan_matching = options.scan_matching;
   p.matcher = options.matcher;
+  p.evidence = options.evidence;
+  p.tracker = options.tracker;
   return p;
 }
 

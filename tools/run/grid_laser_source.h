@@ -55,6 +55,9 @@ struct GridLaserSourceOptions {
   // corrected robot pose is the frame's, so the pointing geometry uses it too).
   bool scan_matching = true;
   grid::ScanMatcherOptions matcher;
+  // Report only objects whose track moved consistently (laser.track_motion), fragments.
+  grid::ObjectEvidenceOptions evidence;
+  grid::ObjectTrackerOptions tracker;  // the motion check's tracker (moving_min_*)
   double view_width_m = 20;       // render window around the robot
   double view_metres_per_pixel = 0.04;
 };

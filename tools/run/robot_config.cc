@@ -173,6 +173,8 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "hysteresis gate of the moving objects [m]"));
   k.push_back(Field("laser", "scan_matching", [](auto& c) -> auto& { return c.grid.scan_matching; },
                     "correct each scan's odometry pose against the map before the grid (false: the poses as given)"));
+  k.push_back(Field("laser", "track_motion", [](auto& c) -> auto& { return c.grid.evidence.require_track_motion; },
+                    "report only objects whose track moved consistently (false: every moving cluster)"));
   // camera
   k.push_back(Field("camera", "source", [](auto& c) -> auto& { return c.camera_source; },
                     "simulated | video | index | none"));
@@ -294,7 +296,7 @@ std::vector<RobotConfigKey> MakeKeys() {
     key.bundled = key.section == "pointing" ||
                   (key.section == "detector" && key.key != "model" && key.key != "bundle" && key.key != "peer") ||
                   id == "laser.resolution_m" || id == "laser.neighbour_radius" || id == "laser.track_gate_m" ||
-                  id == "laser.scan_matching" ||
+                  id == "laser.scan_matching" || id == "laser.track_motion" ||
                   id == "camera.width" || id == "camera.height" || id == "camera.fov_deg" ||
                   (key.section == "ptu" && key.key != "device" && key.key != "timeout_ms" &&
                    key.key != "reconnect_interval_ms");
