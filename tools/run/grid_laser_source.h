@@ -51,6 +51,13 @@ ScanProvider LiveScans(std::function<bool(LaserScan*)> read, const LiveScanOptio
 struct GridLaserSourceOptions {
   grid::OccupancyGridOptions grid;
   grid::MovingObjectOptions objects;
+  // Correct the scans' poses against the map before the grid (laser.scan_matching; the
+  // corrected robot pose is the frame's, so the pointing geometry uses it too).
+  bool scan_matching = true;
+  grid::ScanMatcherOptions matcher;
+  // Report only objects whose track moved consistently (laser.track_motion), fragments.
+  grid::ObjectEvidenceOptions evidence;
+  grid::ObjectTrackerOptions tracker;  // the motion check's tracker (moving_min_*)
   double view_width_m = 20;       // render window around the robot
   double view_metres_per_pixel = 0.04;
 };
