@@ -66,6 +66,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   ds::LaserLogReadOptions read;
   lg::PersonLegOptions legs;
   int render_every = 10;
+  bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
+  lg::ObjectEvidenceOptions evidence;
+  lg::ObjectTrackerOptions tracker;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
@@ -130,11 +133,17 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("leg-structure-fraction", lookout::tools::Defaulted(&legs.structure_min_fraction), "--legs: a segment on bins hit in this fraction of the recent scans is structure, not reported anew (0: off)")
       ("leg-structure-memory", lookout::tools::Defaulted(&legs.structure_memory_s), "--legs: the recent past of that fraction (exponential) [s]")
       ("leg-travel-min-free", lookout::tools::Defaulted(&legs.travel_min_free_fraction), "--legs: fraction of a travelled chain's segment's returns in cells observed free in the last J scans (0: no test)")
-      ("leg-min-free", lookout::tools::Defaulted(&legs.min_free_fraction), "--legs: fraction of a segment's returns in cells observed free in the last J scans (0: no test)");
+      ("leg-min-free", lookout::tools::Defaulted(&legs.min_free_fraction), "--legs: fraction of a segment's returns in cells observed free in the last J scans (0: no test)")
+      ("merge-distance", lookout::tools::Defaulted(&evidence.merge_distance_m), "merge objects whose extents are this close into one [m] (0: off)")
+      ("merge-max-extent", lookout::tools::Defaulted(&evidence.merge_max_extent_m), "... when the merged object is at most this long [m]")
+      ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
+      ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "leg-detector-chains", "--legs: a person-like object of the detector starts a reported chain", &legs.detector_chains);
   lookout::tools::AddSwitch(opts, "legs", "with --leg-model: report leg-like segments near moving people as moving objects (the stance leg)", &legs.add_legs);
+  lookout::tools::AddSwitch(opts, "scan-matching", "correct each scan's odometry pose against the map before the grid (scan matcher)", &scan_matching);
+  lookout::tools::AddSwitch(opts, "track-motion", "report only objects whose track moved consistently (distance and speed since it was born)", &evidence.require_track_motion);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
   // The old --mount took radians for theta; the dialect's angles are degrees.
   const std::vector<lookout::tools::DeprecatedFlag> deprecated = {
@@ -178,6 +187,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   try {
     m.Validate();
     legs.Validate();
+    evidence.Validate();
+    tracker.Validate();
     score.Validate();
     ro.Validate();
   } catch (const std::invalid_argument& e) {
@@ -217,6 +228,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   pipeline_options.objects = m;
   if (!leg_model_path.empty()) legs.model = std::make_shared<const lg::LegModel>(lg::LoadLegModel(leg_model_path));
   pipeline_options.legs = legs;
+  pipeline_options.scan_matching = scan_matching;
+  pipeline_options.evidence = evidence;
+  pipeline_options.tracker = tracker;
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   lookout::LineWriter objects;
@@ -230,7 +244,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
-  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, legs_added = 0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0, legs_added = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -239,26 +253,36 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     const lg::ScanInsertStats& stats = pipeline.insert_stats();
     busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats.pose_outside_map) ++skipped_pose;
+    matched += pipeline.match().matched;
+    merged += pipeline.merged();
+    held_back += pipeline.held_back();
     total_objects += static_cast<int64_t>(det.objects.size());
     legs_added += pipeline.legs_added();
+    // The objects are in the map frame (odometry corrected by the scan matcher); the static
+    // map and a ground truth in the log's odometry frame map through the correction.
+    const lookout::Pose2D correction = pipeline.correction();
+    const lookout::Pose2D& laser = pipeline.laser_pose();
     std::vector<Eigen::Vector2d> centroids;
     for (const auto& o : det.objects) {
       centroids.push_back(o.centroid);
-      if (static_map.NearStatic(o.centroid, static_radius)) ++static_false;
+      if (static_map.NearStatic(correction.ToLocal(o.centroid), static_radius)) ++static_false;
     }
     if (objects.is_open()) {
       nlohmann::json line = {{"scan", k}, {"stamp", scan.timestamp},
-                             {"laser", {scan.laser_pose.x, scan.laser_pose.y, scan.laser_pose.theta}},
+                             {"laser", {laser.x, laser.y, laser.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split},
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()},
                              {"legs_added", pipeline.legs_added()}};
+      if (scan_matching)
+        line["match"] = {{"moved", pipeline.match().moved}, {"matched", pipeline.match().matched},
+                         {"points", pipeline.match().points}, {"score", pipeline.match().score}};
       auto& arr = line["objects"] = nlohmann::json::array();
       for (const auto& o : det.objects)
         arr.push_back({{"id", o.id}, {"x", o.centroid.x()}, {"y", o.centroid.y()}, {"cells", o.cells}, {"coasted", o.coasted},
                        {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}},
                        {"person_score", Number(o.person_score)}, {"from_legs", o.from_legs},
-                       {"on_static", static_map.NearStatic(o.centroid, static_radius)}});
+                       {"on_static", static_map.NearStatic(correction.ToLocal(o.centroid), static_radius)}});
       if (legs.model) {
         auto& segs = line["segments"] = nlohmann::json::array();
         for (size_t i = 0; i < pipeline.segments().size(); ++i) {
@@ -274,14 +298,15 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       if (it != gt->by_scan.end()) {
         std::vector<Eigen::Vector2d> truths;
         for (const auto& p : it->second)
-          truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? scan.laser_pose.ToParent(p.position)
-                                                                     : p.position);
-        scorer.AddScan({scan.laser_pose.x, scan.laser_pose.y}, truths, centroids);
+          truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? laser.ToParent(p.position)
+                                                                     : correction.ToParent(p.position));
+        scorer.AddScan({laser.x, laser.y}, truths, centroids);
       }
     }
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
-      ro.center = {scan.robot_pose.x, scan.robot_pose.y};
-      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, scan.robot_pose, ro);
+      const lookout::Pose2D& robot = pipeline.robot_pose();
+      ro.center = {robot.x, robot.y};
+      const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, robot, ro);
       if (!render_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06zu.png", k);
@@ -305,6 +330,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
             << " objects/scan on static structure";
   if (legs.model) report << ", " << legs_added / n << " leg objects/scan added";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
+  if (scan_matching) report << ", " << matched << " scans matched";
+  if (evidence.require_track_motion) report << ", " << held_back / n << " objects/scan held back (track not moving)";
+  if (merged) report << ", " << merged / n << " merged/scan";
   if (frames) report << ", " << frames << " frames rendered";
   report << "\n";
   nlohmann::json j;
@@ -330,6 +358,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["interrupted"] = interrupted;
   j["scans_per_second"] = rate;
   j["objects_per_scan"] = total_objects / n;
+  j["matched_scans"] = matched;
+  j["held_back_objects_per_scan"] = held_back / n;
+  j["merged_objects_per_scan"] = merged / n;
   j["static_false_objects_per_scan"] = static_false / n;
   j["legs_added_per_scan"] = legs_added / n;
   j["skipped_lines"] = log.report.skipped;
@@ -341,7 +372,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
-                  {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
+                  {"scan_matching", scan_matching}, {"track_motion", evidence.require_track_motion},
+                  {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps},
+                  {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
                   {"leg_model", leg_model_path}, {"legs", legs.add_legs}, {"leg_reach_m", legs.reach_m}, {"leg_memory_s", legs.memory_s},
                   {"leg_same_object_m", legs.same_object_m}, {"leg_min_free_fraction", legs.min_free_fraction},
                   {"leg_track_gate_m", legs.track_gate_m}, {"leg_track_max_s", legs.track_max_s},

@@ -34,18 +34,33 @@ void LaserPipelineOptions::Validate() const {
   objects.Validate();
   tracker.Validate();
   legs.Validate();
+  if (scan_matching) matcher.Validate();
+  evidence.Validate();
 }
 
 LaserPipeline::LaserPipeline(const LaserPipelineOptions& options)
     : options_(options), grid_(options.grid), detector_(options.objects), tracker_(options.tracker) {
   options_.legs.Validate();
+  options_.evidence.Validate();
+  if (options_.scan_matching) matcher_.emplace(options_.matcher, options_.grid);
 }
 
 const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
-  insert_stats_ = grid_.InsertScan(scan);
-  detection_ = detector_.Detect(grid_, {scan.laser_pose.x, scan.laser_pose.y});
-  if (options_.legs.model) ApplyLegs(scan);
-  if (options_.track) tracker_.Update(scan.timestamp, Centroids());
+  scan_ = scan;  // reuses the ranges' storage
+  if (matcher_) {
+    match_ = matcher_->Correct(scan);
+    scan_.laser_pose = match_.laser_pose;
+    scan_.robot_pose = match_.robot_pose;
+  }
+  insert_stats_ = grid_.InsertScan(scan_);
+  detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
+  const ObjectEvidenceOptions& e = options_.evidence;
+  merged_ = MergeFragments(detection_.objects, e.merge_distance_m, e.merge_max_extent_m);
+  if (options_.legs.model) ApplyLegs(scan_);
+  if (options_.track || e.require_track_motion) tracker_.Update(scan_.timestamp, Centroids());
+  held_back_ = e.require_track_motion
+                   ? KeepMovingTracks(detection_, tracker_.tracks(), options_.grid.resolution_m, grid_)
+                   : 0;
   return detection_;
 }
 
