@@ -11,6 +11,7 @@ set(_fuzz_module_scip_fuzzer devices)
 set(_fuzz_module_ptu_reply_fuzzer devices)
 set(_fuzz_module_robot_config_fuzzer run)
 set(_fuzz_module_bundle_fuzzer run)
+set(_fuzz_module_leg_model_fuzzer grid)
 
 file(GLOB _fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cc)
 foreach(_src ${_fuzzers})
