@@ -262,7 +262,6 @@ bool HokuyoDriver::ParseScanBlock(const std::vector<std::string>& lines, LaserSc
   return true;
 }
 
-void HokuyoDriver::PullAvailable() { line_.ReadAvailable(); }
 
 bool HokuyoDriver::BlockBuffered() const {
   const auto data = line_.buffer().data();
@@ -280,7 +279,7 @@ bool HokuyoDriver::ReadScan(LaserScan* out) {
     if (options_.newest_only) {
       // Newer scans already here replace this one; never waits.
       LaserScan newer;
-      for (PullAvailable(); BlockBuffered(); PullAvailable()) {
+      for (line_.ReadAvailable(); BlockBuffered(); line_.ReadAvailable()) {
         if (ParseScanBlock(ReadBlock(deadline, "scan"), &newer)) {
           std::swap(*out, newer);
           ++stats_.stale;

@@ -128,8 +128,6 @@ class HokuyoDriver {
   void ConvertScan(const std::vector<uint32_t>& values, LaserScan* out) const;
   // A scan block -> `out` (false, and counted, when it is not a good scan).
   bool ParseScanBlock(const std::vector<std::string>& lines, LaserScan* out);
-  // Moves what the OS has already received into the line's buffer, without waiting.
-  void PullAvailable();
   bool BlockBuffered() const;
 
   HokuyoDriverOptions options_;

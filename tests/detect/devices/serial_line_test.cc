@@ -67,12 +67,19 @@ void AwaitPending(SerialLine& line, int n) {
   FAIL() << "the terminal never delivered " << n << " bytes";
 }
 
-TEST(SerialLineTest, TellsItsClockEachWaitAndEveryByteItTook) {
+// A line on a fresh terminal, opened with a recording clock.
+class SerialLineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    line.set_clock(clock);
+    line.Open(t.pty.slave_path, 115200);
+  }
   const Terminal t;
-  auto clock = std::make_shared<RecordingClock>();
+  std::shared_ptr<RecordingClock> clock = std::make_shared<RecordingClock>();
   SerialLine line;
-  line.set_clock(clock);
-  line.Open(t.pty.slave_path, 115200);
+};
+
+TEST_F(SerialLineTest, TellsItsClockEachWaitAndEveryByteItTook) {
   EXPECT_EQ(clock->events(), (std::vector<std::string>{"discard"}));  // opening drops what was pending
 
   // Two pieces, the delimiter in the second: the wait takes both (and reports them as
@@ -109,12 +116,7 @@ TEST(SerialLineTest, TellsItsClockEachWaitAndEveryByteItTook) {
   EXPECT_EQ(line.buffer().size(), 0u);
 }
 
-TEST(SerialLineTest, AnOverdueWaitNeitherWaitsNorTellsTheClock) {
-  const Terminal t;
-  auto clock = std::make_shared<RecordingClock>();
-  SerialLine line;
-  line.set_clock(clock);
-  line.Open(t.pty.slave_path, 115200);
+TEST_F(SerialLineTest, AnOverdueWaitNeitherWaitsNorTellsTheClock) {
   std::string error;
   EXPECT_EQ(line.ReadUntil("\n", SerialLine::Clock::now() - 1ms, &error), SerialLine::Wait::kTimeout);
   EXPECT_EQ(clock->events(), (std::vector<std::string>{"discard"}));
