@@ -74,7 +74,7 @@ class SerialLineTest : public ::testing::Test {
     line.set_clock(clock);
     line.Open(t.pty.slave_path, 115200);
   }
-  const Terminal t;
+  const Terminal t{};
   std::shared_ptr<RecordingClock> clock = std::make_shared<RecordingClock>();
   SerialLine line;
 };
