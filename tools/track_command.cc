@@ -121,6 +121,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("lost-max-scans", lookout::tools::Defaulted(&m.lost_max_scans), "a moving object that nothing continues is remembered, unreported, this long [scans] (0: off)")
       ("lost-gate-growth", lookout::tools::Defaulted(&m.lost_gate_growth_m), "gates of a lost object grow by this per scan lost [m]")
       ("min-support", lookout::tools::Defaulted(&m.min_support_cells), "objects of fewer moving cells need this many non-static hit cells nearby to be reported [cells] (0: off)")
+      ("max-incidence-deg", lookout::tools::Defaulted(&m.max_incidence_deg), "grazing hits: a cell hit only by beams this far from the surface normal is no moving-cell candidate [deg] (0: off)")
+      ("incidence-window", lookout::tools::Defaulted(&m.incidence_window), "grazing hits: returns on each side the surface is fitted to [beams]")
+      ("incidence-link", lookout::tools::Defaulted(&m.incidence_link), "grazing hits: consecutive returns this many beam spacings apart (at their range) are one surface")
       ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)")
       ("leg-model", po::value(&leg_model_path), "FILE: leg classifier (.lkleg, lookout train-legs): score each object's person-likeness and, with --legs, report leg-like segments near moving people")
       ("leg-reach", lookout::tools::Defaulted(&legs.reach_m), "--legs: a leg-like segment this close to a moving object is reported [m]")
@@ -137,7 +140,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("merge-distance", lookout::tools::Defaulted(&evidence.merge_distance_m), "merge objects whose extents are this close into one [m] (0: off)")
       ("merge-max-extent", lookout::tools::Defaulted(&evidence.merge_max_extent_m), "... when the merged object is at most this long [m]")
       ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
-      ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]");
+      ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]")
+      ("track-motion-origin", lookout::tools::Defaulted(&tracker.moving_origin_hit), "--track-motion: measure that distance from the track's Nth measurement (1: where it was born) [measurements]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "leg-detector-chains", "--legs: a person-like object of the detector starts a reported chain", &legs.detector_chains);
@@ -231,6 +235,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   pipeline_options.scan_matching = scan_matching;
   pipeline_options.evidence = evidence;
   pipeline_options.tracker = tracker;
+  pipeline_options.track = !objects_path.empty();  // the tracks go into the JSON lines (the objects do not change)
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
   lookout::LineWriter objects;
@@ -272,7 +277,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"laser", {laser.x, laser.y, laser.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()},
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"grazing_cells", det.grazing_cells}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()},
                              {"legs_added", pipeline.legs_added()}};
       if (scan_matching)
         line["match"] = {{"moved", pipeline.match().moved}, {"matched", pipeline.match().matched},
@@ -283,6 +288,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                        {"min", {o.min.x(), o.min.y()}}, {"max", {o.max.x(), o.max.y()}},
                        {"person_score", Number(o.person_score)}, {"from_legs", o.from_legs},
                        {"on_static", static_map.NearStatic(correction.ToLocal(o.centroid), static_radius)}});
+      if (!pipeline.tracks().empty()) {
+        auto& tr = line["tracks"] = nlohmann::json::array();
+        for (const auto& t : pipeline.tracks())
+          tr.push_back({{"id", t.id}, {"x", t.position.x()}, {"y", t.position.y()}, {"vx", t.velocity.x()}, {"vy", t.velocity.y()},
+                        {"hits", t.hits}, {"confirmed", t.confirmed}, {"moving", t.moving}, {"object", t.measurement_index},
+                        {"born", {t.born.x(), t.born.y()}}, {"born_time", t.born_time}});
+      }
       if (legs.model) {
         auto& segs = line["segments"] = nlohmann::json::array();
         for (size_t i = 0; i < pipeline.segments().size(); ++i) {
@@ -371,9 +383,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"track_gate_m", m.track_gate_m}, {"track_min_cells", m.track_min_cells},
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
-                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m},
+                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m}, {"max_incidence_deg", m.max_incidence_deg}, {"incidence_window", m.incidence_window}, {"incidence_link", m.incidence_link},
                   {"scan_matching", scan_matching}, {"track_motion", evidence.require_track_motion},
-                  {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps},
+                  {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps}, {"track_motion_origin", tracker.moving_origin_hit},
                   {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
                   {"leg_model", leg_model_path}, {"legs", legs.add_legs}, {"leg_reach_m", legs.reach_m}, {"leg_memory_s", legs.memory_s},
                   {"leg_same_object_m", legs.same_object_m}, {"leg_min_free_fraction", legs.min_free_fraction},

@@ -53,7 +53,7 @@ const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
     scan_.robot_pose = match_.robot_pose;
   }
   insert_stats_ = grid_.InsertScan(scan_);
-  detection_ = detector_.Detect(grid_, {scan_.laser_pose.x, scan_.laser_pose.y});
+  detection_ = detector_.Detect(grid_, scan_);
   const ObjectEvidenceOptions& e = options_.evidence;
   merged_ = MergeFragments(detection_.objects, e.merge_distance_m, e.merge_max_extent_m);
   if (options_.legs.model) ApplyLegs(scan_);

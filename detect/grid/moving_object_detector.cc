@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -95,6 +96,87 @@ void MovingObjectOptions::Validate() const {
   if (min_support_cells < 0) Bad("min_support_cells", min_support_cells, "must be >= 0");
   if (!(split_min_separation_m >= 0.0) || !std::isfinite(split_min_separation_m))
     Bad("split_min_separation_m", split_min_separation_m, "must be >= 0");
+  if (!(max_incidence_deg >= 0.0 && max_incidence_deg < 90.0))
+    Bad("max_incidence_deg", max_incidence_deg, "must lie in [0, 90) degrees");
+  if (incidence_window < 1 || incidence_window > 16) Bad("incidence_window", incidence_window, "must lie in [1, 16] beams");
+  if (!(incidence_link >= 1.0) || !std::isfinite(incidence_link)) Bad("incidence_link", incidence_link, "must be >= 1");
+}
+
+std::vector<char> MovingObjectDetector::GrazingBeams(const LaserScan& scan, double max_incidence_deg, int window,
+                                                     double link) {
+  const int nb = static_cast<int>(scan.ranges.size());
+  std::vector<char> grazing(nb, 0);
+  if (max_incidence_deg <= 0 || nb < 3) return grazing;
+  const double spacing = link * std::abs(scan.angle_increment);  // per metre of range
+  const double sin_max = std::sin(max_incidence_deg * std::numbers::pi / 180.0);
+  std::vector<Eigen::Vector2d> p(nb);
+  std::vector<char> hit(nb, 0);
+  for (int i = 0; i < nb; ++i) {
+    if (scan.Kind(i) != BeamKind::kHit) continue;
+    const double a = scan.Angle(i), r = scan.ranges[i];
+    p[i] = {r * std::cos(a), r * std::sin(a)};
+    hit[i] = 1;
+  }
+  // Consecutive hits i, i + 1 on one surface: apart by at most link beam spacings at the
+  // nearer range (a depth jump, a leg in front of a wall, is farther).
+  std::vector<char> joined(nb, 0);
+  for (int i = 0; i + 1 < nb; ++i) {
+    if (!hit[i] || !hit[i + 1]) continue;
+    const double r = std::min(scan.ranges[i], scan.ranges[i + 1]);
+    joined[i] = (p[i + 1] - p[i]).norm() <= spacing * r;
+  }
+  for (int i = 0; i < nb; ++i) {
+    if (!hit[i]) continue;
+    // The run of joined returns around i, at most `window` on each side; both sides needed
+    // (the end of a surface, an edge, is not judged).
+    int lo = i, hi = i;
+    while (lo > 0 && i - lo < window && joined[lo - 1]) --lo;
+    while (hi + 1 < nb && hi - i < window && joined[hi]) ++hi;
+    if (lo == i || hi == i) continue;
+    // The surface direction: principal axis of the run's points.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int j = lo; j <= hi; ++j) mean += p[j];
+    mean /= hi - lo + 1;
+    double sxx = 0, sxy = 0, syy = 0;
+    for (int j = lo; j <= hi; ++j) {
+      const Eigen::Vector2d d = p[j] - mean;
+      sxx += d.x() * d.x(), sxy += d.x() * d.y(), syy += d.y() * d.y();
+    }
+    const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    const Eigen::Vector2d tangent(std::cos(angle), std::sin(angle));
+    // Incidence a from the normal: the beam's component along the surface is sin a.
+    grazing[i] = std::abs(tangent.dot(p[i].normalized())) > sin_max;
+  }
+  return grazing;
+}
+
+void MovingObjectDetector::MarkGrazingCells(const OccupancyGrid& grid, const LaserScan& scan) {
+  const auto& hits = grid.HitCells();
+  grazing_hit_.assign(hits.size(), 0);
+  if (options_.max_incidence_deg <= 0 || hits.empty()) return;
+  const std::vector<char> grazing =
+      GrazingBeams(scan, options_.max_incidence_deg, options_.incidence_window, options_.incidence_link);
+  // Each hit cell: 1 = only grazing beams seen ending in it so far, 2 = a beam that is not.
+  // The end cells as the grid computes them (occupancy_grid.cc, InsertScan).
+  std::vector<std::pair<int64_t, int>> index(hits.size());
+  const auto key = [](const CellIndex& c) { return (static_cast<int64_t>(c.x) << 32) ^ (c.y & 0xffffffffLL); };
+  for (size_t i = 0; i < hits.size(); ++i) index[i] = {key(hits[i]), static_cast<int>(i)};
+  std::sort(index.begin(), index.end());
+  const double inv_res = 1.0 / grid.options().resolution_m;
+  const double sx = (scan.laser_pose.x - grid.options().origin_x_m) * inv_res;
+  const double sy = (scan.laser_pose.y - grid.options().origin_y_m) * inv_res;
+  std::vector<char> state(hits.size(), 0);
+  for (size_t b = 0; b < scan.ranges.size(); ++b) {
+    if (scan.Kind(b) != BeamKind::kHit) continue;
+    const double a = scan.laser_pose.theta + scan.Angle(b), r = scan.ranges[b];
+    const CellIndex c{static_cast<int>(std::floor(sx + r * std::cos(a) * inv_res)),
+                      static_cast<int>(std::floor(sy + r * std::sin(a) * inv_res))};
+    const auto it = std::lower_bound(index.begin(), index.end(), std::pair<int64_t, int>(key(c), -1));
+    if (it == index.end() || it->first != key(c)) continue;
+    char& s = state[static_cast<size_t>(it->second)];
+    s = grazing[b] ? std::max<char>(s, 1) : 2;
+  }
+  for (size_t i = 0; i < hits.size(); ++i) grazing_hit_[i] = state[i] == 1;
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -114,10 +196,19 @@ bool MovingObjectDetector::StillObject(const Previous& q) const {
   return q.age >= options_.still_min_age && q.velocity.norm() < options_.continue_min_step_m;
 }
 
-MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser) {
+MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser,
+                                                 const LaserScan* scan) {
   MovingDetection out;
   const int n = options_.ratio_n;
-  candidates_.assign(grid.HitCells().begin(), grid.HitCells().end());
+  if (scan != nullptr && options_.max_incidence_deg > 0) {
+    MarkGrazingCells(grid, *scan);
+  } else {
+    grazing_hit_.assign(grid.HitCells().size(), 0);
+  }
+  candidates_.clear();
+  for (size_t i = 0; i < grid.HitCells().size(); ++i)
+    if (!grazing_hit_[i]) candidates_.push_back(grid.HitCells()[i]);
+  out.grazing_cells = static_cast<int>(grid.HitCells().size() - candidates_.size());
   if (options_.candidates == CandidateCells::kAllObserved) {
     if (!grid.options().collect_observed_occupied)
       throw std::invalid_argument(
@@ -311,8 +402,9 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     const Eigen::Vector2d hi = (o.max.array() + options_.cluster_distance_m).matrix();
     const CellIndex a = grid.WorldToCell(lo), b = grid.WorldToCell(hi);
     int support = 0;
-    for (const CellIndex& c : grid.HitCells()) {
-      if (c.x < a.x || c.x > b.x || c.y < a.y || c.y > b.y || is_static(c)) continue;
+    for (size_t h = 0; h < grid.HitCells().size(); ++h) {
+      const CellIndex& c = grid.HitCells()[h];
+      if (grazing_hit_[h] || c.x < a.x || c.x > b.x || c.y < a.y || c.y > b.y || is_static(c)) continue;
       if (++support >= options_.min_support_cells) return true;
     }
     return false;
@@ -370,7 +462,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
   };
   if (cgate > 0 && !previous_.empty()) {
     const auto& hits = grid.HitCells();
-    used_.assign(hits.size(), 0);
+    used_.assign(grazing_hit_.begin(), grazing_hit_.end());  // grazing cells never continue an object
     // Eq. 3 cells never qualify below (they were clustered above); continued objects take
     // their cells so that two gates never share one.
     for (int i = 0; i < static_cast<int>(previous_.size()); ++i) {

@@ -41,14 +41,23 @@
 // Lost objects (lost_max_scans): a moving object nothing takes up is remembered, unreported,
 // on its prediction (gates growing by lost_gate_growth_m per scan) so that the gate or the
 // continuation can take it up when it is seen again (docs/notes/grid_turns.md).
+// Grazing incidence (Detect(grid, scan) only, max_incidence_deg > 0): a hit whose beam meets
+// the local surface (the line through the neighbouring returns of the same surface, both
+// sides) more than max_incidence_deg from its normal is a grazing hit; a cell of the latest
+// scan whose every hit is grazing is no candidate for Eq. 3, for the continuation or for
+// support. Along a wall seen at grazing incidence the returns lie centimetres apart in range
+// but decimetres apart along the wall, so a small pose error puts them in cells that earlier
+// beams, passing just beside the wall, saw free: moving cells that travel with the robot
+// (csail.log, docs/GRID.md). A person's leg faces the beam (only its edges graze).
 // The SPEC §3 rules without any of this: track_gate_m = 0, continue_gate_m = 0,
-// max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0.
+// max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0, max_incidence_deg = 0.
 //
 // Thread safety: Detect reuses scratch buffers, so one detector per thread.
 #pragma once
 
 #include <vector>
 
+#include "common/laser_scan.h"
 #include "detect/grid/moving_object.h"
 #include "detect/grid/occupancy_grid.h"
 
@@ -117,6 +126,14 @@ struct MovingObjectOptions {
   // scan that were at least this far apart (two walkers passing within cluster_distance_m)
   // is divided between them, each cell to the nearest prediction. 0: off.
   double split_min_separation_m = 0.3;  // measured (docs/GRID.md); a walker's legs are 0.2 m apart
+  // Grazing incidence (see above; Detect(grid, scan) only): degrees from the surface normal
+  // beyond which a hit is grazing, 0: off. The surface at a hit is fitted to up to
+  // incidence_window returns on each side; consecutive returns belong to one surface when
+  // they lie at most incidence_link times the beam spacing at their range apart (a wall at
+  // incidence a spaces its returns by range * increment / cos(a): 8 = cos(82.8 deg)).
+  double max_incidence_deg = 0.0;
+  int incidence_window = 2;
+  double incidence_link = 8.0;
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -135,6 +152,7 @@ struct MovingDetection {
   int lost = 0;                 // objects kept unreported (lost_max_scans)
   int unsupported = 0;          // objects not reported for want of support (min_support_cells)
   int split = 0;                // clusters divided between previous objects (split_min_separation_m)
+  int grazing_cells = 0;        // hit cells of the scan left out as grazing (max_incidence_deg)
 };
 
 class MovingObjectDetector {
@@ -147,10 +165,20 @@ class MovingObjectDetector {
   // (throws std::invalid_argument otherwise).
   // Detect(grid) skips the line-of-sight shape test (max_depth_m), which needs the laser
   // position of the latest scan (global frame): Detect(grid, laser).
-  MovingDetection Detect(const OccupancyGrid& grid) { return DetectImpl(grid, nullptr); }
+  MovingDetection Detect(const OccupancyGrid& grid) { return DetectImpl(grid, nullptr, nullptr); }
   MovingDetection Detect(const OccupancyGrid& grid, const Eigen::Vector2d& laser) {
-    return DetectImpl(grid, &laser);
+    return DetectImpl(grid, &laser, nullptr);
   }
+  // The same with the latest scan (the one just inserted into the grid, with the pose it
+  // was inserted at): the laser position is its laser_pose and, when max_incidence_deg > 0,
+  // its grazing hits are no candidates (see above).
+  MovingDetection Detect(const OccupancyGrid& grid, const LaserScan& scan) {
+    const Eigen::Vector2d laser(scan.laser_pose.x, scan.laser_pose.y);
+    return DetectImpl(grid, &laser, &scan);
+  }
+
+  // Per beam of `scan`: 1 when it is a hit at grazing incidence (above), else 0.
+  static std::vector<char> GrazingBeams(const LaserScan& scan, double max_incidence_deg, int window, double link);
 
   // Eq. 3 for one cell of the grid as of its latest scan.
   static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
@@ -160,7 +188,10 @@ class MovingObjectDetector {
   const MovingObjectOptions& options() const { return options_; }
 
  private:
-  MovingDetection DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser);
+  MovingDetection DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser, const LaserScan* scan);
+  // Per cell of grid.HitCells(): 1 when every hit of `scan` in it is grazing.
+  void MarkGrazingCells(const OccupancyGrid& grid, const LaserScan& scan);
+  std::vector<char> grazing_hit_;
   MovingObjectOptions options_;
   std::vector<int> order_, parent_;
   std::vector<CellIndex> candidates_;

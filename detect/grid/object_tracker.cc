@@ -21,6 +21,7 @@ void ObjectTrackerOptions::Validate() const {
   if (!(initial_speed_std > 0)) bad("initial_speed_std", initial_speed_std, "must be > 0");
   if (!(max_coast_s >= 0)) bad("max_coast_s", max_coast_s, "must be >= 0");
   if (confirm_hits < 1) bad("confirm_hits", confirm_hits, "must be >= 1");
+  if (moving_origin_hit < 1) bad("moving_origin_hit", moving_origin_hit, "must be >= 1");
   if (!(moving_min_displacement_m >= 0)) bad("moving_min_displacement_m", moving_min_displacement_m, "must be >= 0");
   if (!(moving_min_speed_mps >= 0)) bad("moving_min_speed_mps", moving_min_speed_mps, "must be >= 0");
 }
@@ -100,8 +101,9 @@ const std::vector<Track>& ObjectTracker::Update(double t,
     tr.measured = true;
     tr.measurement_index = static_cast<int>(p.meas);
     if (++tr.hits >= options_.confirm_hits) tr.confirmed = true;
-    if (tr.confirmed && !tr.moving) {
-      const double moved = (tr.position - tr.born).norm(), age = t - tr.born_time;
+    if (tr.hits == options_.moving_origin_hit) tr.origin = tr.position, tr.origin_time = t;
+    if (tr.confirmed && !tr.moving && tr.hits >= options_.moving_origin_hit) {
+      const double moved = (tr.position - tr.origin).norm(), age = t - tr.origin_time;
       tr.moving = moved >= options_.moving_min_displacement_m &&
                   (age <= 0 || moved >= options_.moving_min_speed_mps * age);
     }
@@ -125,8 +127,8 @@ const std::vector<Track>& ObjectTracker::Update(double t,
     tr.last_update = tr.last_measurement = t;
     tr.hits = 1;
     tr.confirmed = options_.confirm_hits <= 1;
-    tr.born = centroids[j];
-    tr.born_time = t;
+    tr.born = tr.origin = centroids[j];
+    tr.born_time = tr.origin_time = t;
     tr.moving = tr.confirmed && options_.moving_min_displacement_m <= 0;
     tr.measured = true;
     tr.measurement_index = static_cast<int>(j);

@@ -12,8 +12,9 @@
 // `confirm_hits` measurements.
 //
 // Consistent motion (issue 19): a track is `moving` once it is confirmed and its filtered
-// position has moved at least moving_min_displacement_m from where it was born, at a net
-// speed (that distance over its age) of at least moving_min_speed_mps; it stays moving for
+// position has moved at least moving_min_displacement_m from where it was born (or, with
+// moving_origin_hit > 1, from its filtered position at that measurement), at a net speed
+// (that distance over the time since) of at least moving_min_speed_mps; it stays moving for
 // the rest of its life. Ghosts on structure (walls smeared by drift, grazing surfaces)
 // flicker around one spot or jump between spots, and do not pass; a walker does within
 // ~0.3 s.
@@ -39,6 +40,13 @@ struct ObjectTrackerOptions {
   // leg's swing or a ghost's jitter on a wall at 3 cm, less than a walker's 0.3 s.
   double moving_min_displacement_m = 0.3;
   double moving_min_speed_mps = 0.2;  // slower than a slow walker (0.3 m/s), faster than a ghost's drift
+  // Where that displacement is measured from: the track's moving_origin_hit-th measurement
+  // (1: where it was born). A tentative track takes whatever lies in its gate, so on a
+  // slow scanner on a moving robot (1.5 Hz, 0.6 m between scans: csail.log) a ghost's
+  // track is often born on one piece of clutter and jumps to the next, then stays there:
+  // the jump alone passed the test. From the confirmation on (confirm_hits), the track has
+  // to move on its own (docs/GRID.md, "Scan matching and track evidence").
+  int moving_origin_hit = 1;
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;
@@ -57,6 +65,8 @@ struct Track {
   int measurement_index = -1;       // that centroid's index in the latest Update, or -1
   Eigen::Vector2d born{0, 0};       // its first measurement
   double born_time = 0;             // ... and that time
+  Eigen::Vector2d origin{0, 0};     // its moving_origin_hit-th measurement (filtered), where `moving` measures from
+  double origin_time = 0;           // ... and that time
   bool moving = false;              // moved consistently (see above); stays true
 };
 

@@ -37,7 +37,7 @@ TEST(LaserPipelineTest, IsTheGridThenTheDetectorFromTheLaserPosition) {
     const MovingDetection& got = pipeline.Process(s.scan);
     const ScanInsertStats want_stats = grid.InsertScan(s.scan);
     const MovingDetection want =
-        detector.Detect(grid, {s.scan.laser_pose.x, s.scan.laser_pose.y});
+        detector.Detect(grid, s.scan);
     EXPECT_EQ(pipeline.insert_stats().cells_visited, want_stats.cells_visited);
     EXPECT_EQ(pipeline.insert_stats().hits, want_stats.hits);
     ASSERT_EQ(got.objects.size(), want.objects.size());

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -193,6 +194,84 @@ TEST(MovingObjectDetectorTest, GrazingSurfaceIsNotAMovingObject) {
   off.max_depth_m = 0;
   MovingObjectDetector plain(off);
   EXPECT_EQ(FanThenHits(plain, along, true).objects.size(), 1u);
+}
+
+// The incidence of each beam on the surface fitted to its neighbours: a wall at x = 3 seen
+// from the origin is met at |bearing| from its normal; a leg in front of it faces the beam.
+TEST(MovingObjectDetectorTest, GrazingBeamsFollowTheIncidenceAngle) {
+  LaserScan s;
+  s.start_angle = -M_PI / 2;
+  s.angle_increment = M_PI / 720;
+  s.max_range = 80;
+  const Eigen::Vector2d leg(2.0, 0.5);
+  for (int i = 0; i < 721; ++i) {
+    const double a = s.Angle(i);
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    double r = d.x() > 1e-6 ? 3.0 / d.x() : std::numeric_limits<double>::infinity();
+    const double b = -leg.dot(d), disc = b * b - (leg.squaredNorm() - 0.06 * 0.06);
+    if (disc >= 0) r = std::min(r, -b - std::sqrt(disc));
+    s.ranges.push_back(static_cast<float>(r));
+  }
+  const std::vector<char> g = MovingObjectDetector::GrazingBeams(s, 75.0, 2, 8.0);
+  ASSERT_EQ(g.size(), 721u);
+  int leg_beams = 0;
+  for (int i = 0; i < 721; ++i) {
+    const double deg = std::abs(s.Angle(i)) * 180 / M_PI;
+    const Eigen::Vector2d p = s.ranges[i] * Eigen::Vector2d(std::cos(s.Angle(i)), std::sin(s.Angle(i)));
+    if ((p - leg).norm() < 0.07) {
+      // The leg's middle beams face it (its two edge beams each side may graze).
+      const double off = std::abs(std::atan2((p - leg).y(), (p - leg).x()) - std::atan2(-leg.y(), -leg.x()));
+      if (off < 0.6) {
+        EXPECT_FALSE(g[i]) << "leg beam " << i;
+      }
+      ++leg_beams;
+      continue;
+    }
+    if (deg <= 72) {
+      EXPECT_FALSE(g[i]) << "beam " << i << " at " << deg << " deg";
+    }
+    if (deg >= 78 && deg <= 82) {
+      EXPECT_TRUE(g[i]) << "beam " << i << " at " << deg << " deg";
+    }
+  }
+  EXPECT_GE(leg_beams, 5);
+  // Off: nothing grazes.
+  const std::vector<char> off = MovingObjectDetector::GrazingBeams(s, 0.0, 2, 8.0);
+  EXPECT_TRUE(std::all_of(off.begin(), off.end(), [](char c) { return c == 0; }));
+}
+
+// Cells hit only at grazing incidence are no Eq. 3 candidates (max_incidence_deg): hits
+// stepping along the line of sight (a wall grazed) leave no moving object, the same hits
+// across it (a leg's front) do; without the option (and without the line-of-sight shape
+// test) the grazing hits are an object.
+TEST(MovingObjectDetectorTest, CellsHitOnlyAtGrazingIncidenceAreNoCandidates) {
+  const auto detect = [](double max_incidence_deg, bool along) {
+    MovingObjectOptions o;
+    o.max_depth_m = 0;  // the shape test would catch the grazing cluster too
+    o.max_incidence_deg = max_incidence_deg;
+    MovingObjectDetector detector(o);
+    OccupancyGrid grid(Grid());
+    LaserScan s = SeenThroughFan(grid);
+    for (int i = 0; i < 9; ++i) s.ranges[i] = static_cast<float>(along ? 4.0 + 0.1 * i : 4.0);
+    grid.InsertScan(s);
+    return detector.Detect(grid, s);
+  };
+  const MovingDetection grazing = detect(75, true);
+  EXPECT_TRUE(grazing.objects.empty());
+  EXPECT_GE(grazing.grazing_cells, 7);  // all but the two ends (each judged from one side only)
+  EXPECT_LE(grazing.eq3_moving, 2);
+  const MovingDetection leg = detect(75, false);
+  EXPECT_EQ(leg.objects.size(), 1u);
+  EXPECT_EQ(leg.grazing_cells, 0);
+  const MovingDetection off = detect(0, true);
+  EXPECT_EQ(off.objects.size(), 1u);
+  EXPECT_EQ(off.grazing_cells, 0);
+  MovingObjectOptions bad;
+  bad.max_incidence_deg = 90;
+  EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
+  bad.max_incidence_deg = 75;
+  bad.incidence_window = 0;
+  EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
 }
 
 // A cluster under min_cells kept by the hysteresis gate is reported only when the scan has

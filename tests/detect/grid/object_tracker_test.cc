@@ -101,6 +101,34 @@ TEST(ObjectTrackerTest, FarMeasurementStartsNewTrack) {
   EXPECT_FALSE(tracker.tracks()[1].confirmed);
 }
 
+// A slow scanner on a moving robot (1.5 Hz): a ghost's tentative track is born on one piece
+// of clutter, takes the next one 0.7 m away (inside the gate) and then stays there. Measured
+// from where it was born, that jump makes it "moving"; measured from its third measurement
+// (moving_origin_hit), it is not. A walker at 1 m/s is moving either way.
+TEST(ObjectTrackerTest, MotionFromTheOriginHitIgnoresAJumpAtBirth) {
+  const auto moving_after = [](int origin_hit, bool walker) {
+    ObjectTrackerOptions o;
+    o.moving_origin_hit = origin_hit;
+    ObjectTracker tracker(o);
+    bool moving = false;
+    for (int k = 0; k < 10; ++k) {
+      const double t = k / 1.5;
+      const Eigen::Vector2d p = walker ? Eigen::Vector2d(t * 1.0, 0.0) : Eigen::Vector2d(k == 0 ? 0.0 : 0.7, 0.0);
+      const auto& tracks = tracker.Update(t, {p});
+      EXPECT_EQ(tracks.size(), 1u);
+      if (!tracks.empty()) moving = tracks[0].moving;
+    }
+    return moving;
+  };
+  EXPECT_TRUE(moving_after(1, false));   // the jump passes the test ...
+  EXPECT_FALSE(moving_after(3, false));  // ... not from the third measurement on
+  EXPECT_TRUE(moving_after(1, true));
+  EXPECT_TRUE(moving_after(3, true));
+  ObjectTrackerOptions bad;
+  bad.moving_origin_hit = 0;
+  EXPECT_THROW(ObjectTracker{bad}, std::invalid_argument);
+}
+
 TEST(ObjectTrackerTest, ValidateNamesTheField) {
   ObjectTrackerOptions o;
   o.gate_m = -1;
