@@ -141,7 +141,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("merge-max-extent", lookout::tools::Defaulted(&evidence.merge_max_extent_m), "... when the merged object is at most this long [m]")
       ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
       ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]")
-      ("track-motion-origin", lookout::tools::Defaulted(&tracker.moving_origin_hit), "--track-motion: measure that distance from the track's Nth measurement (1: where it was born) [measurements]");
+      ("track-motion-origin", lookout::tools::Defaulted(&tracker.moving_origin_hit), "--track-motion: measure that distance from the Nth scan that saw the track (1: where it was born) [scans]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "leg-detector-chains", "--legs: a person-like object of the detector starts a reported chain", &legs.detector_chains);
