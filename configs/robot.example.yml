@@ -19,6 +19,8 @@ laser:
   track_gate_m: 0.25              # hysteresis gate of the moving objects [m]
   scan_matching: true             # correct each scan's odometry pose against the map before the grid (false: the poses as given)
   track_motion: false             # report only objects whose track moved consistently (false: every moving cluster)
+  leg_model: ""                   # leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)
+  legs: true                      # with leg_model: also report leg-like segments near moving people (the stance leg) as objects
 camera:
   source: simulated               # simulated | video | index | none
   video: ""                       # source video: a file, e.g. /usr/share/doc/opencv-doc/examples/data/vtest.avi
@@ -72,6 +74,9 @@ pointing:
   target_min_span_s: 0.75         # a new track must have moved this long to become the target [s]
   target_switch_margin_m: 0       # keep the target unless another is nearer by more [m]
   target_heir_gate_m: 0.5         # a new track this close to where a lost candidate was is that walker [m]; 0: off
+  target_choice: nearest          # nearest | person: the nearest person-like track (laser.leg_model), else the nearest
+  target_min_person_score: 0      # person: a track's person score must reach this (0: legs_v1's decision threshold)
+  target_person_memory_s: 1       # person: a track's score is its best over this recent past [s]
   anticipation_s: 0.6             # predictive: frame the track predicted nearest this far ahead [s]; 0: off
   walker_memory_s: 8              # remember walkers lost at the laser's view edge this long [s]; 0: off
   leave_for_next: true            # predictive: leave the target for a firm coming one when both do not fit

@@ -14,10 +14,12 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
   namespace lp = lookout::pointing;
   namespace lr = lookout::run;
   po::options_description opts("options");
-  std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu;
+  std::string config_file, scenario, crops, json, summary, render, rule, column_model, ptu, leg_model,
+      target_choice;
   unsigned long seed = 1;
   double duration = 0, max_coast = 0, min_speed = 0, margin = 0, resolution = 0, ptu_speed = 0,
-         ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0, heir_gate = 0;
+         ptu_accel = 0, deadband = 0, anticipation = 0, walker_memory = 0, min_span = 0, heir_gate = 0,
+         min_person_score = 0;
   opts.add_options()
       ("config", po::value(&config_file), "FILE: robot configuration (YAML; lookout run --print-config writes every key)")
       ("scenario", po::value(&scenario), "static|moving|crowded|loop: the simulated robot (simulator, its camera, emulated PTU, shipped model)")
@@ -38,6 +40,9 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
       ("target-min-span", po::value(&min_span), "a new track must have moved this long to be a target [s] (overrides the config)")
       ("target-switch-margin", po::value(&margin), "keep the target unless another is nearer by more [m] (overrides the config)")
       ("target-heir-gate", po::value(&heir_gate), "a new track this close to where a lost candidate was last measured is that walker [m] (0: off; overrides the config)")
+      ("leg-model", po::value(&leg_model), "FILE: leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each moving object's person_score, for --target-choice person (overrides laser.leg_model)")
+      ("target-choice", po::value(&target_choice), "nearest|person: the nearest candidate, or the nearest whose person score passes --target-min-person-score, else the nearest (overrides the config)")
+      ("target-min-person-score", po::value(&min_person_score), "--target-choice person: a track's person score must reach this (0: legs_v1's decision threshold; overrides the config)")
       ("ptu-speed", po::value(&ptu_speed), "pan speed [steps/s] (PS; overrides the config)")
       ("ptu-acceleration", po::value(&ptu_accel), "pan acceleration [steps/s^2] (PA; overrides the config)")
       ("anticipation", po::value(&anticipation), "predictive rule: how far ahead to anticipate a switch of target [s] (0: off; overrides the config)")
@@ -105,6 +110,15 @@ LOOKOUT_COMMAND(Run, "run", "run the robot loop: laser tracks, PTU pointing, cam
     if (vm.count("target-min-span")) c.runtime.target_speed_min_span_s = min_span;
     if (vm.count("target-heir-gate")) c.runtime.target_heir_gate_m = heir_gate;
     if (vm.count("target-switch-margin")) c.runtime.target_switch_margin_m = margin;
+    if (vm.count("leg-model")) c.leg_model = leg_model;
+    if (vm.count("target-choice")) {
+      try {
+        c.runtime.target_choice = lp::ParseTargetChoice(target_choice);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("--target-choice " + target_choice + ": expected nearest or person");
+      }
+    }
+    if (vm.count("target-min-person-score")) c.runtime.target_min_person_score = min_person_score;
     c.Validate();
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());

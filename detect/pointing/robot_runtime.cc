@@ -27,6 +27,16 @@ double Since(Clock::time_point t0) {
 
 }  // namespace
 
+TargetChoice ParseTargetChoice(const std::string& name) {
+  if (name == "nearest") return TargetChoice::kNearest;
+  if (name == "person") return TargetChoice::kPersonLikely;
+  throw std::invalid_argument("target choice '" + name + "': expected nearest or person");
+}
+
+std::string ToString(TargetChoice choice) {
+  return choice == TargetChoice::kPersonLikely ? "person" : "nearest";
+}
+
 void RuntimeOptions::Validate() const {
   camera.Validate();
   planner.Validate();
@@ -55,6 +65,12 @@ void RuntimeOptions::Validate() const {
   if (!(robot_motion_window_s > 0)) Bad("robot_motion_window_s", robot_motion_window_s, "must be > 0");
   if (!(target_switch_margin_m >= 0))
     Bad("target_switch_margin_m", target_switch_margin_m, "must be >= 0");
+  if (target_choice != TargetChoice::kNearest && target_choice != TargetChoice::kPersonLikely)
+    Bad("target_choice", static_cast<int>(target_choice), "must be nearest or person");
+  if (!std::isfinite(target_min_person_score))
+    Bad("target_min_person_score", target_min_person_score, "must be finite");
+  if (!(target_person_memory_s >= 0) || !std::isfinite(target_person_memory_s))
+    Bad("target_person_memory_s", target_person_memory_s, "must be >= 0");
 }
 
 double RuntimeSummary::target_correct_fraction() const {
@@ -197,6 +213,9 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
   LaserFrame lf;
   CameraFrame cf;
   std::map<int, std::deque<TrackSample>> history;  // measured positions per track id
+  // Per track id: (time, person score) of its scored measurements over target_person_memory_s.
+  std::map<int, std::deque<std::pair<double, float>>> person_history;
+  const bool by_person = options_.target_choice == TargetChoice::kPersonLikely;
   RobotMotionWindow robot_motion(options_.robot_motion_window_s);
   int target_id = -1;
   WalkerMemory memory(memory_options_);
@@ -220,6 +239,10 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
     rec.cycle = s.cycles;
     rec.t = lf.t;
     rec.robot = lf.robot;
+    if (!lf.person_scores.empty() && lf.person_scores.size() != lf.objects.size())
+      throw std::invalid_argument("runtime: laser frame at t = " + std::to_string(lf.t) + " has " +
+                                  std::to_string(lf.person_scores.size()) + " person_scores for " +
+                                  std::to_string(lf.objects.size()) + " objects");
     tracker.Update(lf.t, lf.objects);
     // The robot's twist from its poses over the last robot_motion_window_s.
     const RobotMotion motion = robot_motion.Update(lf.t, lf.robot);
@@ -251,6 +274,27 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
       return std::none_of(tracker.tracks().begin(), tracker.tracks().end(),
                           [&](const grid::Track& tr) { return tr.id == kv.first; });
     });
+    // Each track's person score: the best of its measurements' over the memory.
+    for (const grid::Track& tr : tracker.tracks()) {
+      if (!tr.measured || tr.measurement_index < 0 ||
+          tr.measurement_index >= static_cast<int>(lf.person_scores.size()))
+        continue;
+      const float score = lf.person_scores[tr.measurement_index];
+      if (!std::isnan(score)) person_history[tr.id].push_back({lf.t, score});
+    }
+    for (auto it = person_history.begin(); it != person_history.end();) {
+      auto& h = it->second;
+      while (!h.empty() && lf.t - h.front().first > options_.target_person_memory_s + 1e-9) h.pop_front();
+      it = h.empty() ? person_history.erase(it) : std::next(it);
+    }
+    const auto person_score = [&](int id) {
+      float best_score = std::numeric_limits<float>::quiet_NaN();
+      if (const auto it = person_history.find(id); it != person_history.end())
+        for (const auto& [t, score] : it->second)
+          if (!(best_score >= score)) best_score = score;
+      return best_score;
+    };
+    const auto person_like = [&](float score) { return score >= options_.target_min_person_score; };
     if (options_.walker_memory) memory.Update(lf.t, lf.robot, tracker.tracks(), walkers);
     // A track born on a lost candidate is its heir, a known walker (heir_gate.h).
     std::vector<int> previous_candidates;
@@ -268,9 +312,15 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
     std::vector<grid::Track> remembered;
     for (const RememberedWalker& e : memory.entries()) remembered.push_back(e.AsTrack(lf.t));
     double best = std::numeric_limits<double>::infinity();
+    // kPersonLikely: the nearest person-like candidate, kept apart from the nearest of all.
+    const grid::Track* person_target = nullptr;
+    double person_best = std::numeric_limits<double>::infinity();
+    bool previous_person_like = false;
     for (const grid::Track& tr : tracker.tracks()) {
       if (!tr.confirmed) continue;
       rec.tracks.push_back(tr);
+      const float score = person_score(tr.id);
+      rec.track_person_scores.push_back(score);
       const bool measured = lf.t - tr.last_measurement <= options_.target_max_coast_s;
       const bool eligible = Eligible(tr, lf.t, tr.id == target_id || memory.Adopted(tr.id) || heirs.IsHeir(tr.id),
                                      history[tr.id]);
@@ -286,22 +336,44 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
                            ? Eigen::Vector2d((h.back().position - h.front().position) / span)
                            : tr.velocity;
       const double d = (tr.position - robot_xy).norm();
-      if (tr.id == target_id) previous = &tr;
+      if (tr.id == target_id) {
+        previous = &tr;
+        previous_person_like = person_like(score);
+      }
       if (d < best) {
         best = d;
         target = &tr;
       }
+      if (person_like(score) && d < person_best) {
+        person_best = d;
+        person_target = &tr;
+      }
+    }
+    // The hysteresis keeps the current target against candidates of its own kind only.
+    if (by_person && person_target) {
+      target = person_target;
+      best = person_best;
+      if (!previous_person_like) previous = nullptr;
     }
     if (previous && target != previous &&
         (previous->position - robot_xy).norm() <= best + options_.target_switch_margin_m)
       target = previous;
     target_id = target ? target->id : -1;
+    const bool target_person_like = target && person_like(person_score(target->id));
+    // While a person-like target is followed, no other kind of candidate may draw the
+    // camera away from it (the predictive rule's may_leave).
+    if (by_person && target_person_like)
+      for (Prospect& p : prospects)
+        if (p.walker && !person_like(person_score(p.track->id))) p.walker = false;
 
     rec.remembered = memory.entries();
     TargetView view;
     if (!target) leaving_for = -1;
     if (target) {
       rec.target_id = target->id;
+      rec.target_person_score = person_score(target->id);
+      rec.target_person_like = target_person_like;
+      s.person_like_target_cycles += target_person_like;
       rec.target_position = target->position;
       rec.target_velocity = target->velocity;
       PlanContext context;

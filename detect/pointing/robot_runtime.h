@@ -1,6 +1,6 @@
 // The robot runtime (SPEC §5, paper Fig. 5): one loop that takes moving objects from the
 // laser side, tracks them (ObjectTracker), chooses the target (the track nearest to the
-// robot), points the camera with the selected rule (PanPlanner) through a PanUnit,
+// robot, or with TargetChoice::kPersonLikely the nearest person-like one), points the camera with the selected rule (PanPlanner) through a PanUnit,
 // predicts the target's image column and, on camera frames, fuses the visual detector's
 // boxes with it (|Pu - Tu| < Th_u).
 //
@@ -20,8 +20,10 @@
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/progress.h"
@@ -33,6 +35,15 @@
 #include "detect/pointing/walker_memory.h"
 
 namespace lookout::pointing {
+
+// Which candidate track becomes the target (RuntimeOptions::target_choice).
+enum class TargetChoice {
+  kNearest,       // the nearest candidate (SPEC §5)
+  kPersonLikely,  // the nearest person-like candidate, else the nearest (issue 19)
+};
+// "nearest" | "person"; throws std::invalid_argument naming the choices.
+TargetChoice ParseTargetChoice(const std::string& name);
+std::string ToString(TargetChoice choice);
 
 struct RuntimeOptions {
   CameraGeometryOptions camera;
@@ -67,6 +78,21 @@ struct RuntimeOptions {
   double target_speed_min_span_s = 0.75;
   double target_switch_margin_m = 0.0;
   double target_heir_gate_m = 0.5;
+  // Among the candidates above (issue 19): kNearest takes the nearest. kPersonLikely takes
+  // the nearest candidate whose person score is >= target_min_person_score and, when no
+  // candidate passes (no leg classifier ran: LaserFrame::person_scores empty; or nothing
+  // person-like is in view), falls back to the nearest candidate, exactly as kNearest. A
+  // track's person score is the highest of its measurements' LaserFrame::person_scores over
+  // the last target_person_memory_s (0: the latest measurement only): a leg's segment
+  // scores with the gait and its occlusions, a wall's does not rise. The hysteresis keeps
+  // the current target only against candidates of its own kind (a person-like target
+  // against person-like ones; in the fall-back, against all). The predictive rule frames
+  // the coming nearest as before, but while the target is person-like the camera does not
+  // leave it for a candidate that is not (PlanContext::may_leave).
+  // 0: the decision threshold of models/legs_v1.lkleg (Gentle AdaBoost's sign).
+  TargetChoice target_choice = TargetChoice::kNearest;
+  double target_min_person_score = 0.0;
+  double target_person_memory_s = 1.0;
   // Predictive rule, anticipating a switch of target: the candidates (and the robot) are
   // predicted up to anticipation_s ahead, every anticipation_step_s; the first one then
   // nearest and inside the laser's view (laser_fov_rad about the robot's x axis: a track
@@ -109,7 +135,10 @@ struct CycleRecord {
   double pan = 0;                  // reported by the unit (or last known when !ptu_ok)
   bool ptu_ok = false;
   std::vector<grid::Track> tracks; // confirmed tracks
+  std::vector<float> track_person_scores;  // same order as tracks (NaN: none; target_person_memory_s)
   int target_id = -1;              // chosen track, -1 when none
+  float target_person_score = std::numeric_limits<float>::quiet_NaN();  // the target's, as above
+  bool target_person_like = false; // ... >= target_min_person_score (either choice)
   Eigen::Vector2d target_position{0, 0};
   Eigen::Vector2d target_velocity{0, 0};
   double target_range = 0;
@@ -147,6 +176,7 @@ struct RuntimeSummary {
   bool camera_people = false;      // some frame had rendered people (identified_fraction)
   int ptu_failures = 0;            // cycles where the unit did not answer
   int pan_commands = 0;
+  int person_like_target_cycles = 0;  // cycles whose target was person-like (either choice)
   double sim_seconds = 0;          // laser time covered
   double wall_seconds = 0;
   double detect_seconds = 0;       // time in the detector
@@ -171,7 +201,8 @@ class RobotRuntime {
 
   // Runs until the laser source ends, max_cycles, or `stop` (when given; polled before
   // each cycle, e.g. a flag a signal handler sets) returns true; the summary then covers
-  // the cycles run (RuntimeSummary::stopped says so).
+  // the cycles run (RuntimeSummary::stopped says so). Throws std::invalid_argument when a
+  // frame's person_scores is neither empty nor as long as its objects.
   RuntimeSummary Run(const std::function<void(const CycleRecord&)>& on_cycle = {},
                      const ProgressCallback& progress = {},
                      const std::function<bool()>& stop = {});

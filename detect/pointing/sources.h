@@ -1,7 +1,8 @@
 // What the runtime loop (robot_runtime.h) reads its inputs through, so that each side can
 // be the simulator, a log, a live sensor, a camera or a fake in tests:
 //  - LaserSource: one LaserFrame per scan (time, robot pose, moving-object centroids in
-//    the global frame, and ground truth when known);
+//    the global frame with their person-likeness when a leg classifier ran, and ground
+//    truth when known);
 //  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
 //    known, for scoring);
 //  - FrameDetector: pedestrian boxes in an image (tools/run wraps vision::PedestrianDetector).
@@ -31,6 +32,11 @@ struct LaserFrame {
   double t = 0;                             // seconds
   Pose2D robot;                             // global frame
   std::vector<Eigen::Vector2d> objects;     // moving-object centroids, global frame
+  // Person-likeness of each object, same order as `objects` (grid::MovingObject::
+  // person_score: the leg classifier's best segment on it, >= the model's decision
+  // threshold = leg-like; NaN: no segment on it). Empty: no classifier ran (every object
+  // unscored). Any other size is an error (RobotRuntime::Run throws).
+  std::vector<float> person_scores;
   bool has_truth = false;
   std::vector<TruthPerson> truth;           // people the laser sees (simulation)
 };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,6 +33,55 @@ TEST(RunCommandTest, ShortStaticScenarioWritesSummaryAndJsonLines) {
   EXPECT_NE(summary.find("\"identified_fraction\": null"), std::string::npos);  // no crops
   const std::string lines = ReadFile(dir / "c.jsonl");
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 80);  // 2 s at 40 Hz
+}
+
+// Issue 19's target choice end to end: the crowded scenario with the shipped leg model,
+// once with --target-choice nearest and once with person. The tracks are the same in both
+// runs (the choice does not feed back into the laser side); wherever the targets differ,
+// the person run's is person-like and no nearer to the robot than the nearest run's.
+TEST(RunCommandTest, PersonTargetChoiceTakesAPersonLikeTrackOverTheNearest) {
+  const auto dir = testing::ScratchDir("person_choice");
+  const std::string model = (std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "legs_v1.lkleg").string();
+  std::vector<nlohmann::json> cycles[2];
+  for (int person = 0; person < 2; ++person) {
+    const std::string name = person ? "person" : "nearest";
+    const auto r = testing::RunLookout("run --scenario crowded --duration 10 --quiet --peer none --leg-model '" + model +
+                                       "' --target-choice " + name + " --summary '" + (dir / (name + ".json")).string() +
+                                       "' --jsonl '" + (dir / (name + ".jsonl")).string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto s = nlohmann::json::parse(ReadFile(dir / (name + ".json")));
+    EXPECT_EQ(s.at("target_choice"), name);
+    EXPECT_EQ(s.at("leg_model"), model);
+    EXPECT_GT(s.at("person_like_target_cycles").get<int>(), 0);
+    std::istringstream in(ReadFile(dir / (name + ".jsonl")));
+    for (std::string line; std::getline(in, line);) cycles[person].push_back(nlohmann::json::parse(line));
+  }
+  ASSERT_EQ(cycles[0].size(), 400u);  // 10 s at 40 Hz
+  ASSERT_EQ(cycles[1].size(), cycles[0].size());
+  const auto range = [](const nlohmann::json& c) {
+    const auto& t = c.at("target");
+    return std::hypot(t.at("x").get<double>() - c.at("robot")[0].get<double>(),
+                      t.at("y").get<double>() - c.at("robot")[1].get<double>());
+  };
+  int differ = 0;
+  for (size_t i = 0; i < cycles[0].size(); ++i) {
+    const auto& n = cycles[0][i];
+    const auto& p = cycles[1][i];
+    ASSERT_EQ(n.at("tracks").size(), p.at("tracks").size()) << i;
+    for (const auto& tr : p.at("tracks")) ASSERT_TRUE(tr.contains("person_score")) << i;
+    if (!p.at("target").is_null()) {
+      // person_like is the score against the threshold (0, the default).
+      const auto& score = p.at("target").at("person_score");
+      EXPECT_EQ(p.at("target").at("person_like").get<bool>(), !score.is_null() && score.get<double>() >= 0) << i;
+    }
+    if (n.at("target").is_null() || p.at("target").is_null() ||
+        n.at("target").at("id") == p.at("target").at("id"))
+      continue;
+    ++differ;
+    EXPECT_TRUE(p.at("target").at("person_like").get<bool>()) << i;
+    EXPECT_GE(range(p) + 1e-9, range(n)) << i;
+  }
+  EXPECT_GT(differ, 10);  // 36 cycles when written
 }
 
 // Ctrl-C on a live run: `lookout run --jsonl F` on a live laser (the emulated UTM-30LX

@@ -70,6 +70,7 @@ grid::LaserPipelineOptions PipelineOptions(const GridLaserSourceOptions& options
   p.matcher = options.matcher;
   p.evidence = options.evidence;
   p.tracker = options.tracker;
+  p.legs = options.legs;
   return p;
 }
 
@@ -86,7 +87,11 @@ bool GridLaserSource::Next(pointing::LaserFrame* frame) {
   frame->t = scan_.timestamp;
   frame->robot = pipeline_.robot_pose();  // corrected by the scan matcher
   frame->objects.clear();
-  for (const auto& o : detection.objects) frame->objects.push_back(o.centroid);
+  frame->person_scores.clear();
+  for (const auto& o : detection.objects) {
+    frame->objects.push_back(o.centroid);
+    if (options_.legs.model) frame->person_scores.push_back(o.person_score);
+  }
   frame->has_truth = has_truth;
   frame->truth = std::move(truth);
   // The truth is in the scans' odometry frame; the objects are in the map frame.

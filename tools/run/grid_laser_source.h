@@ -1,6 +1,7 @@
 // The laser side of the runtime on the project's grid (SPEC §2-3): scans from a provider
 // (the scenario simulator or a log) go into the occupancy grid, moving objects are
-// extracted after each scan, and their centroids are the LaserFrame. Renders the grid view
+// extracted after each scan, and their centroids (with their person-likeness when a leg
+// model is given) are the LaserFrame. Renders the grid view
 // of the paper's Fig. 8 for the side-by-side output.
 //
 // Thread safety: one thread.
@@ -58,6 +59,10 @@ struct GridLaserSourceOptions {
   // Report only objects whose track moved consistently (laser.track_motion), fragments.
   grid::ObjectEvidenceOptions evidence;
   grid::ObjectTrackerOptions tracker;  // the motion check's tracker (moving_min_*)
+  // Person-likeness (laser.leg_model, laser.legs): with a model, each frame carries its
+  // objects' person_score (LaserFrame::person_scores) and, with legs.add_legs, the leg
+  // rules' objects too (grid::PersonLegOptions). No model: person_scores stays empty.
+  grid::PersonLegOptions legs;
   double view_width_m = 20;       // render window around the robot
   double view_metres_per_pixel = 0.04;
 };

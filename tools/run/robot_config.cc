@@ -138,6 +138,7 @@ std::string NmsName(vision::NmsMethod m) {
 
 std::string RuleName(pointing::PointingRule r) { return pointing::ToString(r); }
 std::string ColumnModelName(pointing::ColumnModel m) { return pointing::ToString(m); }
+std::string TargetChoiceName(pointing::TargetChoice c) { return pointing::ToString(c); }
 
 std::vector<RobotConfigKey> MakeKeys() {
   using C = RobotConfig;
@@ -175,6 +176,10 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "correct each scan's odometry pose against the map before the grid (false: the poses as given)"));
   k.push_back(Field("laser", "track_motion", [](auto& c) -> auto& { return c.grid.evidence.require_track_motion; },
                     "report only objects whose track moved consistently (false: every moving cluster)"));
+  k.push_back(Field("laser", "leg_model", [](auto& c) -> auto& { return c.leg_model; },
+                    "leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)"));
+  k.push_back(Field("laser", "legs", [](auto& c) -> auto& { return c.grid.legs.add_legs; },
+                    "with leg_model: also report leg-like segments near moving people (the stance leg) as objects"));
   // camera
   k.push_back(Field("camera", "source", [](auto& c) -> auto& { return c.camera_source; },
                     "simulated | video | index | none"));
@@ -269,6 +274,13 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "keep the target unless another is nearer by more [m]"));
   k.push_back(Field("pointing", "target_heir_gate_m", [](auto& c) -> auto& { return c.runtime.target_heir_gate_m; },
                     "a new track this close to where a lost candidate was is that walker [m]; 0: off"));
+  k.push_back(Choice("pointing", "target_choice", [](auto& c) -> auto& { return c.runtime.target_choice; },
+                     pointing::ParseTargetChoice, TargetChoiceName,
+                     "nearest | person: the nearest person-like track (laser.leg_model), else the nearest"));
+  k.push_back(Field("pointing", "target_min_person_score", [](auto& c) -> auto& { return c.runtime.target_min_person_score; },
+                    "person: a track's person score must reach this (0: legs_v1's decision threshold)"));
+  k.push_back(Field("pointing", "target_person_memory_s", [](auto& c) -> auto& { return c.runtime.target_person_memory_s; },
+                    "person: a track's score is its best over this recent past [s]"));
   k.push_back(Field("pointing", "anticipation_s", [](auto& c) -> auto& { return c.runtime.anticipation_s; },
                     "predictive: frame the track predicted nearest this far ahead [s]; 0: off"));
   k.push_back({"pointing", "walker_memory_s",
@@ -293,7 +305,11 @@ std::vector<RobotConfigKey> MakeKeys() {
   // The settings a model is evaluated with (RobotConfigKey::bundled).
   for (auto& key : k) {
     const std::string id = key.section + "." + key.key;
-    key.bundled = key.section == "pointing" ||
+    // The target choice goes with laser.leg_model, a file of the site (not in a bundle);
+    // bundles written before these keys still load.
+    const bool person_choice = id == "pointing.target_choice" || id == "pointing.target_min_person_score" ||
+                               id == "pointing.target_person_memory_s";
+    key.bundled = (key.section == "pointing" && !person_choice) ||
                   (key.section == "detector" && key.key != "model" && key.key != "bundle" && key.key != "peer") ||
                   id == "laser.resolution_m" || id == "laser.neighbour_radius" || id == "laser.track_gate_m" ||
                   id == "laser.scan_matching" || id == "laser.track_motion" ||
@@ -425,6 +441,10 @@ void RobotConfig::Validate() const {
   if (r.walker_memory && !(r.memory.hold_s > 0)) bad("pointing.walker_memory_s", num(r.memory.hold_s));
   if (!(r.target_switch_margin_m >= 0)) bad("pointing.target_switch_margin_m", num(r.target_switch_margin_m));
   if (!(r.target_heir_gate_m >= 0)) bad("pointing.target_heir_gate_m", num(r.target_heir_gate_m));
+  if (!std::isfinite(r.target_min_person_score))
+    bad("pointing.target_min_person_score", num(r.target_min_person_score) + " (must be finite)");
+  if (!(r.target_person_memory_s >= 0) || !std::isfinite(r.target_person_memory_s))
+    bad("pointing.target_person_memory_s", num(r.target_person_memory_s) + " (must be >= 0)");
   if (render_every < 1) bad("output.render_every", std::to_string(render_every));
 }
 

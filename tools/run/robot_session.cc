@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -68,11 +69,17 @@ nlohmann::json CycleJson(const CycleRecord& r) {
   j["robot"] = {r.robot.x, r.robot.y, r.robot.theta};
   j["pan"] = r.pan;
   j["ptu_ok"] = r.ptu_ok;
+  // A person score: null when none (NaN has no JSON spelling).
+  const auto score = [](float v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
   nlohmann::json tracks = nlohmann::json::array();
-  for (const auto& tr : r.tracks)
+  for (size_t i = 0; i < r.tracks.size(); ++i) {
+    const auto& tr = r.tracks[i];
     tracks.push_back({{"id", tr.id}, {"x", tr.position.x()}, {"y", tr.position.y()},
                       {"vx", tr.velocity.x()}, {"vy", tr.velocity.y()},
-                      {"measured", tr.measured}});
+                      {"measured", tr.measured},
+                      {"person_score", score(i < r.track_person_scores.size() ? r.track_person_scores[i]
+                                                                                : std::numeric_limits<float>::quiet_NaN())}});
+  }
   j["tracks"] = tracks;
   nlohmann::json remembered = nlohmann::json::array();
   for (const auto& e : r.remembered) {
@@ -93,7 +100,9 @@ nlohmann::json CycleJson(const CycleRecord& r) {
                    {"left_for_next", r.left_for_next},
                    {"aim_bearing", r.aim_bearing},
                    {"predicted_column", r.target_in_view ? nlohmann::json(r.predicted_column) : nlohmann::json()},
-                   {"is_pedestrian", r.camera_frame ? nlohmann::json(r.is_pedestrian) : nlohmann::json()}};
+                   {"is_pedestrian", r.camera_frame ? nlohmann::json(r.is_pedestrian) : nlohmann::json()},
+                   {"person_score", score(r.target_person_score)},
+                   {"person_like", r.target_person_like}};
   } else {
     j["target"] = nullptr;
   }
@@ -174,7 +183,17 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
     result.notes.push_back("log: " + log->report.Summary());
     provider = LogScans(log, config.simulator.laser.rate_hz);
   }
-  GridLaserSource laser(config.grid, provider);
+  GridLaserSourceOptions laser_options = config.grid;
+  if (!config.leg_model.empty()) {
+    laser_options.legs.model = std::make_shared<const grid::LegModel>(grid::LoadLegModel(config.leg_model));
+    result.notes.push_back("leg model: " + config.leg_model + " (person_score per object" +
+                           (laser_options.legs.add_legs ? ", leg rules on)" : ")"));
+  }
+  if (config.runtime.target_choice == pointing::TargetChoice::kPersonLikely && config.leg_model.empty())
+    result.notes.push_back(
+        "pointing.target_choice person without laser.leg_model: no object has a person score, "
+        "every target is the nearest");
+  GridLaserSource laser(laser_options, provider);
 
   // Camera side.
   SimulatedCameraOptions sco = config.camera;
@@ -292,6 +311,9 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   j["identification_frames"] = s.identification_frames;
   j["ptu_failures"] = s.ptu_failures;
   j["pan_commands"] = s.pan_commands;
+  j["target_choice"] = ToString(config.runtime.target_choice);
+  j["leg_model"] = config.leg_model.empty() ? nlohmann::json() : nlohmann::json(config.leg_model);
+  j["person_like_target_cycles"] = s.person_like_target_cycles;
   j["sim_seconds"] = s.sim_seconds;
   j["wall_seconds"] = s.wall_seconds;
   j["laser_seconds"] = s.laser_seconds;

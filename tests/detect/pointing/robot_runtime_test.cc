@@ -4,7 +4,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "detect/devices/ptu_driver.h"
 #include "detect/devices/emulation/ptu_emulator.h"
@@ -259,6 +261,108 @@ TEST(RobotRuntimeTest, NewTrackOnALostWalkerIsTheTargetAtOnce) {
   EXPECT_GE(fraction[1], fraction[0] + 0.05);  // 0.75 s of the 6 s without it
 }
 
+// Issue 19's target choice: a wall-like cluster nearer than a walking person's legs. The
+// "wall" is a ghost sliding along a wall at 2 m (0.5 m/s, so it passes the speed test
+// as structure uncovered by a driving robot does); the legs walk at 5 m (1 m/s). Scores
+// as the leg classifier gives them: the wall's segments -3 (a line), the legs' +1.5 but
+// with the gait's dips: below the threshold every third scan, no segment every fifth.
+// Truth: the person. Object order: the legs first, so a score read at the wrong index
+// would land on the wall.
+class WallAndLegsLaser : public LaserSource {
+ public:
+  explicit WallAndLegsLaser(bool scores = true) : scores_(scores) {}
+  bool Next(LaserFrame* f) override {
+    if (k_ >= 400) return false;
+    f->t = k_ * 0.025;
+    f->robot = {};
+    const Eigen::Vector2d legs(5.0, -3.0 + 1.0 * f->t);
+    const Eigen::Vector2d wall(2.0, -1.0 + 0.5 * f->t);  // 2.0-4.5 m away, the legs 5-8.6 m
+    f->objects = {legs, wall};
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    if (scores_) f->person_scores = {k_ % 5 == 0 ? nan : k_ % 3 == 0 ? -0.5f : 1.5f, -3.0f};
+    else f->person_scores.clear();
+    f->has_truth = true;
+    f->truth = {{9, legs}};
+    ++k_;
+    return true;
+  }
+
+ private:
+  bool scores_;
+  int k_ = 0;
+};
+
+struct ChoiceRun {
+  RuntimeSummary summary;
+  std::vector<int> targets;  // per cycle
+  std::vector<float> target_scores;
+};
+
+ChoiceRun RunChoice(TargetChoice choice, bool scores = true, double min_score = 0, double memory_s = 1.0) {
+  WallAndLegsLaser laser(scores);
+  ModelUnit unit;
+  RuntimeOptions o = Options(PointingRule::kPaper);
+  o.target_choice = choice;
+  o.target_min_person_score = min_score;
+  o.target_person_memory_s = memory_s;
+  RobotRuntime rt(o, laser, nullptr, {}, unit, [&](double t) { unit.SetTime(t); });
+  ChoiceRun run;
+  run.summary = rt.Run([&](const CycleRecord& r) {
+    run.targets.push_back(r.target_id);
+    run.target_scores.push_back(r.target_person_score);
+  });
+  return run;
+}
+
+TEST(RobotRuntimeTest, PersonChoicePicksTheLegsWhereNearestPicksTheWall) {
+  const ChoiceRun nearest = RunChoice(TargetChoice::kNearest);
+  const ChoiceRun person = RunChoice(TargetChoice::kPersonLikely);
+  ASSERT_GT(nearest.summary.scored_cycles, 300);
+  ASSERT_EQ(person.summary.scored_cycles, nearest.summary.scored_cycles);
+  EXPECT_LT(nearest.summary.target_correct_fraction(), 0.05);  // the wall, nearer
+  EXPECT_EQ(nearest.summary.person_like_target_cycles, 0);
+  // The legs, from the first cycle they are a candidate on: the track's score is its best
+  // over the last second, so the gait's dips do not hand the target to the wall.
+  EXPECT_GE(person.summary.target_correct_fraction(), 0.97);
+  // Every cycle with a target has the legs' track, person-like, at its best score.
+  const int with_target = static_cast<int>(
+      std::count_if(person.targets.begin(), person.targets.end(), [](int id) { return id >= 0; }));
+  EXPECT_GT(with_target, 300);
+  EXPECT_EQ(person.summary.person_like_target_cycles, with_target);
+  for (size_t i = 0; i < person.targets.size(); ++i)
+    if (person.targets[i] >= 0) EXPECT_FLOAT_EQ(person.target_scores[i], 1.5f) << i;
+}
+
+TEST(RobotRuntimeTest, PersonChoiceFallsBackToTheNearestWhenNoScorePasses) {
+  const ChoiceRun nearest = RunChoice(TargetChoice::kNearest);
+  // No classifier (no scores), or a threshold nothing reaches: the nearest, cycle by cycle.
+  for (const ChoiceRun& run : {RunChoice(TargetChoice::kPersonLikely, /*scores=*/false),
+                               RunChoice(TargetChoice::kPersonLikely, true, /*min_score=*/2.0)}) {
+    EXPECT_EQ(run.targets, nearest.targets);
+    EXPECT_EQ(run.summary.target_correct, nearest.summary.target_correct);
+    EXPECT_EQ(run.summary.person_like_target_cycles, 0);
+  }
+  // Without the score memory the legs fail the test on every dip (a third of the scans
+  // below the threshold, a fifth with no segment) and the wall takes the target then.
+  const ChoiceRun forgetful = RunChoice(TargetChoice::kPersonLikely, true, 0, /*memory_s=*/0);
+  EXPECT_LT(forgetful.summary.target_correct_fraction(), 0.7);
+  EXPECT_GT(forgetful.summary.target_correct_fraction(), 0.4);
+}
+
+TEST(RobotRuntimeTest, PersonScoresOfAnotherLengthThanTheObjectsAreAnError) {
+  class BadLaser : public LaserSource {
+   public:
+    bool Next(LaserFrame* f) override {
+      f->objects = {{1, 0}, {2, 0}};
+      f->person_scores = {0.5f};
+      return true;
+    }
+  } laser;
+  ModelUnit unit;
+  RobotRuntime rt(Options(PointingRule::kPaper), laser, nullptr, {}, unit);
+  EXPECT_THROW(rt.Run(), std::invalid_argument);
+}
+
 TEST(RobotRuntimeTest, LoopKeepsRunningWhenThePanUnitIsSilent) {
   CircleLaser laser(120);
   ModelUnit unit;
@@ -332,6 +436,25 @@ TEST(RobotRuntimeTest, ValidateNamesTheField) {
   o = RuntimeOptions{};
   o.target_heir_gate_m = -1;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
+  for (auto bad : {+[](RuntimeOptions& r) { r.target_person_memory_s = -1; },
+                   +[](RuntimeOptions& r) { r.target_min_person_score = std::numeric_limits<double>::infinity(); }}) {
+    o = RuntimeOptions{};
+    bad(o);
+    try {
+      o.Validate();
+      FAIL();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("target_"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(ParseTargetChoice("person"), TargetChoice::kPersonLikely);
+  EXPECT_EQ(ParseTargetChoice(ToString(TargetChoice::kNearest)), TargetChoice::kNearest);
+  try {
+    ParseTargetChoice("legs");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected nearest or person"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -113,6 +113,11 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.runtime.walker_memory, rt.walker_memory);
   EXPECT_EQ(c.runtime.memory.hold_s, rt.memory.hold_s);
   EXPECT_EQ(c.runtime.leave_for_next, rt.leave_for_next);
+  EXPECT_EQ(c.runtime.target_choice, rt.target_choice);
+  EXPECT_EQ(c.runtime.target_min_person_score, rt.target_min_person_score);
+  EXPECT_EQ(c.runtime.target_person_memory_s, rt.target_person_memory_s);
+  EXPECT_TRUE(c.leg_model.empty());
+  EXPECT_EQ(c.grid.legs.add_legs, grid::PersonLegOptions{}.add_legs);
   // The grid: the RuntimeGrid() preset, which is the grid's and the detector's own
   // defaults but for the three measured runtime choices.
   const GridLaserSourceOptions preset = RuntimeGrid();
@@ -136,7 +141,8 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
       "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05}\n"
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
-      "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false}\n"
+      "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false,\n"
+      "           target_choice: person, target_min_person_score: -0.25, target_person_memory_s: 0.5}\n"
       "output: {json: \"c.jsonl\"}\n",  // the old spelling of output.jsonl still reads
       "robot.yml");
   const std::string dump = DumpRobotConfig(c);
@@ -147,6 +153,10 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_EQ(back.camera.fov_rad, c.camera.fov_rad);
   EXPECT_EQ(back.runtime.memory.hold_s, 3);
   EXPECT_FALSE(back.runtime.leave_for_next);
+  EXPECT_EQ(back.runtime.target_choice, pointing::TargetChoice::kPersonLikely);
+  EXPECT_EQ(back.runtime.target_min_person_score, -0.25);
+  EXPECT_EQ(back.runtime.target_person_memory_s, 0.5);
+  EXPECT_NE(dump.find("  target_choice: person"), std::string::npos) << dump;
   EXPECT_NE(dump.find("  mount: [0.1, -0.2, 33.5]"), std::string::npos) << dump;
   EXPECT_NE(dump.find("  fov_deg: 72.5"), std::string::npos) << dump;
   EXPECT_EQ(back.json, "c.jsonl");
@@ -198,6 +208,14 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(scenario.find("laser.scenario = corridor"), std::string::npos) << scenario;
   EXPECT_NE(scenario.find("static, moving, crowded or loop"), std::string::npos) << scenario;
   EXPECT_EQ(ErrorOf("laser: {scenario: loop}\n"), "");
+  // The target choice (issue 19).
+  const std::string choice = ErrorOf("pointing: {target_choice: legs}\n");
+  EXPECT_NE(choice.find("pointing.target_choice = legs"), std::string::npos) << choice;
+  EXPECT_NE(choice.find("expected nearest or person"), std::string::npos) << choice;
+  EXPECT_NE(ErrorOf("pointing: {target_person_memory_s: -1}\n").find("pointing.target_person_memory_s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("pointing: {target_min_person_score: .inf}\n").find("pointing.target_min_person_score"),
+            std::string::npos);
 }
 
 }  // namespace
