@@ -1,6 +1,8 @@
 // `lookout bench grid`: the laser pipeline's speed on the paper's map (SPEC §6: 60 m x
 // 80 m at 1 cm) with a simulated moving-robot UTM-30LX log, against the ceiling of a bare
-// Bresenham log-odds loop over the same scans, in the same run.
+// Bresenham log-odds loop over the same scans, in the same run. With --leg-model, the
+// pipeline also runs with the person-likeness stage on (segments, features, classifier,
+// leg rules: grid::PersonLegOptions), interleaved with the runs without it.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <string>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "datasets/simulator.h"
 #include "tools/bench/bare_log_odds_grid.h"
@@ -57,6 +60,8 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   lg::MovingObjectOptions m;
   int repeat = 3;
   bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
+  std::string leg_model_path;
+  lg::PersonLegOptions legs;
   po::options_description opts("options");
   opts.add_options()
       ("scenario", lookout::tools::Defaulted(&scenario), "simulated scenario: static | moving | crowded | loop")
@@ -64,7 +69,9 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
       ("duration", lookout::tools::Defaulted(&sim.duration_s), "length of the log [s] (0: the scenario's own; loop: 40 s, 1600 scans)")
       ("resolution", lookout::tools::Defaulted(&g.resolution_m), "cell side [m]")
       ("history", lookout::tools::Defaulted(&g.history_scans), "J: scans the counters remember [scans]")
-      ("repeat", lookout::tools::Defaulted(&repeat), "runs of each measurement, interleaved; the best counts");
+      ("repeat", lookout::tools::Defaulted(&repeat), "runs of each measurement, interleaved; the best counts")
+      ("leg-model", po::value(&leg_model_path), "FILE: leg classifier (.lkleg, e.g. models/legs_v1.lkleg): also time the pipeline with person-likeness and the leg rules on");
+  lookout::tools::AddSwitch(opts, "legs", "with --leg-model: the leg rules too (report leg-like segments near moving people), not only the scores", &legs.add_legs);
   lookout::tools::AddSwitch(opts, "scan-matching", "the pipeline corrects each scan's pose against the map first (scan matcher)", &scan_matching);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv, "bench grid [options]", opts, vm)) return 0;
@@ -76,6 +83,7 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
+  if (!leg_model_path.empty()) legs.model = std::make_shared<const lg::LegModel>(lg::LoadLegModel(leg_model_path));
   std::vector<lookout::LaserScan> scans;
   for (auto& s : ds::Simulate(sim)) scans.push_back(std::move(s.scan));
   const double rss_before = PeakRssMiB();
@@ -90,7 +98,26 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
   int64_t cells = 0, objects = 0, bare_cells = 0, queued = 0, jumped = 0, matched = 0;
   double huge_alone_mib = 0;
   double ours_s = 1e300, grid_s = 1e300, bare_s = 1e300, rss_ours = 0, huge_mib = 0, bare_mib = 0;
+  double legs_s = 1e300;
+  int64_t legs_objects = 0, legs_added = 0, segments = 0;
   for (int rep = 0; rep < repeat; ++rep) {
+    if (legs.model) {
+      // The same pipeline with the person-likeness stage on.
+      lg::LaserPipelineOptions pipeline_options;
+      pipeline_options.grid = g;
+      pipeline_options.objects = m;
+      pipeline_options.scan_matching = scan_matching;
+      pipeline_options.legs = legs;
+      lg::LaserPipeline pipeline(pipeline_options);
+      legs_objects = legs_added = segments = 0;
+      const auto t0 = Clock::now();
+      for (const auto& s : scans) {
+        legs_objects += static_cast<int64_t>(pipeline.Process(s).objects.size());
+        legs_added += pipeline.legs_added();
+        segments += static_cast<int64_t>(pipeline.segments().size());
+      }
+      legs_s = std::min(legs_s, seconds(t0));
+    }
     {
       lg::LaserPipelineOptions pipeline_options;
       pipeline_options.grid = g;
@@ -142,6 +169,13 @@ LOOKOUT_COMMAND(BenchGrid, "bench grid", "laser grid pipeline vs a bare Bresenha
             << "grid, counters, Eq. 3, filter, clusters): " << ours << " scans/s  ("
             << std::setprecision(2) << cells / n / 1e6 << " M cells/scan, " << ours_s * 1e9 / cells
             << " ns/cell, " << objects / n << " objects/scan)\n"
+            << (legs.model ? "pipeline with person-likeness (" + leg_model_path + (legs.add_legs ? ", leg rules on" : ", scores only") + "): " : std::string())
+            << (legs.model ? (std::ostringstream() << std::fixed << std::setprecision(1) << n / legs_s << " scans/s  ("
+                                                   << std::setprecision(2) << segments / n << " segments/scan, "
+                                                   << legs_objects / n << " objects/scan, " << legs_added / n
+                                                   << " added by the leg rules; ratio to the pipeline without: "
+                                                   << ours_s / legs_s << ")\n").str()
+                           : std::string())
             << "walk: " << 100.0 * queued / std::max<int64_t>(cells, 1)
             << "% of the cells crossed updated (the rest at the lower clamp), "
             << std::setprecision(0) << jumped / n << " tiles wholly at the clamp jumped per scan\n"

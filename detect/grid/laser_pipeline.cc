@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,13 +94,25 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
     return std::pair<int64_t, int64_t>(bx, by);
   };
   const auto key = [](int64_t bx, int64_t by) { return (bx << 32) ^ (by & 0xffffffffLL); };
+  // exp(-age / structure_memory_s) for a bin last hit at `when`: most bins were last hit by
+  // the same earlier scan, so the factor of the latest `when` asked is kept (the same
+  // value, computed once).
+  double decay_when = std::numeric_limits<double>::quiet_NaN(), decay_factor = 1.0;
+  const auto decay_since = [&](double when) {
+    if (when != decay_when) {
+      decay_when = when;
+      decay_factor = std::exp(-std::max(0.0, t_now - when) / o.structure_memory_s);
+    }
+    return decay_factor;
+  };
   const auto fraction = [&](int64_t k) {
     const auto it = structure_hits_.find(k);
     if (it == structure_hits_.end()) return 0.0;
-    return it->second.first * std::exp(-std::max(0.0, t_now - it->second.second) / o.structure_memory_s) / structure_scans_;
+    return it->second.first * decay_since(it->second.second) / structure_scans_;
   };
   if (o.structure_min_fraction > 0) {
     std::vector<int64_t> hit;
+    hit.reserve(scan.ranges.size());
     for (size_t b = 0; b < scan.ranges.size(); ++b) {
       if (scan.Kind(b) != BeamKind::kHit) continue;
       const double a = scan.Angle(b), r = scan.ranges[b];
@@ -110,7 +123,7 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
     hit.erase(std::unique(hit.begin(), hit.end()), hit.end());
     for (int64_t k : hit) {
       auto& [c, when] = structure_hits_[k];
-      c = c * std::exp(-std::max(0.0, t_now - when) / o.structure_memory_s) + 1.0;
+      c = c * decay_since(when) + 1.0;
       when = t_now;
     }
     structure_t_ = t_now;
@@ -119,38 +132,58 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
       for (auto it = structure_hits_.begin(); it != structure_hits_.end();)
         it = fraction(it->first) < 0.01 ? structure_hits_.erase(it) : std::next(it);
   }
-  // What the grid says of each segment's returns: the fraction in cells observed free in
-  // the last J scans, and whether most lie on long-lived structure (a bin or one of its 8
-  // neighbours hit in structure_min_fraction of the recent scans).
-  free_fraction_.assign(segments_.size(), 0.0);
-  structure_.assign(segments_.size(), 0);
-  for (size_t i = 0; i < segments_.size(); ++i) {
-    int free_points = 0, persistent_points = 0;
-    for (const Eigen::Vector2d& q : segments_[i].points) {
-      const Eigen::Vector2d g = scan.laser_pose.ToParent(q);
-      const CellIndex c = grid_.WorldToCell(g);
-      if (grid_.Contains(c) && grid_.FreeCountExceeds(c, 0)) ++free_points;
-      if (o.structure_min_fraction > 0) {
-        const auto [bx, by] = bin_of(g);
-        double most = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) most = std::max(most, fraction(key(bx + dx, by + dy)));
-        if (most >= o.structure_min_fraction) ++persistent_points;
+  // What the grid says of a segment's returns: the fraction in cells observed free in the
+  // last J scans, and whether most lie on long-lived structure (a bin or one of its 8
+  // neighbours hit in structure_min_fraction of the recent scans). Both on demand, once
+  // per segment: the rules below ask them of few segments (the leg-like ones, those that
+  // continue a chain, the best segment of a person-like object), and the walk over a
+  // segment's returns is most of the stage's time when every segment is asked
+  // (docs/BENCHMARKS.md, bench grid with --leg-model).
+  free_fraction_.assign(segments_.size(), -1.0);
+  structure_.assign(segments_.size(), -1);
+  const auto free_fraction = [&](size_t i) {
+    if (free_fraction_[i] < 0) {
+      int free_points = 0;
+      for (const Eigen::Vector2d& q : segments_[i].points) {
+        const CellIndex c = grid_.WorldToCell(scan.laser_pose.ToParent(q));
+        if (grid_.Contains(c) && grid_.FreeCountExceeds(c, 0)) ++free_points;
       }
+      free_fraction_[i] = static_cast<double>(free_points) / static_cast<double>(segments_[i].points.size());
     }
-    const int n = static_cast<int>(segments_[i].points.size());
-    free_fraction_[i] = static_cast<double>(free_points) / n;
-    structure_[i] = 2 * persistent_points > n;
-  }
+    return free_fraction_[i];
+  };
+  const auto on_structure_bins = [&](size_t i) -> bool {
+    if (structure_[i] < 0) {
+      int persistent_points = 0;
+      if (o.structure_min_fraction > 0) {
+        // Neighbouring returns often share a bin: its answer is kept for the next one.
+        int64_t last_bx = 0, last_by = 0;
+        bool last = false, have_last = false;
+        for (const Eigen::Vector2d& q : segments_[i].points) {
+          const auto [bx, by] = bin_of(scan.laser_pose.ToParent(q));
+          if (!have_last || bx != last_bx || by != last_by) {
+            double most = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) most = std::max(most, fraction(key(bx + dx, by + dy)));
+            last = most >= o.structure_min_fraction;
+            last_bx = bx, last_by = by, have_last = true;
+          }
+          persistent_points += last;
+        }
+      }
+      structure_[i] = 2 * persistent_points > static_cast<int>(segments_[i].points.size());
+    }
+    return structure_[i] != 0;
+  };
   // The person-likeness of the detector's objects: the best segment on each.
   std::vector<char> on_object(segments_.size(), 0);
-  std::vector<char> on_structure(detection_.objects.size(), 0);
+  std::vector<int> best_segment(detection_.objects.size(), -1);
   for (size_t j = 0; j < detection_.objects.size(); ++j) {
     MovingObject& obj = detection_.objects[j];
     for (size_t i = 0; i < segments_.size(); ++i) {
       if (BoxDistance(segments_[i].centroid, obj.min, obj.max) > o.same_object_m) continue;
       on_object[i] = 1;
-      if (!(obj.person_score >= segment_scores_[i])) obj.person_score = segment_scores_[i], on_structure[j] = structure_[i];
+      if (!(obj.person_score >= segment_scores_[i])) obj.person_score = segment_scores_[i], best_segment[j] = static_cast<int>(i);
     }
   }
   // The anchors: the detector's objects of the last memory_s seconds, this scan's included.
@@ -170,8 +203,11 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
   // (One on long-lived structure starts an unreported chain: a ghost on a chair leg.)
   for (size_t j = 0; j < detection_.objects.size(); ++j) {
     const MovingObject& obj = detection_.objects[j];
-    if (obj.person_score >= thr)
-      leg_tracks_.push_back({obj.centroid, t, t, o.detector_chains && !on_structure[j], obj.centroid, false, on_structure[j] != 0});
+    if (obj.person_score >= thr) {
+      // (A score >= thr came from a segment: best_segment[j] >= 0.)
+      const bool structure = on_structure_bins(static_cast<size_t>(best_segment[j]));
+      leg_tracks_.push_back({obj.centroid, t, t, o.detector_chains && !structure, obj.centroid, false, structure});
+    }
   }
   if (!o.add_legs) return;
   const double reach2 = o.reach_m * o.reach_m;
@@ -202,8 +238,8 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
       obj.min = obj.min.cwiseMin(g);
       obj.max = obj.max.cwiseMax(g);
     }
-    const bool structure = structure_[i];
-    LegTrack next{s.centroid, t, t, false, s.centroid, false, structure_[i] != 0};
+    const bool structure = on_structure_bins(i);
+    LegTrack next{s.centroid, t, t, false, s.centroid, false, structure};
     if (chained >= 0) {
       const LegTrack& k = tracks[chained];
       continued[chained] = 1;
@@ -214,13 +250,13 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
       // A reported chain stays on a segment of long-lived structure only when it was on
       // structure already or stands where it was (a person who stopped turns into
       // "structure" in place); one that steps onto structure left a person for a chair leg.
-      if (structure_[i] && !k.structure && (s.centroid - k.position).norm() > o.same_object_m) next.reported = false;
+      if (structure && !k.structure && (s.centroid - k.position).norm() > o.same_object_m) next.reported = false;
     }
     // A new report (a fresh stance leg, a leg-like walker) never stands on long-lived
     // structure; a chain already reported continues on it (a person who stopped).
-    if (!structure && near && free_fraction_[i] >= o.min_free_fraction)
+    if (!structure && near && free_fraction(i) >= o.min_free_fraction)
       next.reported = true, next.since = t;
-    if (!structure && next.travelled && !next.reported && free_fraction_[i] >= o.travel_min_free_fraction) {
+    if (!structure && next.travelled && !next.reported && free_fraction(i) >= o.travel_min_free_fraction) {
       next.reported = true, next.since = t;
       next.origin = s.centroid, next.travelled = false;  // to be re-armed, it must travel again
     }

@@ -142,7 +142,7 @@ class LaserPipeline {
   std::vector<LaserSegment> segments_;
   std::vector<float> segment_scores_;
   std::vector<double> free_fraction_;
-  std::vector<char> structure_;
+  std::vector<signed char> structure_;  // per segment: 1 on structure, 0 not, -1 not asked yet
   // Per structure bin: the decayed count of scans that hit it, and when it was last updated.
   std::unordered_map<int64_t, std::pair<double, double>> structure_hits_;
   double structure_scans_ = 0, structure_t_ = -1;
