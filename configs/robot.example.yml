@@ -18,7 +18,7 @@ laser:
   neighbour_radius: 1             # static-neighbour filter [cells]
   track_gate_m: 0.25              # hysteresis gate of the moving objects [m]
   scan_matching: true             # correct each scan's odometry pose against the map before the grid (false: the poses as given)
-  track_motion: false             # report only objects whose track moved consistently (false: every moving cluster)
+  track_motion: true              # report only objects whose track moved consistently (false: every moving cluster)
   leg_model: ""                   # leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)
   legs: true                      # with leg_model: also report leg-like segments near moving people (the stance leg) as objects
 camera:

@@ -59,7 +59,9 @@ const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
   merged_ = MergeFragments(detection_.objects, e.merge_distance_m, e.merge_max_extent_m);
   if (options_.legs.model) ApplyLegs(scan_);
   if (options_.track || e.require_track_motion) tracker_.Update(scan_.timestamp, Centroids());
-  held_back_ = e.require_track_motion
+  const double step = has_previous_ ? SensorStep(previous_laser_, scan_.laser_pose) : 0.0;
+  previous_laser_ = scan_.laser_pose, has_previous_ = true;
+  held_back_ = e.require_track_motion && step >= e.track_motion_min_step_m
                    ? KeepMovingTracks(detection_, tracker_.tracks(), options_.grid.resolution_m, grid_)
                    : 0;
   return detection_;

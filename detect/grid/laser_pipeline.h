@@ -3,7 +3,8 @@
 // the moving objects are extracted from the laser's position (the line-of-sight shape test
 // needs it), fragments are merged and, when tracking or require_track_motion is on, their
 // centroids feed the ObjectTracker; with require_track_motion only the objects of tracks
-// that moved consistently are reported (object_evidence.h). `lookout
+// that moved consistently are reported (object_evidence.h), on the scans after which the
+// laser moved at least track_motion_min_step_m. `lookout
 // track`, `lookout bench grid` and the `run` laser source (tools/run/grid_laser_source)
 // all drive the grid through it, so that the three see the same stages in the same order.
 //
@@ -137,6 +138,8 @@ class LaserPipeline {
   ScanInsertStats insert_stats_;
   std::vector<Track> no_tracks_;
   int merged_ = 0, held_back_ = 0;
+  Pose2D previous_laser_;  // the previous scan's corrected laser pose (track_motion_min_step_m)
+  bool has_previous_ = false;
   MovingDetection detection_;
   void ApplyLegs(const LaserScan& scan);
   std::vector<LaserSegment> segments_;

@@ -1,5 +1,6 @@
 #include "detect/grid/object_evidence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -16,6 +17,13 @@ void ObjectEvidenceOptions::Validate() const {
   if (!(merge_distance_m >= 0) || !std::isfinite(merge_distance_m)) bad("merge_distance_m", merge_distance_m, "must be >= 0");
   if (!(merge_max_extent_m > 0) || !std::isfinite(merge_max_extent_m))
     bad("merge_max_extent_m", merge_max_extent_m, "must be > 0");
+  if (!(track_motion_min_step_m >= 0) || !std::isfinite(track_motion_min_step_m))
+    bad("track_motion_min_step_m", track_motion_min_step_m, "must be >= 0");
+}
+
+double SensorStep(const Pose2D& from, const Pose2D& to) {
+  const double turn = std::atan2(std::sin(to.theta - from.theta), std::cos(to.theta - from.theta));
+  return std::max(std::hypot(to.x - from.x, to.y - from.y), std::abs(turn));
 }
 
 namespace {

@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "common/pose2d.h"
 #include "detect/grid/moving_object.h"
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/object_tracker.h"
@@ -25,12 +26,24 @@ struct ObjectEvidenceOptions {
   // scores legs, which a merge would join (docs/GRID.md, "Real logs, moving robot").
   double merge_distance_m = 0.0;
   double merge_max_extent_m = 0.8;  // a person seen from any side fits 0.8 m
-  // Report only objects whose track moved consistently (the tracker's moving_min_*).
-  bool require_track_motion = false;
+  // Report only objects whose track moved consistently (the tracker's moving_min_*). On by
+  // default since session 9, with track_motion_min_step_m: it changes nothing at 40 Hz or on
+  // a static sensor and takes the ghosts of csail.log (docs/GRID.md).
+  bool require_track_motion = true;
+  // ... on the scans after which the laser moved at least this far since the previous scan
+  // (SensorStep: its translation, or its rotation times 1 m); 0: on every scan. Ghosts from
+  // pose error and parallax come with large steps between scans (csail.log: 0.5-1 m at
+  // 1.5 Hz), not at 40 Hz (the simulated runs: 1-2 cm), where a walker's first 0.3 m would
+  // be held back for nothing; a static sensor (the leg logs) never moves (docs/GRID.md).
+  double track_motion_min_step_m = 0.05;  // 2.5 times the simulated runs' largest step
 
   // Throws std::invalid_argument naming the field and value.
   void Validate() const;
 };
+
+// How far the laser moved from `from` to `to`: the larger of its translation and its
+// rotation (radians) times 1 m (a point 1 m ahead moves about that far).
+double SensorStep(const Pose2D& from, const Pose2D& to);
 
 // Merges fragments in place (ids renumbered 0, 1, ...); returns how many objects were
 // merged into others.

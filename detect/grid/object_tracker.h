@@ -46,7 +46,7 @@ struct ObjectTrackerOptions {
   // track is often born on one piece of clutter and jumps to the next, then stays there:
   // the jump alone passed the test. From the confirmation on (confirm_hits), the track has
   // to move on its own (docs/GRID.md, "Scan matching and track evidence").
-  int moving_origin_hit = 1;
+  int moving_origin_hit = 4;  // measured (docs/GRID.md)
 
   // Throws std::invalid_argument naming the field and the bad value.
   void Validate() const;

@@ -79,7 +79,7 @@ TEST(TrackCommandTest, BagWithOdometryGivesTheMovingObjectsOfItsCarmenExport) {
   for (int i = 0; i < 4; ++i) {
     const auto out = dir / ("objects" + std::to_string(i) + ".jsonl");
     const auto r = testing::RunLookout("track --log '" + (dir / inputs[i]).string() + "' --jsonl '" + out.string() +
-                                       "' --resolution 0.05 --width 100 --height 100" +
+                                       "' --resolution 0.05 --width 100 --height 100 --no-track-motion" +  // csail's ghosts are the objects compared
                                        (i == 3 ? " --pose-source none" : ""));
     ASSERT_EQ(r.exit_code, 0) << inputs[i] << ": " << r.output;
     reports[i] = r.output;

@@ -73,6 +73,41 @@ TEST(LaserPipelineTest, TracksTheWalkersWhenAsked) {
   EXPECT_GE(near_truth, 1);
 }
 
+// Track evidence (on by default) holds objects back only on scans after a laser step of
+// track_motion_min_step_m: on a static sensor it changes nothing; asked on every scan
+// (0), it holds back the walkers' first scans, until their tracks have moved.
+TEST(LaserPipelineTest, TrackMotionHoldsBackOnlyAfterALaserStep) {
+  const auto scans = StaticScenario(3.0);
+  LaserPipelineOptions plain = Options(), every = Options();
+  plain.evidence.require_track_motion = false;
+  every.evidence.track_motion_min_step_m = 0;
+  ASSERT_TRUE(Options().evidence.require_track_motion);
+  ASSERT_GT(Options().evidence.track_motion_min_step_m, 0);
+  LaserPipeline by_default(Options()), off(plain), always(every);
+  int64_t objects = 0, objects_off = 0, objects_always = 0, held = 0, held_always = 0;
+  for (const auto& s : scans) {
+    const MovingDetection& a = by_default.Process(s.scan);
+    const MovingDetection& b = off.Process(s.scan);
+    ASSERT_EQ(a.objects.size(), b.objects.size());
+    for (size_t i = 0; i < a.objects.size(); ++i) EXPECT_EQ(a.objects[i].centroid, b.objects[i].centroid);
+    objects += static_cast<int64_t>(a.objects.size());
+    objects_off += static_cast<int64_t>(b.objects.size());
+    held += by_default.held_back();
+    objects_always += static_cast<int64_t>(always.Process(s.scan).objects.size());
+    held_always += always.held_back();
+  }
+  EXPECT_EQ(held, 0);
+  EXPECT_GT(objects, 0);
+  EXPECT_GT(held_always, 0);
+  EXPECT_LT(objects_always, objects_off);
+  // The step: the larger of the translation and the turn (radians) times 1 m.
+  EXPECT_NEAR(SensorStep({0, 0, 0}, {0.03, 0.04, 0}), 0.05, 1e-12);
+  EXPECT_NEAR(SensorStep({1, 1, 3.1}, {1, 1, -3.1}), 2 * M_PI - 6.2, 1e-9);  // across +-pi
+  LaserPipelineOptions bad = Options();
+  bad.evidence.track_motion_min_step_m = -1;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(LaserPipelineTest, ValidateNamesTheComponentsField) {
   LaserPipelineOptions o;
   o.grid.resolution_m = -1;
