@@ -27,8 +27,9 @@ LOOKOUT_COMMAND(Soak, "soak",
   namespace ld = lookout::devices;
   lr::SoakOptions o;
   double hours = o.simulated_s / 3600;
-  std::string scenario = "static", kinds = "silence,garbage,partial,checksum,disconnect,slow",
+  std::string scenario = "static", compute = lr::ToString(o.compute_time), kinds = "silence,garbage,partial,checksum,disconnect,slow",
               devices = "laser,ptu", json;
+  bool pause = false;
   po::options_description opts("options");
   opts.add_options()
       ("hours-simulated", lookout::tools::Defaulted(&hours), "simulated time to run [h]")
@@ -55,10 +56,13 @@ LOOKOUT_COMMAND(Soak, "soak",
        "PTU driver reconnect interval, simulated [ms]")
       ("max-rss-increase", lookout::tools::Defaulted(&o.max_rss_growth),
        "largest allowed increase of resident memory from the first hour to the end, a fraction")
+      ("compute-time", po::value(&compute)->default_value(compute),
+       "how simulated time runs while the loop computes: real (this computer's speed, about every scan "
+       "handled) | scaled (time-scale times faster: the loop skips scans; fastest) | paused")
+      ("transit-cap-real-s", lookout::tools::Defaulted(&o.transit_cap_real_s),
+       "bytes on their way hold simulated time at most this long in real time, then count as lost [s]")
       ("json", po::value(&json), "FILE: the report, one JSON document");
-  lookout::tools::AddSwitch(opts, "pause-while-computing",
-                            "simulated time stands still while the loop computes (every scan handled; slower)",
-                            &o.pause_while_computing);
+  lookout::tools::AddSwitch(opts, "pause-while-computing", "the same as --compute-time paused", &pause);
   lookout::tools::AddSwitch(opts, "quiet", "no progress line");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
@@ -66,6 +70,7 @@ LOOKOUT_COMMAND(Soak, "soak",
     return 0;
   try {
     o.simulated_s = hours * 3600;
+    o.compute_time = pause ? lr::SoakOptions::ComputeTime::kPaused : lr::ParseComputeTime(compute);
     o.scenario = lookout::datasets::ParseScenarioKind(scenario);
     o.faults.kinds.clear();
     for (const auto& w : Words(kinds)) o.faults.kinds.push_back(ld::ParseFaultKind(w));

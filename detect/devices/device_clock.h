@@ -9,7 +9,8 @@
 // any thread.
 //
 // Waiting / Sent / Received / Discarded: the line (SerialLine) reports when it starts and
-// stops waiting for bytes, the bytes it wrote to the device and took from it, and each
+// stops waiting for bytes, the bytes it writes to the device (told before the write, so that
+// the device cannot have them before the count) and took from it, and each
 // time it dropped what was pending (on open and DiscardInput), so that a
 // simulated clock can hold its time while bytes a device already sent are still in the
 // operating system, in either direction. Why: a pseudo-terminal hands written bytes to the reader in a kernel

@@ -63,9 +63,13 @@ size_t SerialLine::ReadAvailable() {
 }
 
 bool SerialLine::Write(std::string_view bytes, std::string* error) {
+  // Counted before the write: the device may read the bytes before write() returns, and
+  // a clock that saw them taken before sent would wait for them (device_clock.h). A
+  // failed write leaves the line to be reopened, which discards the count.
+  if (clock_ && !bytes.empty()) clock_->Sent(bytes.size());
   boost::system::error_code ec;
-  const size_t n = asio::write(*port_, asio::buffer(bytes.data(), bytes.size()), ec);
-  if (clock_ && n > 0) clock_->Sent(n);
+  asio::write(*port_, asio::buffer(bytes.data(), bytes.size()), ec);
+  if (ec && clock_) clock_->Discarded();  // the device is gone: nothing on its way will arrive
   if (ec && error) *error = ec.message();
   return !ec;
 }

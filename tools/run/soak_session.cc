@@ -46,15 +46,16 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 // costs what it costs, time_scale times slower than on the robot, but a cycle that the
 // scheduler stretches costs at most that). A thread kept off the CPU thus holds time back
 // instead of missing its deadlines: the machine's load must not become the devices'
-// faults. With pause_while_computing time stands still while the loop computes.
+// faults. While the loop computes between calls time runs at compute_scale: 1 (real speed,
+// the robot's), the scale, or 0 (paused): SoakOptions::compute_time.
 class SoakClock : public devices::DeviceClock {
  public:
   static constexpr int kLoop = 2;  // participants 0, 1: the emulators
   static constexpr int kLaserLink = 0, kPtuLink = 1;  // the links: emulator i -> its driver
-  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, double compute_lead_s, bool pause,
+  SoakClock(double scale, double emulator_lead_s, double loop_lead_s, double compute_lead_s, double compute_scale,
             double transit_cap_real_s)
       : scale_(scale), lead_{emulator_lead_s, emulator_lead_s, loop_lead_s}, loop_lead_s_(loop_lead_s),
-        compute_lead_s_(compute_lead_s), pause_(pause), transit_cap_(std::chrono::duration_cast<Clock::duration>(
+        compute_lead_s_(compute_lead_s), compute_scale_(compute_scale), transit_cap_(std::chrono::duration_cast<Clock::duration>(
                                                                    std::chrono::duration<double>(transit_cap_real_s))) {}
   double Seconds() const {
     std::lock_guard lock(mu_);
@@ -94,7 +95,6 @@ class SoakClock : public devices::DeviceClock {
     seen_[kLoop] = t;
     lead_[kLoop] = compute_lead_s_;
     in_call_ = false;
-    if (pause_) running_ = false;
     return t;
   }
   // Bytes on their way (device_clock.h), per link and direction: emulator `link` queued n
@@ -187,8 +187,9 @@ class SoakClock : public devices::DeviceClock {
       // Inside a driver call time runs only while the driver waits (for bytes, or to retry
       // a sensor): its own computing (parsing a backlog of scans) is the robot computer's,
       // not the device's, and would be the scale times too slow here.
-      const bool flowing = running_ && (!in_call_ || wait_link_ >= 0 || retry_wait_);
-      const double step = flowing ? std::chrono::duration<double>(now - last_).count() * scale_ : 0.0;
+      const bool waiting = in_call_ && (wait_link_ >= 0 || retry_wait_);
+      const double rate = !running_ ? 0.0 : waiting ? scale_ : in_call_ ? 0.0 : compute_scale_;
+      const double step = std::chrono::duration<double>(now - last_).count() * rate;
       double next = t_ + step;
       for (size_t i = 0; i < seen_.size(); ++i)
         if (active_[i]) next = std::min(next, seen_[i] + lead_[i]);
@@ -218,7 +219,7 @@ class SoakClock : public devices::DeviceClock {
   mutable std::array<double, 3> seen_{};
   std::array<bool, 3> active_{true, true, true};
   double loop_lead_s_, compute_lead_s_;
-  bool pause_;
+  double compute_scale_;  // simulated seconds per real second while the loop computes
   Clock::duration transit_cap_;
   mutable std::array<Transit, 2> transit_{};
   mutable int wait_link_ = -1;
@@ -335,6 +336,22 @@ long ResidentKiB() {
   return 0;
 }
 
+SoakOptions::ComputeTime ParseComputeTime(const std::string& word) {
+  for (const auto c : {SoakOptions::ComputeTime::kReal, SoakOptions::ComputeTime::kScaled,
+                       SoakOptions::ComputeTime::kPaused})
+    if (word == ToString(c)) return c;
+  throw std::invalid_argument("soak: compute_time = '" + word + "' is not real, scaled or paused");
+}
+
+const char* ToString(SoakOptions::ComputeTime c) {
+  switch (c) {
+    case SoakOptions::ComputeTime::kReal: return "real";
+    case SoakOptions::ComputeTime::kScaled: return "scaled";
+    case SoakOptions::ComputeTime::kPaused: return "paused";
+  }
+  return "?";
+}
+
 void SoakOptions::Validate() const {
   auto bad = [](const std::string& field, const std::string& v, const std::string& why) {
     throw std::invalid_argument("soak: " + field + " = " + v + " " + why);
@@ -366,6 +383,7 @@ nlohmann::json SoakReport::ToJson() const {
   j["simulated_s"] = simulated_s;
   j["wall_s"] = wall_s;
   j["time_scale"] = time_scale;
+  j["compute_time"] = compute_time;
   j["cycles"] = cycles;
   j["held_back_s"] = held_back_s;
   j["transits_given_up"] = transits_given_up;
@@ -402,11 +420,15 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   o.Validate();
   const double k = o.time_scale;
   auto clock = std::make_shared<SoakClock>(k, 1.0 / o.scan_rate_hz, o.loop_lead_s, o.compute_lead_s,
-                                           o.pause_while_computing, o.transit_cap_real_s);
+                                           o.compute_time == SoakOptions::ComputeTime::kReal     ? 1.0
+                                           : o.compute_time == SoakOptions::ComputeTime::kScaled ? k
+                                                                                                 : 0.0,
+                                           o.transit_cap_real_s);
   const auto schedule = std::make_shared<const FaultSchedule>(o.faults);
 
   SoakReport rep;
   rep.time_scale = k;
+  rep.compute_time = ToString(o.compute_time);
   rep.scan_period_s = 1.0 / o.scan_rate_hz;
   rep.laser_timeout_s = o.laser_timeout_ms / 1000.0;
   rep.laser_reconnect_s = o.laser_reconnect_interval_ms / 1000.0;
@@ -441,6 +463,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   he.clock = [clock] { return clock->SecondsFor(0); };
   he.sending = [clock](std::ptrdiff_t n) { clock->Written(SoakClock::kLaserLink, n); };
   he.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kLaserLink, n); };
+  he.unplugged = [clock] { clock->Discarded(SoakClock::kLaserLink); };
   he.next_event = [clock](double t) { clock->NextEvent(SoakClock::kLaserLink, t); };
   he.faults = schedule;
   he.poll_interval_s = poll_s;
@@ -455,8 +478,9 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   pe.resolution_arcsec = pd.resolution_arcsec;
   pe.link_path = (folder.path / "ptu").string();
   pe.clock = [clock] { return clock->SecondsFor(1); };
-  pe.written = [clock](size_t n) { clock->Written(SoakClock::kPtuLink, static_cast<std::ptrdiff_t>(n)); };
+  pe.sending = [clock](std::ptrdiff_t n) { clock->Written(SoakClock::kPtuLink, n); };
   pe.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kPtuLink, n); };
+  pe.unplugged = [clock] { clock->Discarded(SoakClock::kPtuLink); };
   pe.faults = schedule;
   pe.poll_interval_s = poll_s;
   devices::HokuyoEmulator laser_unit(he);

@@ -51,10 +51,16 @@ namespace lookout::run {
 struct SoakOptions {
   double simulated_s = 8 * 3600.0;
   double time_scale = 20;                // simulated seconds per real second
-  // true: simulated time stands still while the loop computes (every scan is handled, so
-  // the wall time is about cycles x compute); false: it runs on (the loop, time_scale times
-  // slower relative to its sensors, skips scans as a slow computer would).
-  bool pause_while_computing = false;
+  // How simulated time runs while the loop computes between driver calls:
+  //  - kScaled: time_scale times faster (the loop is then time_scale times slower relative
+  //    to its sensors than on the robot: a cycle every ~65 ms at 40x, it skips scans as a
+  //    slow computer would; the fastest soak, ~40 min for 8 hours);
+  //  - kReal: at real speed (this computer's time is the robot's: a cycle costs its own
+  //    1-2 ms and the loop handles about every scan; the wall time is about cycles x the
+  //    real cost of a cycle, 3-17 ms here with the emulators' hand-overs: hours);
+  //  - kPaused: not at all (every scan handled, compute for free; as slow as kReal).
+  enum class ComputeTime { kScaled, kReal, kPaused };
+  ComputeTime compute_time = ComputeTime::kScaled;
   // How far simulated time may run ahead of the loop's thread inside a driver call [s].
   double loop_lead_s = 0.005;
   // ...and while it computes between driver calls [s] (a few scan periods).
@@ -62,8 +68,11 @@ struct SoakOptions {
   // Bytes a device sent hold simulated time (a loop lead past their sending) while the
   // loop waits on that device and they are still in the kernel (a pseudo-terminal hands
   // them over in a worker thread whose delay, times the scale, would be a timeout); after
-  // this long in real time they count as lost (a terminal closed under them) [s].
-  double transit_cap_real_s = 0.1;
+  // this long in real time they count as lost [s]. The unplugging and a failed write tell
+  // the clock of the bytes they destroy, so this is a guard, not a count: 0.1 s gave up
+  // on bytes still in a loaded machine's kernel (94-205 times in 6 simulated minutes at
+  // load 11, some then a healthy device's timeout); 1 s, none in the same runs.
+  double transit_cap_real_s = 1.0;
   devices::FaultScheduleOptions faults;  // every_s 5 by default
   datasets::ScenarioKind scenario = datasets::ScenarioKind::kStatic;  // replayed in a loop
   uint64_t scenario_seed = 1;
@@ -86,6 +95,7 @@ struct SoakReport {
   double simulated_s = 0;
   double wall_s = 0;
   double time_scale = 0;
+  std::string compute_time;    // SoakOptions::compute_time's word
   long cycles = 0;
   double held_back_s = 0;      // simulated time the clock waited for a lagging emulator thread
   long transits_given_up = 0;  // sent bytes that never reached the driver within transit_cap_real_s
@@ -119,6 +129,10 @@ struct SoakReport {
 // Runs the soak. Throws std::invalid_argument for bad options and std::runtime_error when
 // the emulators cannot start or the laser never answers.
 SoakReport RunSoak(const SoakOptions& options, const ProgressCallback& progress = {});
+
+// "real" | "scaled" | "paused"; throws std::invalid_argument naming the word.
+SoakOptions::ComputeTime ParseComputeTime(const std::string& word);
+const char* ToString(SoakOptions::ComputeTime c);
 
 // VmRSS of /proc/self/status in KiB (0 when unreadable).
 long ResidentKiB();

@@ -365,6 +365,7 @@ void HokuyoEmulator::Run() {
         ClosePseudoTerminal(&pty_, options_.link_path);
         ResetLocked();
         drop_queued();
+        if (options_.unplugged) options_.unplugged();
         injector_.Clear();
       }
       if (options_.next_event) options_.next_event(std::numeric_limits<double>::infinity());

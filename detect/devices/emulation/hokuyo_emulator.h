@@ -80,6 +80,9 @@ struct HokuyoEmulatorOptions {
   // Told of the bytes it read from the terminal, once their replies are queued; and of
   // the clock's time of its next scan (+inf: none due, not streaming or silent).
   std::function<void(size_t bytes)> consumed;
+  // Told when a fault unplugs the unit: the bytes still in the terminal, either way, are
+  // gone with it (a simulation's clock stops waiting for them).
+  std::function<void()> unplugged;
   std::function<void(double t)> next_event;
   std::function<bool(double t, LaserScan* scan)> source;  // empty: 1000 + step mm
   size_t max_queued_bytes = 64 * 1024;

@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -279,6 +280,7 @@ void PtuEmulator::Run() {
       if (pty_.master_fd >= 0) {
         std::lock_guard lock(mu_);
         ClosePseudoTerminal(&pty_, options_.link_path);
+        if (options_.unplugged) options_.unplugged();
         token_.clear();
         queued_.clear();
         awaiting_ = false;
@@ -314,8 +316,11 @@ void PtuEmulator::Run() {
     out += injector_.Due(now);
     if (!out.empty()) {
       // Non-blocking: with no reader the output is dropped, as a real unit's would be lost.
+      const auto size = static_cast<std::ptrdiff_t>(out.size());
+      if (options_.sending) options_.sending(size);
       const ssize_t w = write(pty_.master_fd, out.data(), out.size());
-      if (w > 0 && options_.written) options_.written(static_cast<size_t>(w));
+      const std::ptrdiff_t lost = size - std::max<std::ptrdiff_t>(w, 0);
+      if (lost > 0 && options_.sending) options_.sending(-lost);
     }
     if (n > 0 && options_.consumed) options_.consumed(static_cast<size_t>(n));
   }

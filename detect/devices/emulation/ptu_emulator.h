@@ -43,12 +43,16 @@ struct PtuEmulatorOptions {
   bool verbose = true;                  // verbose feedback ("FV"), the power-up default
   std::string link_path;                // when set, a symlink to the slave device
   std::function<double()> clock;        // seconds; empty: steady_clock
-  // Told, from the emulator's thread, how many bytes each write to the terminal took (the
-  // rest of a reply the terminal has no room for is lost, as a real unit's would be): a
-  // simulation's clock holds its time while they are on their way (device_clock.h).
-  std::function<void(size_t bytes)> written;
+  // Told, from the emulator's thread, of each reply before it goes to the terminal (+n),
+  // and then of the part the terminal had no room for (-n: lost, as a real unit's would
+  // be). Told before the write so that its reader cannot have the bytes before the count:
+  // a simulation's clock holds its time while they are on their way (device_clock.h).
+  std::function<void(std::ptrdiff_t bytes)> sending;
   // Told of the bytes it read from the terminal, once their replies are written.
   std::function<void(size_t bytes)> consumed;
+  // Told when a fault unplugs the unit: the bytes still in the terminal, either way, are
+  // gone with it (a simulation's clock stops waiting for them).
+  std::function<void()> unplugged;
   std::shared_ptr<const FaultSchedule> faults;  // null: none
   // The longest the thread sleeps between looks at the clock [s, real time].
   double poll_interval_s = 0.002;

@@ -29,7 +29,15 @@ class RecordingClock : public DeviceClock {
     std::lock_guard lock(mu_);
     received_ += bytes;
   }
+  void Sent(size_t bytes) const override {
+    std::lock_guard lock(mu_);
+    sent_ += bytes;
+  }
   void Discarded() const override { Log("discard"); }
+  size_t sent() const {
+    std::lock_guard lock(mu_);
+    return sent_;
+  }
   std::vector<std::string> events() const {
     std::lock_guard lock(mu_);
     return events_;
@@ -47,6 +55,7 @@ class RecordingClock : public DeviceClock {
   mutable std::mutex mu_;
   mutable std::vector<std::string> events_;
   mutable size_t received_ = 0;
+  mutable size_t sent_ = 0;
 };
 
 struct Terminal {
@@ -74,7 +83,7 @@ class SerialLineTest : public ::testing::Test {
     line.set_clock(clock);
     line.Open(t.pty.slave_path, 115200);
   }
-  const Terminal t{};
+  Terminal t;
   std::shared_ptr<RecordingClock> clock = std::make_shared<RecordingClock>();
   SerialLine line;
 };
@@ -114,6 +123,22 @@ TEST_F(SerialLineTest, TellsItsClockEachWaitAndEveryByteItTook) {
   line.DiscardInput();
   EXPECT_EQ(clock->events(), (std::vector<std::string>{"discard", "wait", "done", "wait", "done", "discard"}));
   EXPECT_EQ(line.buffer().size(), 0u);
+}
+
+TEST_F(SerialLineTest, CountsWhatItWritesAndDropsTheCountWhenTheDeviceIsGone) {
+  std::string error;
+  ASSERT_TRUE(line.Write("MD0000\n", &error)) << error;
+  EXPECT_EQ(clock->sent(), 7u);  // counted (before the write: the device may read it first)
+  char buf[16];
+  ssize_t n = 0;
+  for (int i = 0; i < 2000 && n <= 0; ++i, std::this_thread::sleep_for(1ms)) n = read(t.pty.master_fd, buf, sizeof buf);
+  EXPECT_EQ(std::string(buf, static_cast<size_t>(std::max<ssize_t>(n, 0))), "MD0000\n");
+
+  // Unplugged: the write fails, and what was counted on its way will never arrive.
+  ClosePseudoTerminal(&t.pty, "");
+  EXPECT_FALSE(line.Write("QT\n", &error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_EQ(clock->events(), (std::vector<std::string>{"discard", "discard"}));
 }
 
 TEST_F(SerialLineTest, AnOverdueWaitNeitherWaitsNorTellsTheClock) {

@@ -79,5 +79,17 @@ TEST(SoakSessionTest, BadOptionsNameTheField) {
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
+TEST(SoakSessionTest, ComputeTimeWordsRoundTripAndABadOneIsNamed) {
+  for (const auto c : {SoakOptions::ComputeTime::kScaled, SoakOptions::ComputeTime::kReal,
+                       SoakOptions::ComputeTime::kPaused})
+    EXPECT_EQ(ParseComputeTime(ToString(c)), c);
+  try {
+    ParseComputeTime("fast");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'fast'"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace lookout::run
