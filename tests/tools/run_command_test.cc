@@ -129,7 +129,13 @@ TEST(RunCommandTest, BundleGivesTheSameOutputsAsItsSettingsGivenSeparately) {
       "ptu: {speed_steps: 1500, acceleration_steps: 3000}\n"
       "pointing: {rule: predictive, th_u_px: 30, anticipation_s: 0.5}\n";
   WriteFileAtomically(dir / "settings.yml", settings);
-  WriteFileAtomically(dir / "robot.yml", settings + "laser: {scenario: moving}\n");
+  // The emulated PTU answers on a pseudo-terminal and the driver times out in real time:
+  // on a starved machine (a soak beside it) a 200 ms reply timeout made the two runs'
+  // ptu_ok differ. Neither timeout nor interval is a bundled setting, so both runs get
+  // generous ones.
+  const std::string machine = "laser: {scenario: moving}\nptu: {timeout_ms: 5000}\n";
+  WriteFileAtomically(dir / "machine.yml", machine);
+  WriteFileAtomically(dir / "robot.yml", settings + machine);
   const std::string model =
       (std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "inria_scene15_weighted_h992.lkm").string();
   ASSERT_EQ(testing::RunLookout("export --quiet --model '" + model + "' --config '" + (dir / "settings.yml").string() +
@@ -138,7 +144,8 @@ TEST(RunCommandTest, BundleGivesTheSameOutputsAsItsSettingsGivenSeparately) {
   const auto crops = testing::DataRoot() / "inria-person/pos_val.lst";
   const std::string common = " --duration 4 --quiet" +
       (std::filesystem::exists(crops) ? " --people-crops '" + crops.string() + "'" : std::string());
-  const auto bundled = testing::RunLookout("run --scenario moving --bundle '" + (dir / "b.lkb").string() + "'" + common +
+  const auto bundled = testing::RunLookout("run --config '" + (dir / "machine.yml").string() + "' --bundle '" +
+                                           (dir / "b.lkb").string() + "'" + common +
                                            " --jsonl '" + (dir / "a.jsonl").string() + "' --summary '" +
                                            (dir / "a.json").string() + "'");
   ASSERT_EQ(bundled.exit_code, 0) << bundled.output;
