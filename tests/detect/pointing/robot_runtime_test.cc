@@ -305,7 +305,17 @@ TEST(RobotRuntimeTest, LoopKeepsRunningWithASilentEmulatedPtu) {
   d.timeout_ms = 50;
   d.reconnect_interval_ms = 200;
   devices::PtuDriver ptu(d);
-  ptu.Connect();
+  // The short timeout is for the silent unit below; on a loaded machine (the sanitizer
+  // pass beside other builds) the healthy handshake can take longer than 50 ms: retried.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      ptu.Connect();
+      break;
+    } catch (const std::runtime_error& e) {
+      if (attempt == 50) FAIL() << e.what();
+    }
+  }
+  const long connect_timeouts = ptu.timeouts();
   emu.SetSilent(true);
   CircleLaser laser(80);
   RobotRuntime rt(Options(PointingRule::kPaper), laser, nullptr, {}, ptu);
@@ -316,7 +326,7 @@ TEST(RobotRuntimeTest, LoopKeepsRunningWithASilentEmulatedPtu) {
   EXPECT_EQ(answered, 0);
   EXPECT_EQ(s.ptu_failures, 80);
   // Fails fast between reconnect attempts: far less than one timeout per cycle.
-  EXPECT_LT(ptu.timeouts(), 10);
+  EXPECT_LT(ptu.timeouts() - connect_timeouts, 10);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
 }
 
