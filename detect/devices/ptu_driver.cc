@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iterator>
 
 #include "detect/devices/ptu_protocol.h"
 
@@ -42,62 +44,88 @@ PtuDriver::PtuDriver(const PtuDriverOptions& options)
 
 PtuDriver::~PtuDriver() { Close(); }
 
-bool PtuDriver::connected() const { return line_.is_open(); }
+bool PtuDriver::connected() const { return line_.is_open() && handshake_steps_done_ < 0; }
 
-// The retry interval counts from the failure, so a dead unit costs one timeout per
-// interval however long each timeout is.
-void PtuDriver::Drop() { line_.Fail(); }
+void PtuDriver::Drop(SerialLine::Clock::time_point asked) {
+  line_.Fail();
+  handshake_steps_done_ = 0;
+  // The unit was last asked at `asked`: one that came back since then is tried one interval
+  // after it, so it is in use again within an interval of its return. Still at most one
+  // timeout per interval, as long as the timeout is the shorter.
+  if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(asked);
+}
 
-void PtuDriver::Close() { line_.Close(); }
+void PtuDriver::Close() {
+  line_.Close();
+  handshake_steps_done_ = 0;
+}
 
 void PtuDriver::Connect() {
-  try {
-    line_.Open(options_.device, options_.baud_rate);
-  } catch (const std::runtime_error& e) {
-    throw PtuTimeout(std::string("PTU: ") + e.what());
-  }
-  try {
-    // Echo off and terse replies make parsing unambiguous; the parser copes with both
-    // anyway, because the first command is sent while the unit may still echo.
-    ExchangeOnce("ED", options_.timeout_ms);
-    ExchangeOnce("FT", options_.timeout_ms);
-    if (options_.query_limits) {
-      const auto lo = PtuReplyValue(ExchangeOnce("PN", options_.timeout_ms));
-      const auto hi = PtuReplyValue(ExchangeOnce("PX", options_.timeout_ms));
-      if (!lo || !hi) throw PtuError("PTU: unreadable pan limits from " + options_.device);
-      pan_min_ = std::lround(*lo);
-      pan_max_ = std::lround(*hi);
+  if (connected()) return;
+  if (!line_.is_open()) {
+    handshake_steps_done_ = 0;
+    attempt_start_ = line_.Now();
+    try {
+      line_.Open(options_.device, options_.baud_rate);
+    } catch (const std::runtime_error& e) {
+      throw PtuTimeout(std::string("PTU: ") + e.what());
     }
-    if (speed_steps_ > 0)
-      ExchangeOnce("PS" + std::to_string(std::lround(speed_steps_)), options_.timeout_ms);
-    if (accel_steps_ > 0)
-      ExchangeOnce("PA" + std::to_string(std::lround(accel_steps_)), options_.timeout_ms);
-    // After PS: the unit rejects a base speed above the speed.
-    if (options_.pan_base_speed_steps > 0)
-      ExchangeOnce("PB" + std::to_string(std::lround(options_.pan_base_speed_steps)),
-                   options_.timeout_ms);
+  }
+  // The handshake, one exchange per step, so that one cut short by a cycle's time can go on
+  // where it stopped. Echo off and terse replies make parsing unambiguous; the parser copes
+  // with both anyway, because the first command is sent while the unit may still echo.
+  // PB comes after PS: the unit rejects a base speed above the speed.
+  const auto limit = [&](const char* command, long* into) {
+    const auto v = PtuReplyValue(ExchangeOnce(command, options_.timeout_ms));
+    if (!v) throw PtuError("PTU: unreadable pan limit (" + std::string(command) + ") from " + options_.device);
+    *into = std::lround(*v);
+  };
+  const auto set = [&](const char* command, double value) {
+    if (value > 0) ExchangeOnce(command + std::to_string(std::lround(value)), options_.timeout_ms);
+  };
+  const std::function<void()> steps[] = {
+      [&] { ExchangeOnce("ED", options_.timeout_ms); },
+      [&] { ExchangeOnce("FT", options_.timeout_ms); },
+      [&] { if (options_.query_limits) limit("PN", &pan_min_); },
+      [&] { if (options_.query_limits) limit("PX", &pan_max_); },
+      [&] { set("PS", speed_steps_); },
+      [&] { set("PA", accel_steps_); },
+      [&] { set("PB", options_.pan_base_speed_steps); },
+  };
+  try {
+    for (; handshake_steps_done_ < static_cast<int>(std::size(steps)); ++handshake_steps_done_)
+      steps[handshake_steps_done_]();
+  } catch (const PtuBudgetSkip&) {
+    throw;  // the line and the steps done are kept: the next call goes on from here
   } catch (...) {
     Close();
     throw;
   }
+  handshake_steps_done_ = -1;  // complete
   ever_connected_ = true;
 }
 
 void PtuDriver::EnsureConnected() {
   if (connected()) return;
-  if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
-    throw PtuTimeout("PTU: " + options_.device + " not connected (waiting to reconnect)");
-  line_.MarkAttempt();
-  const auto attempt = line_.Now();
+  // A handshake cut short by a cycle's time goes on at once; a closed line waits for the
+  // retry interval.
+  const bool resuming = line_.is_open();
+  if (!resuming) {
+    if (!line_.MayRetry(std::chrono::milliseconds(options_.reconnect_interval_ms)))
+      throw PtuTimeout("PTU: " + options_.device + " not connected (waiting to reconnect)");
+    line_.MarkAttempt();
+  }
   const bool again = ever_connected_;
   try {
     Connect();
+  } catch (const PtuBudgetSkip&) {
+    throw;
   } catch (...) {
     // A failed reconnect counts the interval from its start, so that a unit that came
     // back while the attempt waited out its timeout is tried again one interval after the
     // last try (not one interval plus one timeout). Still at most one timeout per
     // interval, since the timeout is shorter; when it is not, from the failure.
-    if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(attempt);
+    if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(attempt_start_);
     throw;
   }
   if (again) ++reconnects_;
@@ -117,7 +145,7 @@ std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) 
     // cut-short exchange costs a reconnect; skipped, it is simply retried next cycle.
     if (*cycle_deadline_ - now < std::chrono::microseconds(options_.timeout_ms * 500L)) {
       ++budget_skips_;
-      throw PtuTimeout("PTU: '" + command + "' not sent: this cycle's " + std::to_string(options_.timeout_ms) +
+      throw PtuBudgetSkip("PTU: '" + command + "' not sent: this cycle's " + std::to_string(options_.timeout_ms) +
                        " ms are spent");
     }
     deadline = std::min(deadline, *cycle_deadline_);
@@ -126,7 +154,7 @@ std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) 
   line_.DiscardInput();
   std::string error;
   if (!line_.Write(command + " ", &error)) {
-    Drop();
+    Drop(line_.Now());
     throw PtuTimeout("PTU: write to " + options_.device + " failed: " + error);
   }
   for (;;) {
@@ -144,13 +172,13 @@ std::string PtuDriver::ExchangeOnce(const std::string& command, int timeout_ms) 
     const SerialLine::Wait w = line_.ReadUntil("\n", deadline, &error);
     if (w == SerialLine::Wait::kTimeout) {
       ++timeouts_;
-      Drop();
+      Drop(now);
       throw PtuTimeout("PTU: no reply to '" + command + "' from " + options_.device +
                        " within " + std::to_string(timeout_ms) + " ms" +
                        (cycle_deadline_ && deadline == *cycle_deadline_ ? " (the cycle's time)" : ""));
     }
     if (w == SerialLine::Wait::kError) {
-      Drop();
+      Drop(line_.Now());
       throw PtuTimeout("PTU: read from " + options_.device + " failed: " + error);
     }
   }

@@ -7,9 +7,11 @@
 // Every exchange writes one command and waits at most `timeout_ms` for its reply line.
 // After a timeout or an I/O error the connection is closed; the next call reconnects,
 // but no more often than every `reconnect_interval_ms`, and fails fast in between, so a
-// dead unit costs a caller at most one timeout per interval. The interval counts from the
-// failure, or for a failed reconnect from its start (when timeout_ms is shorter): a unit
-// that comes back is in use again within one interval (plus the caller's next call).
+// dead unit costs a caller at most one timeout per interval. When timeout_ms is shorter
+// than the interval, the interval counts from the start of the exchange that got no
+// answer (for a failed reconnect, from the reconnect's start), not from its timeout: the
+// unit was last asked then, so a unit that comes back is in use again within one interval
+// of its return (plus the wait for the caller's next call), never interval + timeout.
 //
 // A loop's cycle (PanUnit::BeginCycle/EndCycle) shares one timeout among its calls: every
 // exchange in it, a reconnect's included, waits at most until the cycle's start plus
@@ -17,6 +19,10 @@
 // less than half of timeout_ms left is not started (the call fails fast, not counted as a
 // timeout, the connection kept). So a unit that answers in more than half its timeout
 // gets its ReadPan each cycle and its CommandPan not; one that answers faster, both.
+// A reconnect's handshake that runs out of a cycle's time this way is not a failure
+// either: the line stays open and the next call goes on with the handshake where it
+// stopped, without waiting for the reconnect interval (before this, a slow handshake cut by
+// the cycle's budget closed the line and cost a whole interval more).
 //
 // Thread safety: none; one thread uses a driver.
 #pragma once
@@ -64,6 +70,11 @@ class PtuTimeout : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// A call not started because its cycle's time was spent (see above); the line is kept.
+class PtuBudgetSkip : public PtuTimeout {
+ public:
+  using PtuTimeout::PtuTimeout;
+};
 
 class PtuDriver : public PanUnit {
  public:
@@ -72,8 +83,11 @@ class PtuDriver : public PanUnit {
 
   // Opens the device, turns echo off and terse feedback on, reads the limits and writes
   // speed and acceleration. Throws PtuTimeout (cannot open / no answer) or PtuError.
+  // After a PtuBudgetSkip the line stays open and the next Connect goes on from the
+  // handshake's next step; after any other failure the line is closed.
   void Connect();
   void Close();
+  // The line is open and its handshake complete.
   bool connected() const;
 
   // One exchange: sends `command` and returns the reply text after '*'. Reconnects first
@@ -112,11 +126,15 @@ class PtuDriver : public PanUnit {
  private:
   std::string ExchangeOnce(const std::string& command, int timeout_ms);
   void EnsureConnected();
-  void Drop();  // close after a failure and start the retry interval
+  // Closes after a failure; the retry interval counts from `asked` (when the timeout is
+  // shorter than the interval, else from now).
+  void Drop(SerialLine::Clock::time_point asked);
 
   PtuDriverOptions options_;
   SerialLine line_;
   bool ever_connected_ = false;
+  int handshake_steps_done_ = 0;                      // of the open line's handshake
+  SerialLine::Clock::time_point attempt_start_{};     // of the open line's connect
   long pan_min_, pan_max_;
   double speed_steps_, accel_steps_;
   long timeouts_ = 0;

@@ -169,6 +169,75 @@ TEST(PtuDriverTest, ACycleSpendsAtMostOneTimeoutOnASlowUnit) {
   EXPECT_EQ(ptu.reconnects(), 0);
 }
 
+// A reconnect's handshake (seven exchanges) on a unit that answers in more than half a
+// cycle's timeout does one step per cycle and goes on in the next cycle where it stopped:
+// a step not started for the cycle's time is no failure, so the driver neither closes the
+// line nor waits for the (here one-minute) reconnect interval. Before, each cut-short
+// handshake closed the line and cost a whole interval (the soak's 2 s PTU returns).
+TEST(PtuDriverTest, AHandshakeCutShortByItsCycleGoesOnInTheNextCycle) {
+  FaultScheduleOptions fo;
+  fo.faults = {{1000, 1000, FaultKind::kSlow, FaultDevice::kPtu, /*delay_s=*/0.25, /*seed=*/3}};
+  JumpClock clock;
+  PtuEmulatorOptions eo;
+  eo.pan = {-2000, 2500, 3000, 20000};
+  eo.clock = clock.fn();
+  eo.faults = std::make_shared<const FaultSchedule>(fo);
+  PtuEmulator emu(eo);
+  emu.Start();
+  PtuDriverOptions o = DriverFor(emu.slave_path());
+  o.timeout_ms = 400;
+  o.reconnect_interval_ms = 60000;
+  PtuDriver ptu(o);
+  ptu.Connect();
+  ASSERT_TRUE(ptu.CommandPan(ptu.StepsToRadians(100)));
+  clock.JumpTo(1000);  // slow from now on
+  ASSERT_TRUE(ptu.ReadPan());  // (once the emulator's thread has seen the fault begin)
+  ptu.Close();  // as after a failure: the next call reconnects
+  int cycles = 0;
+  std::optional<double> pan;
+  while (!pan && cycles < 12) {
+    ptu.BeginCycle();
+    pan = ptu.ReadPan();
+    ptu.EndCycle();
+    ++cycles;
+    if (!pan && cycles < 7) EXPECT_FALSE(ptu.connected()) << cycles;  // handshaking
+  }
+  ASSERT_TRUE(pan) << "no answer in " << cycles << " cycles";
+  EXPECT_NEAR(*pan, ptu.StepsToRadians(100), 1e-9);
+  // One handshake step per cycle (the second would start with less than half the cycle's
+  // time left), then the read: 7 + 1.
+  EXPECT_EQ(cycles, 8);
+  EXPECT_EQ(ptu.budget_skips(), 7);
+  EXPECT_EQ(ptu.timeouts(), 0);
+  EXPECT_EQ(ptu.reconnects(), 1);
+  EXPECT_TRUE(ptu.connected());
+  EXPECT_EQ(ptu.pan_min_steps(), -2000);  // the limits read by the resumed handshake
+  EXPECT_EQ(ptu.pan_max_steps(), 2500);
+}
+
+// The retry interval counts from the unanswered command, not from its timeout: a unit
+// that comes back is asked again one interval after it was last asked (here 0.6 s after
+// the command, while only 0.35 s have passed since the 0.4 s timeout).
+TEST(PtuDriverTest, ARetryCountsFromTheUnansweredCommandNotItsTimeout) {
+  PtuEmulator emu;
+  emu.Start();
+  PtuDriverOptions o = DriverFor(emu.slave_path());
+  o.timeout_ms = 400;
+  o.reconnect_interval_ms = 600;
+  PtuDriver ptu(o);
+  ptu.Connect();
+  emu.SetSilent(true);
+  const auto asked = std::chrono::steady_clock::now();
+  EXPECT_FALSE(ptu.ReadPan());
+  EXPECT_EQ(ptu.timeouts(), 1);
+  emu.SetSilent(false);
+  EXPECT_FALSE(ptu.ReadPan());  // within the interval: fails fast
+  EXPECT_EQ(ptu.timeouts(), 1);
+  std::this_thread::sleep_until(asked + std::chrono::milliseconds(750));
+  EXPECT_TRUE(ptu.ReadPan());
+  EXPECT_EQ(ptu.reconnects(), 1);
+}
+
 // Each scheduled fault kind (fault_schedule.h) in turn: the unit stops answering usably
 // during the fault, and the driver is back in use (the true pan read) once it is over.
 TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {
