@@ -6,20 +6,10 @@
 #include <type_traits>
 
 #include "common/atomic_file.h"
+#include "common/shortest_number.h"
 
 namespace lookout::grid {
 namespace {
-
-std::string Shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-std::string Shortest(float v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string OneLine(const std::string& s) {
   std::string t = s;
@@ -83,13 +73,13 @@ std::string SerializeLegModel(const LegModel& m) {
   std::ostringstream out;
   out << kLegModelMagic << "\nformat " << kLegModelFormatVersion << "\nfeatures " << kLegFeatureCount;
   for (auto n : kLegFeatureNames) out << ' ' << n;
-  out << "\njump_distance_m " << Shortest(m.segments.jump_distance_m) << "\nmin_points "
-      << m.segments.min_points << "\ndecision_threshold " << Shortest(m.decision_threshold)
+  out << "\njump_distance_m " << ShortestText(m.segments.jump_distance_m) << "\nmin_points "
+      << m.segments.min_points << "\ndecision_threshold " << ShortestText(m.decision_threshold)
       << "\ndata " << OneLine(m.data) << "\noptions " << OneLine(m.options) << "\nfigures "
       << OneLine(m.figures) << "\nstumps " << m.stumps.size() << "\n";
   for (const LegStump& s : m.stumps)
-    out << "stump " << s.feature << ' ' << Shortest(s.threshold) << ' ' << Shortest(s.v1) << ' '
-        << Shortest(s.v2) << "\n";
+    out << "stump " << s.feature << ' ' << ShortestText(s.threshold) << ' ' << ShortestText(s.v1) << ' '
+        << ShortestText(s.v2) << "\n";
   out << "end\n";
   return out.str();
 }

@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +11,7 @@
 #include <type_traits>
 
 #include "common/atomic_file.h"
+#include "common/shortest_number.h"
 #include "datasets/scenario.h"
 #include "cascade/scoring/scorer_factory.h"
 
@@ -26,12 +26,7 @@ constexpr const char* kSections[] = {"laser", "camera", "detector", "ptu", "poin
   throw std::runtime_error(where + ": " + what);
 }
 
-// The shortest text that reads back as the same double.
-std::string Number(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string Number(double v) { return ShortestText(v); }
 // Degrees from radians for the file: 12 significant digits, so that 60 deg stored as
 // 60 * pi / 180 writes 60 again (and reads back to the same radians).
 std::string Degrees(double rad) {

@@ -101,7 +101,7 @@ class SoakClock : public devices::DeviceClock {
   // bytes for its terminal (negative: dropped n unsent) / its driver took n from the line;
   // the driver wrote n to the device / the emulator read n (its replies queued); the
   // driver dropped what was pending. And the emulator's next scan (+inf: none).
-  void Written(int link, std::ptrdiff_t n) { Add(&transit_[static_cast<size_t>(link)].to_driver, n); }
+  void Sending(int link, std::ptrdiff_t n) { Add(&transit_[static_cast<size_t>(link)].to_driver, n); }
   void Received(int link, size_t n) const { Take(&transit_[static_cast<size_t>(link)].to_driver, n); }
   void Sent(int link, size_t n) const { Add(&transit_[static_cast<size_t>(link)].to_device, static_cast<std::ptrdiff_t>(n)); }
   void Consumed(int link, size_t n) { Take(&transit_[static_cast<size_t>(link)].to_device, n); }
@@ -416,14 +416,23 @@ nlohmann::json SoakReport::ToJson() const {
   return j;
 }
 
+namespace {
+// Simulated seconds per real second of the loop's computing (SoakOptions::compute_time).
+double ComputeScale(const SoakOptions& o) {
+  switch (o.compute_time) {
+    case SoakOptions::ComputeTime::kReal: return 1.0;
+    case SoakOptions::ComputeTime::kScaled: return o.time_scale;
+    case SoakOptions::ComputeTime::kPaused: return 0.0;
+  }
+  return o.time_scale;
+}
+}  // namespace
+
 SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   o.Validate();
   const double k = o.time_scale;
   auto clock = std::make_shared<SoakClock>(k, 1.0 / o.scan_rate_hz, o.loop_lead_s, o.compute_lead_s,
-                                           o.compute_time == SoakOptions::ComputeTime::kReal     ? 1.0
-                                           : o.compute_time == SoakOptions::ComputeTime::kScaled ? k
-                                                                                                 : 0.0,
-                                           o.transit_cap_real_s);
+                                           ComputeScale(o), o.transit_cap_real_s);
   const auto schedule = std::make_shared<const FaultSchedule>(o.faults);
 
   SoakReport rep;
@@ -461,7 +470,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   he.scan_rate_hz = o.scan_rate_hz;
   he.link_path = (folder.path / "laser").string();
   he.clock = [clock] { return clock->SecondsFor(0); };
-  he.sending = [clock](std::ptrdiff_t n) { clock->Written(SoakClock::kLaserLink, n); };
+  he.sending = [clock](std::ptrdiff_t n) { clock->Sending(SoakClock::kLaserLink, n); };
   he.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kLaserLink, n); };
   he.unplugged = [clock] { clock->Discarded(SoakClock::kLaserLink); };
   he.next_event = [clock](double t) { clock->NextEvent(SoakClock::kLaserLink, t); };
@@ -478,7 +487,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   pe.resolution_arcsec = pd.resolution_arcsec;
   pe.link_path = (folder.path / "ptu").string();
   pe.clock = [clock] { return clock->SecondsFor(1); };
-  pe.sending = [clock](std::ptrdiff_t n) { clock->Written(SoakClock::kPtuLink, n); };
+  pe.sending = [clock](std::ptrdiff_t n) { clock->Sending(SoakClock::kPtuLink, n); };
   pe.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kPtuLink, n); };
   pe.unplugged = [clock] { clock->Discarded(SoakClock::kPtuLink); };
   pe.faults = schedule;
