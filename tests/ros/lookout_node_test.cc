@@ -101,8 +101,13 @@ TEST(LookoutNodeTest, PublishesMovingObjectsAndPanCommandsDuringABagReplay) {
     FAIL() << "roscore did not come up: " << ReadOr(dir / "roscore.log");
   }
   WriteFileAtomically(dir / "robot.yml", "camera: {source: none}\ndetector: {peer: none}\n");
+  // Issue 19's keys as private parameters too: the leg classifier and the person-likeness
+  // target choice (the simulated walkers are the only moving objects, so the targets stay
+  // on people either way).
   const pid_t node = Spawn({LOOKOUT_NODE_BINARY, "_config:=" + (dir / "robot.yml").string(),
-                            "_pointing/rule:=predictive", "_grid_every_s:=0.5"},
+                            "_pointing/rule:=predictive", "_grid_every_s:=0.5",
+                            "_laser/leg_model:=" + (src / "models/legs_v1.lkleg").string(),
+                            "_pointing/target_choice:=person"},
                            dir / "node.log");
   const pid_t recorder = Spawn({Python(), (src / "ros/scripts/record_topics.py").string(),
                                 (dir / "topics.jsonl").string(), "25"},
