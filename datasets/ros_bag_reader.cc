@@ -106,7 +106,9 @@ class Cursor {
   bool Floats(uint32_t count, std::vector<float>* out) {
     if ((n_ - i_) / 4 < count) return false;
     out->resize(count);
-    std::memcpy(out->data(), p_ + i_, size_t(count) * 4);
+    // An empty vector's data() may be null, and memcpy to null is undefined even for 0
+    // bytes (UBSan; found by the ros_bag fuzzer: a LaserScan with no ranges).
+    if (count > 0) std::memcpy(out->data(), p_ + i_, size_t(count) * 4);
     i_ += size_t(count) * 4;
     return true;
   }

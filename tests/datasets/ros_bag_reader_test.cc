@@ -406,6 +406,38 @@ TEST(RosBagReaderTest, DamageIsSkippedAndReportedAndACutOffFileKeepsWhatItHas) {
   EXPECT_EQ(ReadLaserLog(Write(indexed, "indexed.bag")).scans.size(), 3u);
 }
 
+// A LaserScan with no ranges is skipped and counted like any message that does not parse
+// (the ros_bag fuzzer's first finding: the reader copied its zero floats to a null
+// pointer, undefined behaviour that UBSan reports).
+TEST(RosBagReaderTest, AScanWithoutRangesIsSkippedAndCounted) {
+  Scan good, empty;
+  good.ranges = {1, 2, 3};
+  std::string records = Connection(0, "/scan", "sensor_msgs/LaserScan");
+  records += Message(0, 1, LaserScanBytes(good));
+  records += Message(0, 2, LaserScanBytes(empty));
+  records += Message(0, 3, LaserScanBytes(good));
+  const LaserLog log = ReadLaserLog(Write(Bag({Chunk(records, "none")}), "no_ranges.bag"));
+  ASSERT_EQ(log.scans.size(), 2u);
+  EXPECT_EQ(log.scans[1].ranges.size(), 3u);
+  EXPECT_EQ(log.report.skipped, 1);
+}
+
+// Every input the fuzzer found (fuzz/regressions/ros_bag/) is read or rejected cleanly
+// (under the sanitizers, a report fails the test).
+TEST(RosBagReaderTest, ReplaysTheFuzzersFindings) {
+  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "ros_bag";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  int replayed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    try {
+      ReadRosBagLaserScans(e.path());
+    } catch (const std::runtime_error&) {
+    }
+    ++replayed;
+  }
+  EXPECT_GE(replayed, 1);
+}
+
 TEST(RosBagReaderTest, OtherVersionsAndOtherFilesAreClearErrors) {
   const auto old = Write("#ROSBAG V1.2\nsomething", "old.bag");
   try {
