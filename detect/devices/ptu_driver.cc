@@ -48,21 +48,19 @@ bool PtuDriver::connected() const { return line_.is_open() && handshake_steps_do
 
 void PtuDriver::Drop(SerialLine::Clock::time_point asked) {
   line_.Fail();
-  handshake_steps_done_ = 0;
   // The unit was last asked at `asked`: one that came back since then is tried one interval
   // after it, so it is in use again within an interval of its return. Still at most one
   // timeout per interval, as long as the timeout is the shorter.
   if (options_.timeout_ms < options_.reconnect_interval_ms) line_.RetryFrom(asked);
 }
 
-void PtuDriver::Close() {
-  line_.Close();
-  handshake_steps_done_ = 0;
-}
+void PtuDriver::Close() { line_.Close(); }
 
 void PtuDriver::Connect() {
   if (connected()) return;
   if (!line_.is_open()) {
+    // The only place the handshake restarts: while the line is closed the count is never
+    // read (connected() asks for an open line first).
     handshake_steps_done_ = 0;
     attempt_start_ = line_.Now();
     try {

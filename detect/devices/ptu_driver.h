@@ -133,7 +133,7 @@ class PtuDriver : public PanUnit {
   PtuDriverOptions options_;
   SerialLine line_;
   bool ever_connected_ = false;
-  int handshake_steps_done_ = 0;                      // of the open line's handshake
+  int handshake_steps_done_ = 0;                      // of the open line's handshake; -1: complete
   SerialLine::Clock::time_point attempt_start_{};     // of the open line's connect
   long pan_min_, pan_max_;
   double speed_steps_, accel_steps_;
