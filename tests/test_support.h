@@ -8,6 +8,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <stdexcept>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,6 +79,26 @@ std::vector<std::string> ListedCommands();
 // still open. Returns true when the child was killed that way (false: it could not be
 // set up, or the child died otherwise).
 bool KillWhileWriting(const std::filesystem::path& path, const std::string& bytes);
+
+// Reads every input the fuzzer `target` found (fuzz/regressions/TARGET/) with `read`; each
+// must be read or rejected with std::runtime_error (the parser's "file:line: why"):
+// anything else, or a sanitizer report, fails the test. Returns how many were read; a
+// missing folder fails the test (and reads none).
+inline int ReplayFuzzFindings(const std::string& target,
+                              const std::function<void(const std::filesystem::path&)>& read) {
+  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / target;
+  EXPECT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  if (!std::filesystem::is_directory(dir)) return 0;
+  int replayed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    try {
+      read(e.path());
+    } catch (const std::runtime_error&) {
+    }
+    ++replayed;
+  }
+  return replayed;
+}
 
 }  // namespace lookout::testing
 

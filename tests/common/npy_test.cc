@@ -46,17 +46,7 @@ TEST(NpyTest, AShapeLargerThanTheFileIsRejectedNotWrappedAround) {
 
 // Every input the fuzzer found (fuzz/regressions/npy/) is read or rejected cleanly.
 TEST(NpyTest, ReplaysTheFuzzersFindings) {
-  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "npy";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
-  int replayed = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    try {
-      ReadNpyFloat32(e.path());
-    } catch (const std::runtime_error&) {
-    }
-    ++replayed;
-  }
-  EXPECT_GE(replayed, 1);
+  EXPECT_GE(testing::ReplayFuzzFindings("npy", [](const auto& p) { ReadNpyFloat32(p); }), 1);
 }
 
 TEST(NpyTest, RoundTripsShapeAndValues) {

@@ -52,18 +52,7 @@ TEST(LaserGroundTruthTest, IndicesAndIdsBeyondExactIntegersAreSkippedRows) {
 
 // Every input the fuzzer found (fuzz/regressions/ground_truth/) is read or rejected cleanly.
 TEST(LaserGroundTruthTest, ReplaysTheFuzzersFindings) {
-  const auto dir =
-      std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "ground_truth";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
-  int replayed = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    try {
-      ReadGroundTruthCsv(e.path());
-    } catch (const std::runtime_error&) {
-    }
-    ++replayed;
-  }
-  EXPECT_GE(replayed, 1);
+  EXPECT_GE(testing::ReplayFuzzFindings("ground_truth", [](const auto& p) { ReadGroundTruthCsv(p); }), 1);
 }
 
 TEST(LaserTrackMetricsTest, MatchesOneToOneWithinTheRadius) {

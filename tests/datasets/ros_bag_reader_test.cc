@@ -425,17 +425,7 @@ TEST(RosBagReaderTest, AScanWithoutRangesIsSkippedAndCounted) {
 // Every input the fuzzer found (fuzz/regressions/ros_bag/) is read or rejected cleanly
 // (under the sanitizers, a report fails the test).
 TEST(RosBagReaderTest, ReplaysTheFuzzersFindings) {
-  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "ros_bag";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
-  int replayed = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    try {
-      ReadRosBagLaserScans(e.path());
-    } catch (const std::runtime_error&) {
-    }
-    ++replayed;
-  }
-  EXPECT_GE(replayed, 1);
+  EXPECT_GE(testing::ReplayFuzzFindings("ros_bag", [](const auto& p) { ReadRosBagLaserScans(p); }), 1);
 }
 
 TEST(RosBagReaderTest, OtherVersionsAndOtherFilesAreClearErrors) {

@@ -65,18 +65,12 @@ TEST(CheckpointTest, IntegerFieldsMustBeIntegersInRange) {
 
 // Every input the fuzzer found (fuzz/regressions/checkpoint/) is read or rejected cleanly.
 TEST(CheckpointTest, ReplaysTheFuzzersFindings) {
-  const auto dir = std::filesystem::path(LOOKOUT_SOURCE_DIR) / "fuzz" / "regressions" / "checkpoint";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
-  int replayed = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const auto scratch = lookout::testing::ScratchDir("replay" + std::to_string(replayed));
-    WriteFileAtomically(Checkpoint::PathIn(scratch), ReadFile(e.path()));
-    try {
-      Checkpoint::Load(scratch);
-    } catch (const std::runtime_error&) {
-    }
-    ++replayed;
-  }
+  int n = 0;
+  const int replayed = lookout::testing::ReplayFuzzFindings("checkpoint", [&n](const auto& p) {
+    const auto scratch = lookout::testing::ScratchDir("replay" + std::to_string(n++));
+    WriteFileAtomically(Checkpoint::PathIn(scratch), ReadFile(p));
+    Checkpoint::Load(scratch);
+  });
   EXPECT_GE(replayed, 1);
 }
 

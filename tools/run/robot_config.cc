@@ -26,7 +26,6 @@ constexpr const char* kSections[] = {"laser", "camera", "detector", "ptu", "poin
   throw std::runtime_error(where + ": " + what);
 }
 
-std::string Number(double v) { return ShortestText(v); }
 // Degrees from radians for the file: 12 significant digits, so that 60 deg stored as
 // 60 * pi / 180 writes 60 again (and reads back to the same radians).
 std::string Degrees(double rad) {
@@ -47,7 +46,7 @@ template <typename T>
 std::string Text(const T& v) {
   if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
   else if constexpr (std::is_same_v<T, std::string>) return Quoted(v);
-  else if constexpr (std::is_floating_point_v<T>) return Number(v);
+  else if constexpr (std::is_floating_point_v<T>) return ShortestText(v);
   else return std::to_string(v);
 }
 
@@ -81,7 +80,7 @@ RobotConfigKey Mount(const char* section, const char* key, F field, const char* 
           },
           [field](const RobotConfig& c) {
             const auto& p = field(c);
-            return "[" + Number(p.x) + ", " + Number(p.y) + ", " + Degrees(p.theta) + "]";
+            return "[" + ShortestText(p.x) + ", " + ShortestText(p.y) + ", " + Degrees(p.theta) + "]";
           }};
 }
 
@@ -282,11 +281,11 @@ std::vector<RobotConfigKey> MakeKeys() {
                "remember walkers lost at the laser's view edge this long [s]; 0: off",
                [](C& c, const YAML::Node& n) {
                  const double s = n.as<double>();
-                 if (!(s >= 0)) throw std::invalid_argument(Number(s) + " is not valid (must be >= 0)");
+                 if (!(s >= 0)) throw std::invalid_argument(ShortestText(s) + " is not valid (must be >= 0)");
                  c.runtime.walker_memory = s > 0;
                  if (s > 0) c.runtime.memory.hold_s = s;
                },
-               [](const C& c) { return c.runtime.walker_memory ? Number(c.runtime.memory.hold_s) : std::string("0"); }});
+               [](const C& c) { return c.runtime.walker_memory ? ShortestText(c.runtime.memory.hold_s) : std::string("0"); }});
   k.push_back(Field("pointing", "leave_for_next", [](auto& c) -> auto& { return c.runtime.leave_for_next; },
                     "predictive: leave the target for a firm coming one when both do not fit"));
   // output
@@ -362,7 +361,7 @@ void RobotConfig::Validate() const {
   auto bad = [](const std::string& f, const std::string& v) {
     throw std::invalid_argument("robot config: " + f + " = " + v + " is not valid");
   };
-  const auto num = [](double v) { return Number(v); };
+  const auto num = [](double v) { return ShortestText(v); };
   if (laser_source != "simulator" && laser_source != "log" && laser_source != "hokuyo")
     bad("laser.source", laser_source + " (expected simulator, log or hokuyo)");
   if (laser_source == "log" && log.empty()) bad("laser.log", "''");

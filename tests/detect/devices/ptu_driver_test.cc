@@ -23,6 +23,18 @@ PtuDriverOptions DriverFor(const std::string& device) {
   return o;
 }
 
+// An emulated unit (fast axes, so the tests are short) whose one scheduled fault of `kind`
+// lasts from 1000 to 2000 s on `clock`.
+PtuEmulatorOptions FaultyUnit(const JumpClock& clock, FaultKind kind, double delay_s, uint64_t seed) {
+  FaultScheduleOptions fo;
+  fo.faults = {{1000, 1000, kind, FaultDevice::kPtu, delay_s, seed}};
+  PtuEmulatorOptions eo;
+  eo.pan = {-2000, 2500, 3000, 20000};
+  eo.clock = clock.fn();
+  eo.faults = std::make_shared<const FaultSchedule>(fo);
+  return eo;
+}
+
 TEST(PtuDriverTest, ConnectsReadsLimitsAndMoves) {
   PtuEmulatorOptions eo;
   eo.pan = {-2000, 2500, 3000, 20000};  // fast, so the test is short
@@ -127,14 +139,8 @@ TEST(PtuDriverTest, MissingDeviceFailsWithItsName) {
 // fast without a timeout or a reconnect and is sent once the unit is fast again; outside
 // a cycle the same slow unit takes the command.
 TEST(PtuDriverTest, ACycleSpendsAtMostOneTimeoutOnASlowUnit) {
-  FaultScheduleOptions fo;
-  fo.faults = {{1000, 1000, FaultKind::kSlow, FaultDevice::kPtu, /*delay_s=*/0.25, /*seed=*/3}};
   JumpClock clock;
-  PtuEmulatorOptions eo;
-  eo.pan = {-2000, 2500, 3000, 20000};
-  eo.clock = clock.fn();
-  eo.faults = std::make_shared<const FaultSchedule>(fo);
-  PtuEmulator emu(eo);
+  PtuEmulator emu(FaultyUnit(clock, FaultKind::kSlow, /*delay_s=*/0.25, /*seed=*/3));
   emu.Start();
   PtuDriverOptions o = DriverFor(emu.slave_path());
   o.timeout_ms = 400;  // the slow replies (0.25 s) are in time, but more than half of it
@@ -175,14 +181,8 @@ TEST(PtuDriverTest, ACycleSpendsAtMostOneTimeoutOnASlowUnit) {
 // line nor waits for the (here one-minute) reconnect interval. Before, each cut-short
 // handshake closed the line and cost a whole interval (the soak's 2 s PTU returns).
 TEST(PtuDriverTest, AHandshakeCutShortByItsCycleGoesOnInTheNextCycle) {
-  FaultScheduleOptions fo;
-  fo.faults = {{1000, 1000, FaultKind::kSlow, FaultDevice::kPtu, /*delay_s=*/0.25, /*seed=*/3}};
   JumpClock clock;
-  PtuEmulatorOptions eo;
-  eo.pan = {-2000, 2500, 3000, 20000};
-  eo.clock = clock.fn();
-  eo.faults = std::make_shared<const FaultSchedule>(fo);
-  PtuEmulator emu(eo);
+  PtuEmulator emu(FaultyUnit(clock, FaultKind::kSlow, /*delay_s=*/0.25, /*seed=*/3));
   emu.Start();
   PtuDriverOptions o = DriverFor(emu.slave_path());
   o.timeout_ms = 400;
@@ -246,14 +246,9 @@ TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {
                                .string();
   for (const FaultKind kind : kAllFaultKinds) {
     SCOPED_TRACE(ToString(kind));
-    FaultScheduleOptions fo;
-    fo.faults = {{1000, 1000, kind, FaultDevice::kPtu, /*delay_s=*/0.3, /*seed=*/5}};
     JumpClock clock;
-    PtuEmulatorOptions eo;
-    eo.pan = {-2000, 2500, 3000, 20000};
+    PtuEmulatorOptions eo = FaultyUnit(clock, kind, /*delay_s=*/0.3, /*seed=*/5);
     eo.link_path = link;
-    eo.clock = clock.fn();
-    eo.faults = std::make_shared<const FaultSchedule>(fo);
     PtuEmulator emu(eo);
     emu.Start();
     PtuDriverOptions o = DriverFor(link);
