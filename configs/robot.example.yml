@@ -40,7 +40,7 @@ detector:
   max_height_px: 0                # largest person height [px] (0: any)
   max_levels: 64                  # pyramid levels at most
   pad_px: 0                       # replicated border on every side [px]: windows may cross the image's edge (0: none)
-  approximate_levels: 0           # approximated pyramid: levels resampled after each exact one (0: exact)
+  approximate_levels: 3           # approximated pyramid: levels resampled after each exact one (0: exact)
   interpolation: area             # pyramid levels: linear | area (INTER_AREA when shrinking)
   max_candidates: 5000            # only the best this many windows go to NMS (0: all)
   box: person                     # reported box: window | person (INRIA H96 person in the window)

@@ -39,7 +39,7 @@ struct GridJob {
 // One target's entry points.
 struct HogKernels {
   void (*compute_grid)(const GridJob& job);
-  void (*compute_cells)(const GridJob& job, float* cells);
+  void (*compute_cells)(const GridJob& job, float* cells, float* half);
   void (*normalize_blocks)(const float* cells, int cells_x, int cells_y, int block_cells, int bins,
                            float clip, float* out);
   void (*cell_histograms)(const cv::Mat& image, const float* lut, bool gamma, int cell_size,
@@ -208,7 +208,8 @@ void HogExtractor::RunKernel(const cv::Mat* image, LinearResize* resize, int cha
 }
 
 void HogExtractor::RunCellKernel(const cv::Mat* image, LinearResize* resize, int channels,
-                                 cv::Size size, CellHistogramMap* cells, const char* where) const {
+                                 cv::Size size, CellHistogramMap* cells, CellHistogramMap* half,
+                                 const char* where) const {
   const HogOptions& o = options_;
   if (o.spatial_interpolation || o.gaussian_block_weight)
     throw std::invalid_argument(std::string(where) +
@@ -222,28 +223,40 @@ void HogExtractor::RunCellKernel(const cv::Mat* image, LinearResize* resize, int
     throw std::invalid_argument(std::string(where) + ": image " + std::to_string(size.width) + "x" +
                                 std::to_string(size.height) + " is smaller than one HOG block");
   cells->values.resize(size_t(cells->cells_x) * cells->cells_y * o.bins);
+  if (half) {
+    if (cs % 2 != 0)
+      throw std::invalid_argument(std::string(where) + ": half cells need an even cell_size, not " +
+                                  std::to_string(cs));
+    half->cells_x = 2 * cells->cells_x;
+    half->cells_y = 2 * cells->cells_y;
+    half->bins = o.bins;
+    half->values.resize(size_t(half->cells_x) * half->cells_y * o.bins);
+  }
   const detail::GridJob job = MakeJob(image, resize, channels, o, gamma_lut_.data(), {0, 0},
                                       cells->cells_x, cells->cells_y);
-  Kernels().compute_cells(job, cells->values.data());
+  Kernels().compute_cells(job, cells->values.data(), half ? half->values.data() : nullptr);
 }
 
-void HogExtractor::ComputeCells(const cv::Mat& image, CellHistogramMap* cells) const {
+void HogExtractor::ComputeCells(const cv::Mat& image, CellHistogramMap* cells,
+                                CellHistogramMap* half) const {
   CheckImage(image, "HogExtractor::ComputeCells");
-  RunCellKernel(&image, nullptr, image.channels(), image.size(), cells, "HogExtractor::ComputeCells");
+  RunCellKernel(&image, nullptr, image.channels(), image.size(), cells, half,
+                "HogExtractor::ComputeCells");
 }
 
 void HogExtractor::ComputeCellsResized(const PlanarImage& image, cv::Size size,
-                                       CellHistogramMap* cells) const {
+                                       CellHistogramMap* cells, CellHistogramMap* half) const {
   if (image.size().empty())
     throw std::invalid_argument("HogExtractor::ComputeCellsResized: empty image");
   if (!LinearResize::SameAsCvResize(image.size(), size)) {
     cv::Mat& level = tls_scratch.fallback;
     cv::resize(image.image(), level, size, 0, 0, cv::INTER_LINEAR);
-    RunCellKernel(&level, nullptr, level.channels(), size, cells, "HogExtractor::ComputeCellsResized");
+    RunCellKernel(&level, nullptr, level.channels(), size, cells, half,
+                  "HogExtractor::ComputeCellsResized");
     return;
   }
   tls_scratch.resize.Reset(image, size);
-  RunCellKernel(nullptr, &tls_scratch.resize, image.channels(), size, cells,
+  RunCellKernel(nullptr, &tls_scratch.resize, image.channels(), size, cells, half,
                 "HogExtractor::ComputeCellsResized");
 }
 

@@ -70,8 +70,13 @@ class HogExtractor {
   // normalised from them. GridFromCells(ComputeCells(x)) is bit-identical to Compute(x); in
   // between, an approximated pyramid level resamples another level's cells
   // (image_pyramid.h). Sizes must hold one block (throws std::invalid_argument).
-  void ComputeCells(const cv::Mat& image, CellHistogramMap* cells) const;
-  void ComputeCellsResized(const PlanarImage& image, cv::Size size, CellHistogramMap* cells) const;
+  // `half`, when given, also gets the half cells: (cell_size / 2)^2 pixels each, 2 cells_y x
+  // 2 cells_x of them over the same pixels (an even cell_size, else std::invalid_argument),
+  // the source of approximated levels; `cells` are the same values with or without it.
+  void ComputeCells(const cv::Mat& image, CellHistogramMap* cells,
+                    CellHistogramMap* half = nullptr) const;
+  void ComputeCellsResized(const PlanarImage& image, cv::Size size, CellHistogramMap* cells,
+                           CellHistogramMap* half = nullptr) const;
   void GridFromCells(const CellHistogramMap& cells, HogGrid* grid) const;
 
   // The descriptor of the window whose top-left pixel is `top_left` (the window must
@@ -90,7 +95,7 @@ class HogExtractor {
   void SizeGrid(cv::Size image_size, cv::Point origin, HogGrid* grid, const char* where) const;
   // Raw cells of `image` or of `resize`'s rows, cell (0,0) at pixel (0,0).
   void RunCellKernel(const cv::Mat* image, LinearResize* resize, int channels, cv::Size size,
-                     CellHistogramMap* cells, const char* where) const;
+                     CellHistogramMap* cells, CellHistogramMap* half, const char* where) const;
 
   HogOptions options_;
   std::vector<float> gamma_lut_;          // 256 entries

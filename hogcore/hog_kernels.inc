@@ -121,6 +121,29 @@ inline float HorizontalSum8(__m256 v) {
   s = _mm_add_ss(s, _mm_movehdup_ps(s));
   return _mm_cvtss_f32(s);
 }
+inline float HorizontalSum4(__m128 s) {
+  s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  s = _mm_add_ss(s, _mm_movehdup_ps(s));
+  return _mm_cvtss_f32(s);
+}
+
+// Half cells (4x4 pixels of an 8-pixel cell; see ComputeCells) from an 8-lane accumulator
+// per bin (lane = pixel column of the cell): `top` holds the accumulators after the cell's
+// first 4 rows, `all` after its 8. The left half is lanes 0-3, the right lanes 4-7; the
+// bottom halves are the whole cell's sums less the top ones (rounding only: half cells
+// feed approximated levels, never an exact one).
+inline void HalfCellsFromLanes(const float* top, const float* all, int bins, float* top_left,
+                               float* bottom_left) {
+  for (int b = 0; b < bins; ++b) {
+    const __m256 t = _mm256_loadu_ps(top + b * 8), a = _mm256_loadu_ps(all + b * 8);
+    const float tl = HorizontalSum4(_mm256_castps256_ps128(t));
+    const float tr = HorizontalSum4(_mm256_extractf128_ps(t, 1));
+    top_left[b] = tl;
+    top_left[bins + b] = tr;
+    bottom_left[b] = HorizontalSum4(_mm256_castps256_ps128(a)) - tl;
+    bottom_left[bins + b] = HorizontalSum4(_mm256_extractf128_ps(a, 1)) - tr;
+  }
+}
 #endif  // LOOKOUT_HOG_AVX2
 
 #if LOOKOUT_HOG_AVX512
@@ -514,13 +537,15 @@ constexpr int kGroups = 4;
 // constants stay in registers); kBins == 0 takes it from `bins`.
 template <int kBins>
 void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells_x,
-                      int cells_y, int bins, float* cells) {
+                      int cells_y, int bins, float* cells, float* half) {
   if (kBins > 0) bins = kBins;
   const VoteConsts8 k(bins);
   std::vector<float> acc(size_t(cells_x) * bins * 8);  // per cell, per bin, 8 lanes
+  std::vector<float> top(half ? acc.size() : 0);       // acc after the first 4 rows
   for (int cy = 0; cy < cells_y; ++cy) {
     std::fill(acc.begin(), acc.end(), 0.f);
     for (int r = 0; r < 8; ++r) {
+      if (half && r == 4) std::copy(acc.begin(), acc.end(), top.begin());
       const int y = origin.y + cy * 8 + r;
       const float* up[3];
       const float* mid[3];
@@ -538,6 +563,13 @@ void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells
     float* h = cells + size_t(cy) * cells_x * bins;
     for (size_t j = 0; j < size_t(cells_x) * bins; ++j)
       h[j] = HorizontalSum8(_mm256_loadu_ps(acc.data() + j * 8));
+    if (half) {
+      float* h0 = half + size_t(2 * cy) * 2 * cells_x * bins;
+      float* h1 = h0 + size_t(2 * cells_x) * bins;
+      for (int cx = 0; cx < cells_x; ++cx)
+        HalfCellsFromLanes(top.data() + size_t(cx) * bins * 8, acc.data() + size_t(cx) * bins * 8,
+                           bins, h0 + size_t(2 * cx) * bins, h1 + size_t(2 * cx) * bins);
+    }
   }
 }
 #endif  // LOOKOUT_HOG_AVX2
@@ -552,13 +584,28 @@ void AccumulateCells8(GammaRows& rows, int channels, cv::Point origin, int cells
 // the same row order, and the per-cell reduction is the same HorizontalSum8: the
 // histograms are bit-identical to the 8-lane path's.
 // band[i][c]: row y0 - 1 + i of channel c at pixel 0 (i = 0..9), looked up once per band.
+// Each vector's four quarter sums (lanes 4q..4q+3), bin by bin: q[b * 4 + quarter].
+template <int kBins>
+inline void QuarterSums(const __m512* v, float* q) {
+  for (int b = 0; b < kBins; ++b) {
+    __m512 x = _mm512_add_ps(v[b], _mm512_permute_ps(v[b], 0xB1));  // pairs
+    x = _mm512_add_ps(x, _mm512_permute_ps(x, 0x4E));                // quads
+    _mm512_mask_compressstoreu_ps(q + b * 4, 0x1111, x);
+  }
+}
+
+// `half`, when not null: the strip's half cells (see ComputeCells), the top row at half,
+// the bottom one at half + half_row floats; 4N half cells per row.
 template <int kBins, int N>
 inline void AccumulateStrip16(const float* const (*band)[3], int channels, int x,
-                              const VoteConsts16& k, float* h) {
+                              const VoteConsts16& k, float* h, float* half = nullptr,
+                              size_t half_row = 0) {
   static_assert(kBins >= 2);
   __m512 acc[N][kBins];
+  alignas(64) float top[N][kBins * 4];
   LOOKOUT_FOR_N for (int b = 0; b < kBins; ++b) acc[j][b] = _mm512_setzero_ps();
   for (int r = 0; r < 8; ++r) {
+    if (half && r == 4) LOOKOUT_FOR_N QuarterSums<kBins>(acc[j], top[j]);
     const Votes16<N> v = ComputeVotes16<N>(band[r], band[r + 1], band[r + 2], channels, x, k);
     LOOKOUT_FOR_N {
       __mmask16 prev = _mm512_cmpeq_epi32_mask(v.b0[j], k.bins_m1);
@@ -575,6 +622,17 @@ inline void AccumulateStrip16(const float* const (*band)[3], int channels, int x
     h[(2 * j) * kBins + b] = HorizontalSum8(_mm512_castps512_ps256(acc[j][b]));
     h[(2 * j + 1) * kBins + b] = HorizontalSum8(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(acc[j][b]), 1)));
   }
+  if (!half) return;
+  LOOKOUT_FOR_N {
+    alignas(64) float all[kBins * 4];
+    QuarterSums<kBins>(acc[j], all);
+    for (int q = 0; q < 4; ++q)
+      for (int b = 0; b < kBins; ++b) {
+        const float t = top[j][b * 4 + q];
+        half[size_t(4 * j + q) * kBins + b] = t;
+        half[half_row + size_t(4 * j + q) * kBins + b] = all[b * 4 + q] - t;
+      }
+  }
 }
 
 // Strips of 4 cells (2 vectors): measured against 2 cells (1 vector) below.
@@ -582,10 +640,11 @@ constexpr int kStripVectors = 2;
 
 template <int kBins>
 void AccumulateCells16(GammaRows& rows, int channels, cv::Point origin, int cells_x,
-                       int cells_y, float* cells) {
+                       int cells_y, float* cells, float* half) {
   const VoteConsts16 k(kBins);
   const VoteConsts8 k8(kBins);
-  float tail[kBins * 8];
+  const size_t half_row = size_t(2 * cells_x) * kBins;
+  float tail[kBins * 8], tail_top[kBins * 8];
   for (int cy = 0; cy < cells_y; ++cy) {
     const int y0 = origin.y + cy * 8;
     // The band's 10 rows all stay cached (GammaRows::kSlots), so their pointers hold.
@@ -593,19 +652,25 @@ void AccumulateCells16(GammaRows& rows, int channels, cv::Point origin, int cell
     for (int i = 0; i < 10; ++i)
       for (int c = 0; c < channels; ++c) band[i][c] = rows.Row(y0 - 1 + i, c) + 1;
     float* h = cells + size_t(cy) * cells_x * kBins;
+    float* hh = half ? half + size_t(2 * cy) * half_row : nullptr;
+    auto half_at = [&](int c) { return hh ? hh + size_t(2 * c) * kBins : nullptr; };
     int cx = 0;
     for (; cx + 2 * kStripVectors <= cells_x; cx += 2 * kStripVectors)
       AccumulateStrip16<kBins, kStripVectors>(band, channels, origin.x + cx * 8, k,
-                                              h + size_t(cx) * kBins);
+                                              h + size_t(cx) * kBins, half_at(cx), half_row);
     for (; cx + 2 <= cells_x; cx += 2)
-      AccumulateStrip16<kBins, 1>(band, channels, origin.x + cx * 8, k, h + size_t(cx) * kBins);
+      AccumulateStrip16<kBins, 1>(band, channels, origin.x + cx * 8, k, h + size_t(cx) * kBins,
+                                  half_at(cx), half_row);
     if (cx < cells_x) {  // one cell left: the 8-lane path (the same values)
       std::fill(tail, tail + kBins * 8, 0.f);
-      for (int r = 0; r < 8; ++r)
+      for (int r = 0; r < 8; ++r) {
+        if (r == 4) std::copy(tail, tail + kBins * 8, tail_top);
         AddCellVotes<1>(ComputeVotes8<1>(band[r], band[r + 1], band[r + 2], channels,
                                          origin.x + cx * 8, k8),
                         k8, kBins, tail);
+      }
       for (int b = 0; b < kBins; ++b) h[size_t(cx) * kBins + b] = HorizontalSum8(_mm256_loadu_ps(tail + b * 8));
+      if (hh) HalfCellsFromLanes(tail_top, tail, kBins, half_at(cx), half_at(cx) + half_row);
     }
   }
 }
@@ -681,7 +746,11 @@ GammaRows MakeRows(const detail::GridJob& job) {
 // Raw cell histograms (cells_y x cells_x x bins) of a job without spatial interpolation
 // or Gaussian weights: each pixel votes into its own cell. Every vector path writes every
 // cell; the row-at-a-time one adds, so it starts from zeros.
-void ComputeCells(const detail::GridJob& job, float* cells) {
+//
+// `half`, when not null (cell_size even): also the half cells, (cell_size / 2)^2 pixels
+// each, 2 cells_y rows of 2 cells_x, the same bins: what approximated pyramid levels
+// resample (image_pyramid.cc). The cells themselves are the same values either way.
+void ComputeCells(const detail::GridJob& job, float* cells, float* half) {
   const HogOptions& o = *job.options;
   const int cs = o.cell_size, bins = o.bins, channels = job.channels;
   const int cells_x = job.cells_x, cells_y = job.cells_y;
@@ -689,21 +758,22 @@ void ComputeCells(const detail::GridJob& job, float* cells) {
   GammaRows rows = MakeRows(job);
 #if LOOKOUT_HOG_AVX512
   if (cs == 8 && bins == 9) {
-    AccumulateCells16<9>(rows, channels, origin, cells_x, cells_y, cells);
+    AccumulateCells16<9>(rows, channels, origin, cells_x, cells_y, cells, half);
     return;
   }
 #endif
 #if LOOKOUT_HOG_AVX2
   if (cs == 8) {
     if (bins == 9)
-      AccumulateCells8<9>(rows, channels, origin, cells_x, cells_y, bins, cells);
+      AccumulateCells8<9>(rows, channels, origin, cells_x, cells_y, bins, cells, half);
     else
-      AccumulateCells8<0>(rows, channels, origin, cells_x, cells_y, bins, cells);
+      AccumulateCells8<0>(rows, channels, origin, cells_x, cells_y, bins, cells, half);
     return;
   }
 #endif
-  const int width = cells_x * cs, height = cells_y * cs;
+  const int width = cells_x * cs, height = cells_y * cs, hs = cs / 2;
   std::fill(cells, cells + size_t(cells_x) * cells_y * bins, 0.f);
+  if (half) std::fill(half, half + size_t(4) * cells_x * cells_y * bins, 0.f);
   RowVotes votes(width);
   for (int yy = 0; yy < height; ++yy) {
     ComputeRowVotes(rows, channels, origin.y + yy, origin.x, width, bins, &votes);
@@ -714,6 +784,13 @@ void ComputeCells(const detail::GridJob& job, float* cells) {
         h[votes.b0[i]] += votes.m0[i];
         h[votes.b1[i]] += votes.m1[i];
       }
+    }
+    if (!half) continue;
+    float* frow = half + size_t(yy / hs) * 2 * cells_x * bins;
+    for (int i = 0; i < width; ++i) {
+      float* f = frow + size_t(i / hs) * bins;
+      f[votes.b0[i]] += votes.m0[i];
+      f[votes.b1[i]] += votes.m1[i];
     }
   }
 }
@@ -750,7 +827,7 @@ void ComputeGrid(const detail::GridJob& job) {
   if (!o.spatial_interpolation && !o.gaussian_block_weight) {
     std::vector<float>& cells = *job.cells;
     cells.resize(size_t(cells_x) * cells_y * bins);
-    ComputeCells(job, cells.data());
+    ComputeCells(job, cells.data(), nullptr);
     NormalizeBlocks(cells.data(), cells_x, cells_y, nc, bins, o.l2hys_clip, job.out);
     return;
   }

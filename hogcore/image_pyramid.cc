@@ -73,6 +73,11 @@ ImagePyramid::ImagePyramid(const cv::Mat& image, const HogExtractor& extractor,
   id_ = next_id.fetch_add(1);
   if (options_.approximate_levels > 0) {
     const HogOptions& h = extractor.options();
+    if (h.cell_size % 2 != 0)
+      throw std::invalid_argument(
+          "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
+          ": needs an even HOG cell_size (approximated levels resample half cells), not " +
+          std::to_string(h.cell_size));
     if (h.spatial_interpolation || h.gaussian_block_weight)
       throw std::invalid_argument(
           "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
@@ -86,47 +91,58 @@ ImagePyramid::ImagePyramid(const cv::Mat& image, const HogExtractor& extractor,
 
 namespace {
 
-// dst's cells from src's (the exact level's): bilinear in cell-centre coordinates mapped
-// through the pixel ratio of the two levels, clamped at the border, times `gain`.
-void ResampleCells(const CellHistogramMap& src, cv::Size src_level, cv::Size dst_level,
-                   int cell_size, float gain, CellHistogramMap* dst) {
-  const int bins = src.bins;
+// dst's cells (cell_size pixels of dst_level) from the half cells of the exact level: a dst
+// cell covers the src pixels [c * cell * k, (c + 1) * cell * k) (k the levels' pixel
+// ratio, per axis), and every half cell adds with the share of it inside that span (per
+// axis, so the weights are separable), normalised by the area and times `gain`. Why half
+// cells: resampled from whole cells, a cell half a cell off the exact lattice is the mean
+// of two, a 16-pixel blur that moved the cascade's negative scores (window-level miss rate
+// at 1e-4 FPPW 0.204 -> 0.264 on INRIA's val negatives); from half cells only the edges are
+// split (0.208). docs/BENCHMARKS.md has the figures.
+void ResampleHalfCells(const CellHistogramMap& fine, cv::Size src_level, cv::Size dst_level,
+                       int cell_size, float gain, CellHistogramMap* dst) {
+  const int fine_size = cell_size / 2;
+  const int bins = fine.bins;
   dst->bins = bins;
   dst->cells_x = dst_level.width / cell_size;
   dst->cells_y = dst_level.height / cell_size;
-  dst->values.resize(size_t(dst->cells_x) * dst->cells_y * bins);
-  const double kx = double(src_level.width) / dst_level.width;
-  const double ky = double(src_level.height) / dst_level.height;
-  // Per destination column: the two source columns and the second one's weight.
-  struct Tap {
-    int i0, i1;
-    float w1;
+  dst->values.assign(size_t(dst->cells_x) * dst->cells_y * bins, 0.f);
+  struct Taps {
+    int first;
+    std::vector<float> w;
   };
-  auto taps = [](int n_dst, int n_src, double k) {
-    std::vector<Tap> t(n_dst);
+  auto taps = [&](int n_dst, int n_fine, double k) {
+    std::vector<Taps> t(n_dst);
     for (int c = 0; c < n_dst; ++c) {
-      const double u = (c + 0.5) * k - 0.5;
-      const int i0 = std::clamp(int(std::floor(u)), 0, n_src - 1);
-      const int i1 = std::min(i0 + 1, n_src - 1);
-      t[c] = {i0, i1, float(std::clamp(u - i0, 0.0, 1.0))};
+      const double a = c * cell_size * k / fine_size, b = (c + 1) * cell_size * k / fine_size;
+      const int i0 = std::clamp(int(std::floor(a)), 0, n_fine - 1);
+      const int i1 = std::clamp(int(std::ceil(b)) - 1, i0, n_fine - 1);
+      t[c].first = i0;
+      for (int i = i0; i <= i1; ++i)
+        t[c].w.push_back(float(std::max(0.0, std::min(b, i + 1.0) - std::max(a, double(i)))));
     }
     return t;
   };
-  const std::vector<Tap> tx = taps(dst->cells_x, src.cells_x, kx);
-  const std::vector<Tap> ty = taps(dst->cells_y, src.cells_y, ky);
-  std::vector<float> row(size_t(src.cells_x) * bins);
+  const double kx = double(src_level.width) / dst_level.width;
+  const double ky = double(src_level.height) / dst_level.height;
+  const std::vector<Taps> tx = taps(dst->cells_x, fine.cells_x, kx);
+  const std::vector<Taps> ty = taps(dst->cells_y, fine.cells_y, ky);
+  const float norm = gain / float(kx * ky * (cell_size / fine_size) * (cell_size / fine_size));
+  std::vector<float> row(size_t(fine.cells_x) * bins);
   for (int cy = 0; cy < dst->cells_y; ++cy) {
-    const float* r0 = src.cell(0, ty[cy].i0);
-    const float* r1 = src.cell(0, ty[cy].i1);
-    const float wy1 = ty[cy].w1 * gain, wy0 = (1.f - ty[cy].w1) * gain;
-    for (size_t j = 0; j < row.size(); ++j) row[j] = r0[j] * wy0 + r1[j] * wy1;
-    float* out = dst->cell(0, cy);
-    for (int cx = 0; cx < dst->cells_x; ++cx) {
-      const float* a = row.data() + size_t(tx[cx].i0) * bins;
-      const float* b = row.data() + size_t(tx[cx].i1) * bins;
-      const float w1 = tx[cx].w1, w0 = 1.f - w1;
-      for (int k = 0; k < bins; ++k) out[size_t(cx) * bins + k] = a[k] * w0 + b[k] * w1;
+    std::fill(row.begin(), row.end(), 0.f);
+    for (size_t i = 0; i < ty[cy].w.size(); ++i) {
+      const float* r = fine.cell(0, ty[cy].first + int(i));
+      const float w = ty[cy].w[i] * norm;
+      for (size_t j = 0; j < row.size(); ++j) row[j] += r[j] * w;
     }
+    float* out = dst->cell(0, cy);
+    for (int cx = 0; cx < dst->cells_x; ++cx)
+      for (size_t i = 0; i < tx[cx].w.size(); ++i) {
+        const float* a = row.data() + size_t(tx[cx].first + int(i)) * bins;
+        const float w = tx[cx].w[i];
+        for (int k = 0; k < bins; ++k) out[size_t(cx) * bins + k] += a[k] * w;
+      }
   }
 }
 
@@ -136,12 +152,12 @@ void ImagePyramid::ExactCells(int level, PyramidScratch* scratch) const {
   const double s = scale(level);
   const cv::Size size = level_size(level);
   if (size == image_.size()) {
-    extractor_.ComputeCells(image_, &scratch->exact);
+    extractor_.ComputeCells(image_, &scratch->exact, &scratch->half);
   } else if (options_.interpolation == PyramidInterpolation::kLinear) {
-    extractor_.ComputeCellsResized(planar_, size, &scratch->exact);
+    extractor_.ComputeCellsResized(planar_, size, &scratch->exact, &scratch->half);
   } else {
     cv::resize(image_, scratch->level, size, 0, 0, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    extractor_.ComputeCells(scratch->level, &scratch->exact);
+    extractor_.ComputeCells(scratch->level, &scratch->exact, &scratch->half);
   }
   scratch->pyramid = id_;
   scratch->exact_level = level;
@@ -159,8 +175,8 @@ void ImagePyramid::ComputeLevel(int level, HogGrid* grid, PyramidScratch* scratc
     return;
   }
   const float gain = float(std::pow(scale(source) / scale(level), kPyramidLambda));
-  ResampleCells(scratch->exact, level_size(source), level_size(level),
-                extractor_.options().cell_size, gain, &scratch->cells);
+  ResampleHalfCells(scratch->half, level_size(source), level_size(level),
+                    extractor_.options().cell_size, gain, &scratch->cells);
   extractor_.GridFromCells(scratch->cells, grid);
 }
 

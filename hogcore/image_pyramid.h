@@ -71,6 +71,13 @@ int64_t CountLevelWindows(cv::Size level, const HogOptions& hog);
 // The number of windows of all levels (what the levels' grids hold).
 int64_t CountPyramidWindows(cv::Size image, const HogOptions& hog, const PyramidOptions& options);
 
+// Whether levels of this HOG can be approximated (PyramidOptions::approximate_levels > 0):
+// the default voting (no spatial interpolation, no Gaussian block weight) and an even
+// cell_size (approximated levels resample half cells). ImagePyramid refuses the others.
+inline bool CanApproximateLevels(const HogOptions& h) {
+  return !h.spatial_interpolation && !h.gaussian_block_weight && h.cell_size % 2 == 0;
+}
+
 // The power-law exponent of approximated levels (Dollar et al. 2014, gradient histograms
 // under downsampling): a cell's votes grow by (s_exact / s)^lambda.
 inline constexpr double kPyramidLambda = 0.1;
@@ -80,6 +87,7 @@ inline constexpr double kPyramidLambda = 0.1;
 struct PyramidScratch {
   cv::Mat level;
   CellHistogramMap exact, cells;
+  CellHistogramMap half;  // the exact level's half cells, which approximated levels resample
   uint64_t pyramid = 0;  // the pyramid (and its level) the exact cells belong to
   int exact_level = -1;
 };

@@ -117,10 +117,11 @@ LOOKOUT_COMMAND(BenchDetect, "bench detect",
   const lookout::cascade::WeightedScore weighted_score =
       lookout::tools::WeightedScoreFromFlags(vm, model.weighted.has_value(), lookout::tools::ModelPath(vm));
   std::printf("lookout bench detect: %zu frames of %s at %dx%d, stride %d, scale step %.2f, "
-              "min size %d, NMS %s; median over frames (OpenCV: same stride and step, "
-              "no upsampling, its own grouping)\n",
+              "min size %d, NMS %s, approximate levels %d (0: every level exact); median over "
+              "frames (OpenCV: same stride and step, no upsampling, its own grouping)\n",
               frames.size(), video.c_str(), w, h, vm["stride"].as<int>(), vm["scale-step"].as<double>(),
-              vm["min-size"].as<int>(), vm["nms"].as<std::string>().c_str());
+              vm["min-size"].as<int>(), vm["nms"].as<std::string>().c_str(),
+              vm["approximate-levels"].as<int>());
   std::printf("SIMD target %s (LOOKOUT_SIMD to force; built %s), CPU %s (%s)\n",
               lookout::hog::SimdTargetName(lookout::hog::ActiveSimdTarget()),
 #if defined(__AVX2__)

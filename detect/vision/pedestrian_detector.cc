@@ -71,9 +71,6 @@ void DetectorOptions::Validate(const hog::HogOptions& hog) const {
   if (pad_px < 0 || pad_px > 512) Bad("pad_px", std::to_string(pad_px), "must be in [0, 512]");
   if (approximate_levels < 0 || approximate_levels > 16)
     Bad("approximate_levels", std::to_string(approximate_levels), "must be in [0, 16] (0: exact)");
-  if (approximate_levels > 0 && (hog.spatial_interpolation || hog.gaussian_block_weight))
-    Bad("approximate_levels", std::to_string(approximate_levels),
-        "needs the default HOG voting (no spatial interpolation, no Gaussian block weight)");
   if (min_score && std::isnan(*min_score)) Bad("min_score", "nan", "must be a number");
   if (max_candidates < 0) Bad("max_candidates", std::to_string(max_candidates), "must be >= 0 (0: all)");
   if (!(box_height_fraction > 0 && box_height_fraction <= 1))
@@ -92,7 +89,7 @@ hog::PyramidOptions DetectorOptions::Pyramid(const hog::HogOptions& hog) const {
   p.max_levels = max_levels;
   p.max_object_height = max_object_height;
   p.interpolation = interpolation;
-  p.approximate_levels = approximate_levels;
+  p.approximate_levels = hog::CanApproximateLevels(hog) ? approximate_levels : 0;
   return p;
 }
 

@@ -56,8 +56,13 @@ struct DetectorOptions {
   int pad_px = 0;              // pixels of replicated border on every side, in [0, 512]
   hog::PyramidInterpolation interpolation = hog::PyramidInterpolation::kLinear;
   // > 0: only every (approximate_levels + 1)-th level's HOG is computed from its pixels, the
-  // levels between resample its cells (hog::PyramidOptions; faster, approximate); in [0, 16].
-  int approximate_levels = 0;
+  // levels between resample its half cells (hog::PyramidOptions; faster, approximate); in
+  // [0, 16]; 0: every level exact (the boxes of the detector before issue 15). Default 3:
+  // at the 1.05 step 2.3x faster (AVX2) for a window-level miss rate within 0.004 of the
+  // exact path's and a lower Penn-Fudan LAMR (docs/BENCHMARKS.md). A scorer whose HOG
+  // cannot be approximated (hog::CanApproximateLevels: OpenCV-compatible voting, as the
+  // opencv-default and dt-svm peers') is scanned exactly whatever this says: Pyramid().
+  int approximate_levels = 3;
   // Windows scoring below this are not reported; unset: the scorer's DecisionThreshold().
   // Evaluation lowers it (the DET curve needs the weak detections too).
   std::optional<float> min_score;
@@ -72,7 +77,8 @@ struct DetectorOptions {
   NmsOptions nms;
   // Throws std::invalid_argument naming the field; `hog` gives the window and cell size.
   void Validate(const hog::HogOptions& hog) const;
-  // The pyramid these options scan for windows of `hog`.
+  // The pyramid these options scan for windows of `hog` (approximate_levels 0 where
+  // !hog::CanApproximateLevels(hog)).
   hog::PyramidOptions Pyramid(const hog::HogOptions& hog) const;
 };
 

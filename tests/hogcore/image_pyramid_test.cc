@@ -170,11 +170,12 @@ TEST(ImagePyramidTest, ApproximatedPyramidKeepsExactLevelsAndResamplesTheOthers)
         EXPECT_TRUE(SameGrid(ga, ge)) << "exact level " << i;
       } else {
         // Block values are in [0, 0.2+] (L2-Hys, 36 values of unit norm: mean about 0.15);
-        // resampled from a level 1.05-1.16x larger they move by 0.02-0.042 on average here
-        // (measured): an approximation, not a different picture.
+        // resampled from the half cells of a level 1.05-1.16x larger they move by
+        // 0.022-0.027 on average here (measured; whole cells, resampled bilinearly as
+        // before, moved them by up to 0.042): an approximation, not a different picture.
         const double d = MeanAbsDiff(ga, ge);
         EXPECT_GT(d, 0.0) << "level " << i;
-        EXPECT_LT(d, 0.05) << "level " << i;
+        EXPECT_LT(d, 0.032) << "level " << i;
       }
     }
   }

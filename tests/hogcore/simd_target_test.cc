@@ -126,6 +126,56 @@ TEST_P(SimdTargetEachTest, VectorTargetsGiveBitIdenticalGrids) {
     }
 }
 
+// Half cells (the source of approximated pyramid levels), on every target: the cells of a
+// 4-pixel-cell extractor on the same pixels (the baseline's plain sums, to rounding), and
+// the whole cells the same values, bit for bit, whether the half cells are asked or not.
+TEST_P(SimdTargetEachTest, HalfCellsAreTheCellsOfHalfTheSize) {
+  LOOKOUT_REQUIRE_SIMD(GetParam());
+  const HogExtractor hog;
+  HogOptions small_opts;
+  small_opts.cell_size = 4;
+  small_opts.block_stride = 4;
+  const HogExtractor small(small_opts);
+  for (int type : {CV_8UC1, CV_8UC3})
+    for (int w : kWidths) {
+      const cv::Mat img = RandomImage(w, 133 + w % 7, type, uint32_t(3 * w + type));
+      CellHistogramMap quarter_px;
+      {
+        const ScopedSimdTarget t(SimdTarget::kBaseline);
+        small.ComputeCells(img, &quarter_px);
+      }
+      const ScopedSimdTarget t(GetParam());
+      CellHistogramMap plain, cells, half;
+      hog.ComputeCells(img, &plain);
+      hog.ComputeCells(img, &cells, &half);
+      EXPECT_EQ(cells.values, plain.values) << "width " << w;
+      ASSERT_EQ(half.cells_x, 2 * cells.cells_x);
+      ASSERT_EQ(half.cells_y, 2 * cells.cells_y);
+      ASSERT_EQ(half.bins, 9);
+      float worst = 0;
+      for (int y = 0; y < half.cells_y; ++y)
+        for (int k = 0; k < half.cells_x * 9; ++k) {
+          const float want = quarter_px.cell(0, y)[k];
+          worst = std::max(worst, std::abs(half.cell(0, y)[k] - want) / std::max(1.f, std::abs(want)));
+        }
+      EXPECT_LT(worst, 1e-4f) << "width " << w << " type " << type;
+      // Resized rows give the same half cells as the resized image.
+      const cv::Size size(w * 9 / 10, (133 + w % 7) * 9 / 10);
+      cv::Mat level;
+      cv::resize(img, level, size, 0, 0, cv::INTER_LINEAR);
+      CellHistogramMap rc, rh, lc, lh;
+      hog.ComputeCellsResized(PlanarImage(img), size, &rc, &rh);
+      hog.ComputeCells(level, &lc, &lh);
+      EXPECT_EQ(rh.values, lh.values) << "resized, width " << w;
+    }
+  HogOptions odd;
+  odd.cell_size = 7;
+  odd.block_stride = 7;
+  CellHistogramMap c, h;
+  EXPECT_THROW(HogExtractor(odd).ComputeCells(RandomImage(70, 140, CV_8UC1, 1), &c, &h),
+               std::invalid_argument);
+}
+
 // The fused resize: cv::resize's values bit for bit on every target, and ComputeResized
 // equal to Compute on the resized image.
 TEST_P(SimdTargetEachTest, ResizedRowsEqualCvResizeBitForBit) {

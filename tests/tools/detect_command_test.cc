@@ -39,6 +39,9 @@ std::filesystem::path Frames() {
   return dir;
 }
 
+// The exact pyramid (--approximate-levels 0) in the next two tests: the shipped model
+// accepts only a few windows of these noise frames, all at exact levels' scales
+// (PedestrianDetectorTest holds the approximated default to the same thread independence).
 TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
   ASSERT_TRUE(std::filesystem::exists(Model())) << Model();
   const auto frames = Frames();
@@ -48,7 +51,8 @@ TEST(DetectCommandTest, JsonLinesAreDeterministicAcrossThreadsAndRuns) {
     const auto j = out / ("d" + std::to_string(run) + ".jsonl");
     const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
                                        frames.string() + "' --jsonl '" + j.string() +
-                                       "' --min-size 100 --threads " + (run == 1 ? "2" : "1"));
+                                       "' --min-size 100 --approximate-levels 0 --threads " +
+                                       (run == 1 ? "2" : "1"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     // The broken file is reported and skipped; the last line is the rate.
     EXPECT_NE(r.output.find("broken.png: skipped"), std::string::npos) << r.output;
@@ -119,7 +123,8 @@ TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
     const auto j = out / (std::string(scores[i]) + ".jsonl");
     const auto r = testing::RunLookout("detect --model '" + Model().string() + "' --input '" +
                                        frames.string() + "' --jsonl '" + j.string() +
-                                       "' --min-size 100 --nms none --weighted-score " + scores[i]);
+                                       "' --min-size 100 --approximate-levels 0 --nms none --weighted-score " +
+                                       scores[i]);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find(std::string("weighted score: ") + scores[i]), std::string::npos) << r.output;
     std::istringstream lines(ReadFile(j));

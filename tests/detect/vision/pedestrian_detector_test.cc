@@ -72,6 +72,7 @@ TEST(PedestrianDetectorTest, FindsExactlyTheWindowsTheCascadeAccepts) {
   DetectorOptions o;
   o.nms.method = NmsMethod::kNone;
   o.scale_step = 1.3;
+  o.approximate_levels = 0;  // every level from its pixels, as the brute force below
   const PedestrianDetector det(Scorer(cascade), o);
   DetectionStats stats;
   const auto dets = det.Detect(scene, &stats);
@@ -126,6 +127,25 @@ TEST(PedestrianDetectorTest, DetectionsDoNotDependOnThreadsOrRepetition) {
     EXPECT_EQ(da[i].score, db[i].score);
     EXPECT_EQ(da[i].box, da2[i].box);
   }
+}
+
+// The approximated pyramid is the default where the scorer's HOG allows it; a HOG with
+// OpenCV's voting (the opencv-default and dt-svm peers') is scanned exactly instead of
+// refused, and an explicit 0 is exact for every HOG.
+TEST(PedestrianDetectorTest, TheApproximatedDefaultScansAnUnapproximableHogExactly) {
+  const DetectorOptions defaults;
+  EXPECT_EQ(defaults.approximate_levels, 3);
+  EXPECT_EQ(defaults.Pyramid(hog::HogOptions{}).approximate_levels, 3);
+  hog::HogOptions compat;
+  compat.spatial_interpolation = compat.gaussian_block_weight = true;
+  EXPECT_NO_THROW(defaults.Validate(compat));
+  EXPECT_EQ(defaults.Pyramid(compat).approximate_levels, 0);
+  DetectorOptions exact;
+  exact.approximate_levels = 0;
+  EXPECT_EQ(exact.Pyramid(hog::HogOptions{}).approximate_levels, 0);
+  DetectorOptions bad;
+  bad.approximate_levels = 17;
+  EXPECT_THROW(bad.Validate(hog::HogOptions{}), std::invalid_argument);
 }
 
 TEST(PedestrianDetectorTest, ValidatesOptionsAndInput) {
