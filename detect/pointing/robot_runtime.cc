@@ -161,7 +161,7 @@ RobotRuntime::Switch RobotRuntime::PredictSwitch(const grid::Track& target,
   return {};
 }
 
-std::vector<cv::Rect> RobotRuntime::Detect(const cv::Mat& image, const TargetView& view,
+std::vector<FrameBox> RobotRuntime::Detect(const cv::Mat& image, const TargetView& view,
                                            cv::Rect* roi) {
   const cv::Rect whole(0, 0, image.cols, image.rows);
   if (!options_.roi_detection || !view.in_view) {
@@ -188,13 +188,15 @@ std::vector<cv::Rect> RobotRuntime::Detect(const cv::Mat& image, const TargetVie
   cv::Mat patch;
   cv::resize(image(r), patch, cv::Size(), scale, scale,
              scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  std::vector<cv::Rect> boxes = detector_(patch);
-  for (cv::Rect& b : boxes) {
-    b = cv::Rect(cv::Point(static_cast<int>(std::lround(b.x / scale)) + r.x,
-                           static_cast<int>(std::lround(b.y / scale)) + r.y),
-                 cv::Size(static_cast<int>(std::lround(b.width / scale)),
-                          static_cast<int>(std::lround(b.height / scale))));
-  }
+  std::vector<FrameBox> boxes = detector_(patch);
+  // Patch pixels -> the image's.
+  const auto back = [&](const cv::Rect& b) {
+    return cv::Rect(cv::Point(static_cast<int>(std::lround(b.x / scale)) + r.x,
+                              static_cast<int>(std::lround(b.y / scale)) + r.y),
+                    cv::Size(static_cast<int>(std::lround(b.width / scale)),
+                             static_cast<int>(std::lround(b.height / scale))));
+  };
+  for (FrameBox& b : boxes) b = {back(b.box), back(b.window)};
   return boxes;
 }
 
@@ -430,7 +432,10 @@ RuntimeSummary RobotRuntime::Run(const std::function<void(const CycleRecord&)>& 
         if (cf.has_people_truth) s.camera_people = true;
         if (detector_ && target && view.in_view) {
           t0 = Clock::now();
-          rec.boxes = Detect(cf.image, view, &rec.roi);
+          for (const FrameBox& b : Detect(cf.image, view, &rec.roi)) {
+            rec.boxes.push_back(b.box);
+            rec.windows.push_back(b.window);
+          }
           s.detect_seconds += Since(t0);
           rec.is_pedestrian = FuseTarget(view.column, rec.boxes, options_.th_u_px).is_pedestrian;
         }

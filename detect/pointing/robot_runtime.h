@@ -153,6 +153,7 @@ struct CycleRecord {
   double predicted_column = 0;     // Tu, valid when target_in_view
   bool camera_frame = false;       // a frame was grabbed and searched this cycle
   std::vector<cv::Rect> boxes;     // detector boxes (full-image pixels)
+  std::vector<cv::Rect> windows;   // the detector window of each box (the same order)
   bool is_pedestrian = false;      // fusion result for the target on this frame
   cv::Rect roi;                    // the searched region (roi_detection)
   // Scoring, when the laser source has truth (after warm-up).
@@ -235,7 +236,7 @@ class RobotRuntime {
   // anticipation_s while not being `target` (RuntimeOptions), or none.
   Switch PredictSwitch(const grid::Track& target, const std::vector<Prospect>& prospects,
                        const Pose2D& robot, const RobotMotion& motion, double t) const;
-  std::vector<cv::Rect> Detect(const cv::Mat& image, const TargetView& view, cv::Rect* roi);
+  std::vector<FrameBox> Detect(const cv::Mat& image, const TargetView& view, cv::Rect* roi);
 
   RuntimeOptions options_;
   CameraGeometry geometry_;

@@ -5,7 +5,8 @@
 //    truth when known);
 //  - CameraSource: a frame for a time, robot pose and pan (with the people it shows when
 //    known, for scoring);
-//  - FrameDetector: pedestrian boxes in an image (tools/run wraps vision::PedestrianDetector).
+//  - FrameDetector: pedestrian boxes (and their windows) in an image (tools/run wraps
+//    vision::PedestrianDetector).
 // The PTU is a devices::PanUnit (detect/devices/pan_unit.h). Implementations live with what
 // they wrap: the grid laser source and the cameras in tools/run/, fakes in tests.
 //
@@ -73,6 +74,13 @@ class CameraSource {
   virtual bool Grab(double t, const Pose2D& robot, double pan, CameraFrame* frame) = 0;
 };
 
-using FrameDetector = std::function<std::vector<cv::Rect>(const cv::Mat& image)>;
+// One detection of a FrameDetector: the reported (person) box and the detector window it
+// came from (docs/DETECTION.md's box convention), both in the image's pixels.
+struct FrameBox {
+  cv::Rect box;
+  cv::Rect window;
+};
+
+using FrameDetector = std::function<std::vector<FrameBox>(const cv::Mat& image)>;
 
 }  // namespace lookout::pointing

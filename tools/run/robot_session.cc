@@ -111,6 +111,10 @@ nlohmann::json CycleJson(const CycleRecord& r) {
     nlohmann::json boxes = nlohmann::json::array();
     for (const auto& b : r.boxes) boxes.push_back({b.x, b.y, b.width, b.height});
     j["boxes"] = boxes;
+    // The window each box came from, in the same order (the person box sits in it).
+    nlohmann::json windows = nlohmann::json::array();
+    for (const auto& w : r.windows) windows.push_back({w.x, w.y, w.width, w.height});
+    j["windows"] = windows;
   }
   if (r.scored) {
     j["truth"] = {{"nearest_id", r.truth_nearest_id},
@@ -226,8 +230,8 @@ SessionResult RunRobotSession(const RobotConfig& config, const ProgressCallback&
   FrameDetector detector;
   if (pedestrians) {
     detector = [&pedestrians](const cv::Mat& img) {
-      std::vector<cv::Rect> boxes;
-      for (const auto& d : pedestrians->Detect(img)) boxes.push_back(cv::Rect(d.box));
+      std::vector<pointing::FrameBox> boxes;
+      for (const auto& d : pedestrians->Detect(img)) boxes.push_back({cv::Rect(d.box), cv::Rect(d.window)});
       return boxes;
     };
     result.notes.push_back("detector: " + pedestrians->scorer().Name());

@@ -102,13 +102,13 @@ class BoxCamera : public CameraSource {
 };
 
 // Finds white columns: a box around the white region, if any.
-std::vector<cv::Rect> WhiteBoxes(const cv::Mat& img) {
+std::vector<FrameBox> WhiteBoxes(const cv::Mat& img) {
   cv::Mat grey, mask;
   cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
   cv::threshold(grey, mask, 128, 255, cv::THRESH_BINARY);
   const cv::Rect r = cv::boundingRect(mask);
   if (r.area() == 0) return {};
-  return {r};
+  return {{r, r}};
 }
 
 RuntimeOptions Options(PointingRule rule) {

@@ -121,6 +121,42 @@ TEST(RobotSessionTest, RuntimeDetectorFindsTheBoxesOfLookoutDetect) {
   }
 }
 
+// The cycle lines carry each detector box with the window it came from (issue 14's box
+// convention): `boxes` are the INRIA H96 person boxes, `windows` (same order) the detector's
+// 64 x 128 windows they sit in.
+TEST(RobotSessionTest, CycleLinesGiveEachBoxItsWindow) {
+  LOOKOUT_REQUIRE_DATA("inria-person/pos_val.lst");
+  RobotConfig c;
+  c.simulator.duration_s = 4.0;
+  c.people_crops = (testing::DataRoot() / "inria-person/pos_val.lst").string();
+  const auto dir = testing::ScratchDir("windows");
+  c.json = (dir / "c.jsonl").string();
+  RunRobotSession(c);
+  std::istringstream in(ReadFile(dir / "c.jsonl"));
+  int boxes = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j.at("camera_frame").get<bool>()) continue;
+    const auto& b = j.at("boxes");
+    const auto& w = j.at("windows");
+    ASSERT_EQ(b.size(), w.size()) << line.substr(0, 200);
+    for (size_t i = 0; i < b.size(); ++i, ++boxes) {
+      const double bx = b[i][0], by = b[i][1], bw = b[i][2], bh = b[i][3];
+      const double wx = w[i][0], wy = w[i][1], ww = w[i][2], wh = w[i][3];
+      // Integer pixels, each mapped back from the laser-guided patch (up to ~3 image pixels a
+      // patch pixel): 2 pixels plus 3 % of the window.
+      const double tol = 2.0 + 0.03 * wh;
+      EXPECT_NEAR(ww, wh / 2, tol);        // the 64 x 128 window
+      EXPECT_NEAR(bh, 0.75 * wh, tol);     // the person: the middle 0.75 of its height,
+      EXPECT_NEAR(bw, 0.41 * bh, tol);     // 0.41 as wide,
+      EXPECT_NEAR(bx + bw / 2, wx + ww / 2, tol);  // about the window's centre
+      EXPECT_NEAR(by + bh / 2, wy + wh / 2, tol);
+      EXPECT_GT(wh, 0.0);
+    }
+  }
+  EXPECT_GT(boxes, 0) << "the simulated camera's people were never detected";
+}
+
 TEST(RobotSessionTest, NoModelAndPeerNoneMeansNoDetector) {
   RobotConfig config;
   config.detector_peer = "none";
