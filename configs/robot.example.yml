@@ -48,6 +48,7 @@ detector:
   box_aspect: 0.41                # box person: width / height of the person box
   nms: greedy                     # greedy | opencv | none
   nms_iou: 0.5                    # greedy NMS: suppress above this IoU
+  nms_min_overlap: 0              # greedy NMS: also suppress above this intersection over the smaller box (0: off)
   nms_group_threshold: 1          # opencv NMS: minimum neighbours of a group
   nms_group_eps: 0.2              # opencv NMS: relative difference of similar boxes
 ptu:

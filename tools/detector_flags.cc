@@ -42,6 +42,8 @@ void AddDetectorFlags(po::options_description& options) {
        "only the highest-scoring this many windows go to NMS (0: all)")
       ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")
       ("nms-iou", po::value<double>()->default_value(vision::NmsOptions{}.iou_threshold), "greedy NMS: suppress above this IoU")
+      ("nms-min-overlap", po::value<double>()->default_value(vision::NmsOptions{}.min_overlap_threshold),
+       "greedy NMS: also suppress above this intersection over the smaller box (0: off)")
       ("group-threshold", po::value<int>()->default_value(vision::NmsOptions{}.group_threshold),
        "opencv NMS: minimum neighbours of a group")
       ("threads", po::value<int>()->default_value(0), "threads, pyramid levels in parallel (0: all cores)");
@@ -80,6 +82,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   else if (nms == "none") o.nms.method = vision::NmsMethod::kNone;
   else throw UsageError("--nms '" + nms + "': expected greedy, opencv or none");
   o.nms.iou_threshold = vm["nms-iou"].as<double>();
+  o.nms.min_overlap_threshold = vm["nms-min-overlap"].as<double>();
   o.nms.group_threshold = vm["group-threshold"].as<int>();
   return o;
 }

@@ -122,6 +122,8 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
      "approximated feature pyramid: after each exact level this many levels resample its HOG "
      "cells (0: exact; docs/BENCHMARKS.md)")
     ("nms-iou", po::value<double>()->default_value(0.5), "image level: NMS overlap")
+    ("nms-min-overlap", po::value<double>()->default_value(0),
+     "image level: NMS also suppresses above this intersection over the smaller box (0: off)")
     ("min-score", po::value<float>(), "image level: drop windows scoring below this")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)");
   lookout::tools::AddSwitch(opts, "mirror-positives", "window level: also score each crop's mirror (default: off)");
@@ -248,6 +250,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     d.box = vision::BoxConvention::kPersonInWindow;
     d.nms.method = vision::NmsMethod::kGreedyIoU;
     d.nms.iou_threshold = vm["nms-iou"].as<double>();
+    d.nms.min_overlap_threshold = vm["nms-min-overlap"].as<double>();
     std::optional<vision::PedestrianDetector> detector;
     try {
       detector.emplace(scorer, d);

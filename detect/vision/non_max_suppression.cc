@@ -13,6 +13,9 @@ void NmsOptions::Validate() const {
   if (!(iou_threshold > 0 && iou_threshold <= 1))
     throw std::invalid_argument("NMS option iou_threshold = " + std::to_string(iou_threshold) +
                                 ": must be in (0, 1]");
+  if (!(min_overlap_threshold >= 0 && min_overlap_threshold <= 1))
+    throw std::invalid_argument("NMS option min_overlap_threshold = " + std::to_string(min_overlap_threshold) +
+                                ": must be in [0, 1] (0: off)");
   if (group_threshold < 0)
     throw std::invalid_argument("NMS option group_threshold = " + std::to_string(group_threshold) +
                                 ": must be >= 0");
@@ -30,13 +33,20 @@ bool Before(const Detection& a, const Detection& b) {
   return a.box.width < b.box.width;
 }
 
-std::vector<Detection> Greedy(std::vector<Detection> d, double thr) {
+// Intersection over the smaller box's area (0 for an empty box).
+double IntersectionOverMin(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area(), smaller = std::min(a.area(), b.area());
+  return smaller > 0 ? inter / smaller : 0.0;
+}
+
+std::vector<Detection> Greedy(std::vector<Detection> d, double thr, double min_thr) {
   std::sort(d.begin(), d.end(), Before);
   std::vector<Detection> kept;
   for (const auto& cand : d) {
     bool suppressed = false;
     for (const auto& k : kept)
-      if (IntersectionOverUnion(cand.box, k.box) > thr) {
+      if (IntersectionOverUnion(cand.box, k.box) > thr ||
+          (min_thr > 0 && IntersectionOverMin(cand.box, k.box) > min_thr)) {
         suppressed = true;
         break;
       }
@@ -93,7 +103,7 @@ std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections,
       std::sort(detections.begin(), detections.end(), Before);
       return detections;
     case NmsMethod::kGreedyIoU:
-      return Greedy(std::move(detections), options.iou_threshold);
+      return Greedy(std::move(detections), options.iou_threshold, options.min_overlap_threshold);
     case NmsMethod::kOpenCvGrouping:
       return Grouping(detections, options);
   }

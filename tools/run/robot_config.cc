@@ -221,6 +221,8 @@ std::vector<RobotConfigKey> MakeKeys() {
                      "greedy | opencv | none"));
   k.push_back(Field("detector", "nms_iou", [](auto& c) -> auto& { return c.detector.nms.iou_threshold; },
                     "greedy NMS: suppress above this IoU"));
+  k.push_back(Field("detector", "nms_min_overlap", [](auto& c) -> auto& { return c.detector.nms.min_overlap_threshold; },
+                    "greedy NMS: also suppress above this intersection over the smaller box (0: off)"));
   k.push_back(Field("detector", "nms_group_threshold", [](auto& c) -> auto& { return c.detector.nms.group_threshold; },
                     "opencv NMS: minimum neighbours of a group"));
   k.push_back(Field("detector", "nms_group_eps", [](auto& c) -> auto& { return c.detector.nms.group_eps; },
@@ -397,7 +399,7 @@ void RobotConfig::Validate() const {
         {"max_object_height", "max_height_px"}, {"first_scale", "first_scale"}, {"max_levels", "max_levels"},
         {"pad_px", "pad_px"}, {"approximate_levels", "approximate_levels"},
         {"max_candidates", "max_candidates"}, {"box_height_fraction", "box_height_fraction"},
-        {"box_aspect", "box_aspect"}, {"iou_threshold", "nms_iou"}, {"group_threshold", "nms_group_threshold"},
+        {"box_aspect", "box_aspect"}, {"iou_threshold", "nms_iou"}, {"min_overlap_threshold", "nms_min_overlap"}, {"group_threshold", "nms_group_threshold"},
         {"group_eps", "nms_group_eps"}};
     try {
       detector.Validate(hog::HogOptions{});

@@ -25,6 +25,23 @@ TEST(NonMaxSuppressionTest, GreedyKeepsTheBestOfEachOverlappingSet) {
   EXPECT_FLOAT_EQ(kept[2].score, 0.5f);
 }
 
+// min_overlap_threshold: a box on part of a better one (its upper body at a smaller
+// scale: IoU 0.25, but wholly inside) is suppressed by the intersection over the smaller
+// box; a neighbour that merely touches is not; off (0) it is the IoU rule alone.
+TEST(NonMaxSuppressionTest, MinOverlapSuppressesABoxInsideABetterOne) {
+  const std::vector<Detection> in = {D(100, 100, 80, 160, 0.9f), D(110, 110, 40, 80, 0.8f),
+                                     D(170, 100, 80, 160, 0.7f)};  // IoU 1/15, inside 1/8
+  NmsOptions o;
+  ASSERT_EQ(SuppressNonMaxima(in, o).size(), 3u);
+  o.min_overlap_threshold = 0.65;
+  const auto kept = SuppressNonMaxima(in, o);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_FLOAT_EQ(kept[0].score, 0.9f);
+  EXPECT_FLOAT_EQ(kept[1].score, 0.7f);
+  o.min_overlap_threshold = 1.5;
+  EXPECT_THROW(SuppressNonMaxima({}, o), std::invalid_argument);
+}
+
 TEST(NonMaxSuppressionTest, GroupingDropsLoneBoxesAndAveragesClusters) {
   NmsOptions o;
   o.method = NmsMethod::kOpenCvGrouping;
