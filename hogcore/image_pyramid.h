@@ -20,12 +20,14 @@
 //
 // Approximated levels (approximate_levels = n > 0; Dollar, Appel, Belongie, Perona, "Fast
 // Feature Pyramids for Object Detection", PAMI 2014): only every (n+1)-th level, from the
-// first, is computed from its pixels; the n levels after it take that level's raw cell
-// histograms, resampled bilinearly to their own cell lattice (cell centres mapped through
-// the levels' pixel ratio, clamped at the border) and multiplied by the power law
-// (s_exact / s)^kPyramidLambda, then block-normalised as usual. Exact levels are
-// bit-identical to n = 0. Needs the default HOG voting (no spatial interpolation or
-// Gaussian block weight). The accuracy it costs is measured in docs/BENCHMARKS.md.
+// first, is computed from its pixels; the n levels after it take that level's raw half
+// cells (cell_size / 2 pixels a side, summed in the same pass as its cells), each of their
+// own cells the area-weighted sum of the half cells its pixels cover (mapped through the
+// levels' pixel ratio, clamped at the border), normalised by the area and multiplied by
+// the power law (s_exact / s)^kPyramidLambda, then block-normalised as usual. Exact levels
+// are bit-identical to n = 0. Needs the default HOG voting (no spatial interpolation or
+// Gaussian block weight) and an even cell_size: CanApproximateLevels. The accuracy it costs
+// is measured in docs/BENCHMARKS.md (session 11).
 //
 // Thread safety: ImagePyramid is immutable after construction; ComputeLevel is const and
 // may be called from several threads at once (each with its own grid).
