@@ -664,7 +664,7 @@ void AccumulateCells16(GammaRows& rows, int channels, cv::Point origin, int cell
     if (cx < cells_x) {  // one cell left: the 8-lane path (the same values)
       std::fill(tail, tail + kBins * 8, 0.f);
       for (int r = 0; r < 8; ++r) {
-        if (r == 4) std::copy(tail, tail + kBins * 8, tail_top);
+        if (hh && r == 4) std::copy(tail, tail + kBins * 8, tail_top);
         AddCellVotes<1>(ComputeVotes8<1>(band[r], band[r + 1], band[r + 2], channels,
                                          origin.x + cx * 8, k8),
                         k8, kBins, tail);

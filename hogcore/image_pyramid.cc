@@ -71,18 +71,12 @@ ImagePyramid::ImagePyramid(const cv::Mat& image, const HogExtractor& extractor,
   options_.Validate();
   static std::atomic<uint64_t> next_id{1};
   id_ = next_id.fetch_add(1);
-  if (options_.approximate_levels > 0) {
-    const HogOptions& h = extractor.options();
-    if (h.cell_size % 2 != 0)
-      throw std::invalid_argument(
-          "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
-          ": needs an even HOG cell_size (approximated levels resample half cells), not " +
-          std::to_string(h.cell_size));
-    if (h.spatial_interpolation || h.gaussian_block_weight)
-      throw std::invalid_argument(
-          "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
-          ": needs the default HOG voting (no spatial interpolation, no Gaussian block weight)");
-  }
+  if (options_.approximate_levels > 0 && !CanApproximateLevels(extractor.options()))
+    throw std::invalid_argument(
+        "pyramid option approximate_levels = " + std::to_string(options_.approximate_levels) +
+        ": needs the default HOG voting (no spatial interpolation, no Gaussian block weight) and "
+        "an even cell_size (approximated levels resample half cells); this HOG: " +
+        extractor.options().ToString());
   if (image.empty()) return;  // no level
   scales_ = PyramidScales(image.size(), extractor.options(), options_);
   if (options_.interpolation == PyramidInterpolation::kLinear && !scales_.empty())
