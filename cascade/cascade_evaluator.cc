@@ -36,25 +36,47 @@ CascadeEvaluator::CascadeEvaluator(const WeightedCascade& c, WeightedScore score
   // The range of the signed sum sum_l r_l over all stumps, for an affine map into
   // [L - 0.5, L]: no sigmoid, so no saturation into ties among strong windows.
   double lo = 0, hi = 0;
-  for (const FlatStump& f : stumps_) {
-    lo += std::min(f.v1, f.v2);
-    hi += std::max(f.v1, f.v2);
+  for (size_t k = 0; k < stage_end_.size(); ++k) {
+    const uint32_t s0 = k ? stage_end_[k - 1] : 0;
+    const uint32_t step = stage_trees_[k] ? 2 : 1;
+    for (uint32_t j = s0; j < stage_end_[k]; j += step) {
+      float l = std::min(stumps_[j].v1, stumps_[j].v2), h = std::max(stumps_[j].v1, stumps_[j].v2);
+      if (step == 2) {
+        l = std::min({l, stumps_[j + 1].v1, stumps_[j + 1].v2});
+        h = std::max({h, stumps_[j + 1].v1, stumps_[j + 1].v2});
+      }
+      lo += l;
+      hi += h;
+    }
   }
   signed_min_ = static_cast<float>(lo);
   signed_scale_ = hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.f;
 }
 
-void CascadeEvaluator::Flatten(const ClassicalCascade& c) {
-  hog_ = c.hog();
+void CascadeEvaluator::FeatureOffset(int feature, int32_t* row, int32_t* col) const {
+  // Feature layout of hog_grid.h: f = (bx * nby + by) * bs + k.
   const int s = hog_.block_stride / hog_.cell_size;
   const int bs = hog_.BlockHistogramSize();
   const int nby = hog_.BlocksPerWindowY();
+  const int k = feature % bs, by = (feature / bs) % nby, bx = feature / (bs * nby);
+  *row = by * s * bs;
+  *col = bx * s * bs + k;
+}
+
+void CascadeEvaluator::Flatten(const ClassicalCascade& c) {
+  hog_ = c.hog();
   for (const Stage& st : c.stages()) {
+    split_begin_.push_back(static_cast<uint32_t>(splits_.size()));
+    stage_trees_.push_back(st.trees() ? 1 : 0);
+    for (const Split& q : st.splits()) {
+      FlatSplit f{0, 0, q.threshold};
+      FeatureOffset(q.feature, &f.row, &f.col);
+      splits_.push_back(f);
+    }
     for (const Stump& sp : st.stumps()) {
-      // Feature layout of hog_grid.h: f = (bx * nby + by) * bs + k.
-      const int k = sp.feature % bs, by = (sp.feature / bs) % nby, bx = sp.feature / (bs * nby);
-      stumps_.push_back({by * s * bs, bx * s * bs + k, sp.threshold, sp.v1, sp.v2,
-                         sp.PositiveValue(), sp.v1 > sp.v2});
+      FlatStump f{0, 0, sp.threshold, sp.v1, sp.v2, sp.PositiveValue(), sp.v1 > sp.v2};
+      FeatureOffset(sp.feature, &f.row, &f.col);
+      stumps_.push_back(f);
     }
     stage_end_.push_back(static_cast<uint32_t>(stumps_.size()));
   }
@@ -155,9 +177,17 @@ WindowResult CascadeEvaluator::ResumeClassical(const float* base, int32_t bx, in
   for (int k = k0;; ++k) {
     const FlatStump* end = stumps_.data() + stage_end_[k];
     float sum = 0.f;
-    for (; sp != end; ++sp) {
-      const float x = base[sp->row * bx + sp->col];
-      sum += x <= sp->threshold ? sp->v1 : sp->v2;
+    if (!stage_trees_[k]) {
+      for (; sp != end; ++sp) {
+        const float x = base[sp->row * bx + sp->col];
+        sum += x <= sp->threshold ? sp->v1 : sp->v2;
+      }
+    } else {
+      for (const FlatSplit* q = splits_.data() + split_begin_[k]; sp != end; sp += 2, ++q) {
+        const FlatStump* l = sp + (base[q->row * bx + q->col] <= q->threshold ? 0 : 1);
+        const float x = base[l->row * bx + l->col];
+        sum += x <= l->threshold ? l->v1 : l->v2;
+      }
     }
     if (!EndStageClassical(k, sum, &r)) return r;
   }
@@ -173,11 +203,17 @@ WindowResult CascadeEvaluator::ResumeWeighted(const float* base, int32_t bx, int
   for (int k = k0;; ++k) {
     const FlatStump* end = stumps_.data() + stage_end_[k];
     float omega = 0.f, stage_sum = 0.f;
-    for (; sp != end; ++sp) {
-      const float x = base[sp->row * bx + sp->col];
-      const bool low = x <= sp->threshold;
-      if (low == sp->positive_when_low) omega += sp->positive_value;
-      if constexpr (kSigned) stage_sum += low ? sp->v1 : sp->v2;
+    auto add = [&](const FlatStump* l) {
+      const float x = base[l->row * bx + l->col];
+      const bool low = x <= l->threshold;
+      if (low == l->positive_when_low) omega += l->positive_value;
+      if constexpr (kSigned) stage_sum += low ? l->v1 : l->v2;
+    };
+    if (!stage_trees_[k]) {
+      for (; sp != end; ++sp) add(sp);
+    } else {
+      for (const FlatSplit* q = splits_.data() + split_begin_[k]; sp != end; sp += 2, ++q)
+        add(sp + (base[q->row * bx + q->col] <= q->threshold ? 0 : 1));
     }
     if (!EndStageWeighted<kSigned>(k, omega, stage_sum, &total, &signed_total, &r)) return r;
   }
@@ -195,7 +231,7 @@ struct BatchScratch {
   std::vector<int32_t> off;
   std::vector<uint32_t> id;
   std::vector<float> total, signed_total;
-  std::vector<int32_t> stump_off;
+  std::vector<int32_t> stump_off, split_off;
 };
 
 }  // namespace

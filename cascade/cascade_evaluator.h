@@ -28,6 +28,9 @@
 //   ties at the top of a DET curve.
 // The weighted margin stays (C_e - beta_e) * omega_max, in the classical rule's units.
 //
+// Depth-2 trees (Stage::trees): the split's feature is loaded, then the chosen leaf stump's;
+// in the batch kernel each lane's leaf is picked by blends, two gathers per tree.
+//
 // Batch evaluation (EvaluateMany): the same results window by window, computed stage by
 // stage over the batch (breadth first): each stump's feature is gathered for 16 (AVX-512)
 // or 8 (AVX2) windows at once (whichever hog::ActiveSimdTarget() names; one at a time on
@@ -134,10 +137,20 @@ class CascadeEvaluator {
     float threshold, v1, v2, positive_value;
     bool positive_when_low;  // the positive decision is x <= threshold
   };
+  // A depth-2 tree's root split; its leaves are two consecutive FlatStumps (low, high).
+  struct FlatSplit {
+    int32_t row, col;
+    float threshold;
+  };
+  // Row and column of a feature index in the grid's layout (see Flatten).
+  void FeatureOffset(int feature, int32_t* row, int32_t* col) const;
   CascadeRule rule_ = CascadeRule::kClassical;
   hog::HogOptions hog_;
   std::vector<FlatStump> stumps_;
-  std::vector<uint32_t> stage_end_;   // one past the stage's last stump
+  std::vector<uint32_t> stage_end_;   // one past the stage's last stump (leaf, for trees)
+  std::vector<FlatSplit> splits_;     // the trees' splits, stage after stage
+  std::vector<uint32_t> split_begin_; // a tree stage's first split in splits_
+  std::vector<uint8_t> stage_trees_;  // whether stage k holds trees
   std::vector<float> threshold_;      // alpha (classical) or beta (weighted) per stage
   float omega_max_ = 1.f;
   WeightedScore weighted_score_ = WeightedScore::kSignedConfidence;

@@ -34,6 +34,14 @@ void CascadeEvaluator::LOOKOUT_BATCH_IMPL(const hog::HogGrid& grid,
   for (; k < L && m >= kMinBatch; ++k) {
     const uint32_t s0 = k ? stage_end_[k - 1] : 0, s1 = stage_end_[k];
     for (uint32_t j = s0; j < s1; ++j) b.stump_off[j] = stumps_[j].row * bx + stumps_[j].col;
+    const bool tree = stage_trees_[k] != 0;
+    const uint32_t q0 = split_begin_[k];
+    const FlatSplit* sq = splits_.data() + q0;  // the stage's splits (trees)
+    if (tree) {
+      b.split_off.resize(splits_.size());
+      for (uint32_t t = 0; t < (s1 - s0) / 2; ++t)
+        b.split_off[q0 + t] = sq[t].row * bx + sq[t].col;
+    }
     // The tail's lanes read the padding or windows already handled: valid bases.
     for (size_t i = m; i < m + kLanes && i < n + kLanes; ++i) b.off[i] = b.off[0];
     size_t w = 0;  // compaction: survivors move down to w <= i
@@ -47,7 +55,34 @@ void CascadeEvaluator::LOOKOUT_BATCH_IMPL(const hog::HogGrid& grid,
 #if LOOKOUT_BATCH_AVX512
       const __m512i vo = _mm512_loadu_si512(off);
       __m512 acc = _mm512_setzero_ps(), acc2 = _mm512_setzero_ps();
-      for (uint32_t j = s0; j < s1; ++j) {
+      // Trees: the split picks each lane's leaf (offset and constants by mask blends), then
+      // the leaf is applied as a stump, with the same float operations as the scalar loop.
+      for (uint32_t j = s0; tree && j < s1; j += 2) {
+        const uint32_t t = q0 + (j - s0) / 2;
+        const __m512i i0 = _mm512_add_epi32(vo, _mm512_set1_epi32(b.split_off[t]));
+        const __m512 x0 = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), 0xFFFF, i0, data, 4);
+        const __mmask16 l0 = _mm512_cmp_ps_mask(x0, _mm512_set1_ps(sq[(j - s0) / 2].threshold), _CMP_LE_OQ);
+        const FlatStump& a = st[j];      // low leaf
+        const FlatStump& c2 = st[j + 1]; // high leaf
+        const __m512i idx = _mm512_add_epi32(
+            vo, _mm512_mask_blend_epi32(l0, _mm512_set1_epi32(b.stump_off[j + 1]), _mm512_set1_epi32(b.stump_off[j])));
+        const __m512 x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), 0xFFFF, idx, data, 4);
+        auto pick = [&](float lo_v, float hi_v) {
+          return _mm512_mask_blend_ps(l0, _mm512_set1_ps(hi_v), _mm512_set1_ps(lo_v));
+        };
+        const __mmask16 low = _mm512_cmp_ps_mask(x, pick(a.threshold, c2.threshold), _CMP_LE_OQ);
+        const __m512 h = _mm512_mask_blend_ps(low, pick(a.v2, c2.v2), pick(a.v1, c2.v1));
+        if constexpr (kRule == kBatchClassical) {
+          acc = _mm512_add_ps(acc, h);
+        } else {
+          const __mmask16 pwl = static_cast<__mmask16>((a.positive_when_low ? l0 : 0) |
+                                                       (c2.positive_when_low ? ~l0 : 0));
+          const __mmask16 pos = static_cast<__mmask16>(~(low ^ pwl));
+          acc = _mm512_mask_add_ps(acc, pos, acc, pick(a.positive_value, c2.positive_value));
+          if constexpr (kSigned) acc2 = _mm512_add_ps(acc2, h);
+        }
+      }
+      for (uint32_t j = s0; !tree && j < s1; ++j) {
         const __m512i idx = _mm512_add_epi32(vo, _mm512_set1_epi32(b.stump_off[j]));
         // (The masked form: GCC 12 warns on the unmasked one's undefined source.)
         const __m512 x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), 0xFFFF, idx, data, 4);
@@ -108,7 +143,34 @@ void CascadeEvaluator::LOOKOUT_BATCH_IMPL(const hog::HogGrid& grid,
 #elif LOOKOUT_BATCH_AVX2
       const __m256i vo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(off));
       __m256 acc = _mm256_setzero_ps(), acc2 = _mm256_setzero_ps();
-      for (uint32_t j = s0; j < s1; ++j) {
+      const __m256 ones = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+      for (uint32_t j = s0; tree && j < s1; j += 2) {
+        const uint32_t t = q0 + (j - s0) / 2;
+        const __m256i i0 = _mm256_add_epi32(vo, _mm256_set1_epi32(b.split_off[t]));
+        const __m256 x0 = _mm256_i32gather_ps(data, i0, 4);
+        const __m256 l0 = _mm256_cmp_ps(x0, _mm256_set1_ps(sq[(j - s0) / 2].threshold), _CMP_LE_OQ);
+        const FlatStump& a = st[j];
+        const FlatStump& c2 = st[j + 1];
+        auto pick = [&](float lo_v, float hi_v) {
+          return _mm256_blendv_ps(_mm256_set1_ps(hi_v), _mm256_set1_ps(lo_v), l0);
+        };
+        const __m256i leaf_off = _mm256_castps_si256(
+            _mm256_blendv_ps(_mm256_castsi256_ps(_mm256_set1_epi32(b.stump_off[j + 1])),
+                             _mm256_castsi256_ps(_mm256_set1_epi32(b.stump_off[j])), l0));
+        const __m256 x = _mm256_i32gather_ps(data, _mm256_add_epi32(vo, leaf_off), 4);
+        const __m256 low = _mm256_cmp_ps(x, pick(a.threshold, c2.threshold), _CMP_LE_OQ);
+        const __m256 h = _mm256_blendv_ps(pick(a.v2, c2.v2), pick(a.v1, c2.v1), low);
+        if constexpr (kRule == kBatchClassical) {
+          acc = _mm256_add_ps(acc, h);
+        } else {
+          const __m256 pwl = _mm256_blendv_ps(c2.positive_when_low ? ones : _mm256_setzero_ps(),
+                                              a.positive_when_low ? ones : _mm256_setzero_ps(), l0);
+          const __m256 pos = _mm256_xor_ps(_mm256_xor_ps(low, pwl), ones);
+          acc = _mm256_blendv_ps(acc, _mm256_add_ps(acc, pick(a.positive_value, c2.positive_value)), pos);
+          if constexpr (kSigned) acc2 = _mm256_add_ps(acc2, h);
+        }
+      }
+      for (uint32_t j = s0; !tree && j < s1; ++j) {
         const __m256i idx = _mm256_add_epi32(vo, _mm256_set1_epi32(b.stump_off[j]));
         const __m256 x = _mm256_i32gather_ps(data, idx, 4);
         const __m256 low = _mm256_cmp_ps(x, _mm256_set1_ps(st[j].threshold), _CMP_LE_OQ);
@@ -127,14 +189,17 @@ void CascadeEvaluator::LOOKOUT_BATCH_IMPL(const hog::HogGrid& grid,
       _mm256_store_ps(ssum, acc2);
 #else
       float a = 0.f, a2 = 0.f;
-      for (uint32_t j = s0; j < s1; ++j) {
-        const float x = data[off[0] + b.stump_off[j]];
-        const bool low = x <= st[j].threshold;
+      for (uint32_t j = s0; j < s1; j += tree ? 2 : 1) {
+        uint32_t u = j;  // the stump applied: itself, or the leaf its tree's split picks
+        if (tree && !(data[off[0] + b.split_off[q0 + (j - s0) / 2]] <= sq[(j - s0) / 2].threshold))
+          u = j + 1;
+        const float x = data[off[0] + b.stump_off[u]];
+        const bool low = x <= st[u].threshold;
         if constexpr (kRule == kBatchClassical) {
-          a += low ? st[j].v1 : st[j].v2;
+          a += low ? st[u].v1 : st[u].v2;
         } else {
-          if (low == st[j].positive_when_low) a += st[j].positive_value;
-          if constexpr (kSigned) a2 += low ? st[j].v1 : st[j].v2;
+          if (low == st[u].positive_when_low) a += st[u].positive_value;
+          if constexpr (kSigned) a2 += low ? st[u].v1 : st[u].v2;
         }
       }
       sum[0] = a;

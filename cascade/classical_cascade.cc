@@ -26,6 +26,16 @@ ClassicalCascade::ClassicalCascade(hog::HogOptions hog, std::vector<Stage> stage
         throw std::invalid_argument(where + " stump " + std::to_string(j) +
                                     ": threshold or output is not finite");
     }
+    for (size_t j = 0; j < st.splits().size(); ++j) {
+      const Split& s = st.splits()[j];
+      if (s.feature < 0 || s.feature >= n)
+        throw std::invalid_argument(where + " tree " + std::to_string(j) + ": split feature " +
+                                    std::to_string(s.feature) + " outside [0, " +
+                                    std::to_string(n) + ")");
+      if (!std::isfinite(s.threshold))
+        throw std::invalid_argument(where + " tree " + std::to_string(j) +
+                                    ": split threshold is not finite");
+    }
   }
 }
 

@@ -38,7 +38,13 @@ json PayloadOf(const ClassicalCascade& c) {
   for (const Stage& s : c.stages()) {
     json stumps = json::array();
     for (const Stump& t : s.stumps()) stumps.push_back(json::array({t.feature, t.threshold, t.v1, t.v2}));
-    stages.push_back(json{{"alpha", s.alpha()}, {"stumps", std::move(stumps)}});
+    json st{{"alpha", s.alpha()}, {"stumps", std::move(stumps)}};
+    if (s.trees()) {
+      json splits = json::array();
+      for (const Split& t : s.splits()) splits.push_back(json::array({t.feature, t.threshold}));
+      st["splits"] = std::move(splits);
+    }
+    stages.push_back(std::move(st));
   }
   const Provenance& p = c.provenance();
   return json{{"hog", HogToJson(c.hog())},
@@ -49,12 +55,12 @@ json PayloadOf(const ClassicalCascade& c) {
               {"stages", std::move(stages)}};
 }
 
-std::string Container(const char* kind, const json& payload) {
+std::string Container(const char* kind, const json& payload, int version) {
   const std::string body = payload.dump(1) + "\n";
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", Crc32(body));
   std::ostringstream out;
-  out << kModelMagic << "\nformat " << kModelFormatVersion << "\nkind " << kind
+  out << kModelMagic << "\nformat " << version << "\nkind " << kind
       << "\npayload-bytes " << body.size() << "\ncrc32 " << crc << "\n\n"
       << body;
   return out.str();
@@ -134,14 +140,22 @@ hog::HogOptions HogFromJson(const Reader& r, const json& j) {
 
 }  // namespace
 
-std::string SerializeModel(const ClassicalCascade& c) { return Container("classical", PayloadOf(c)); }
+int ModelFormatVersionOf(const ClassicalCascade& c) {
+  for (const Stage& s : c.stages())
+    if (s.trees()) return kModelFormatVersion;
+  return kModelFormatVersionStumps;
+}
+
+std::string SerializeModel(const ClassicalCascade& c) {
+  return Container("classical", PayloadOf(c), ModelFormatVersionOf(c));
+}
 
 std::string SerializeModel(const WeightedCascade& w) {
   json p = PayloadOf(w.classical());
   json beta = json::array();
   for (float b : w.beta()) beta.push_back(b);
   p["weighted"] = json{{"omega_max", w.omega_max()}, {"beta", std::move(beta)}};
-  return Container("weighted", p);
+  return Container("weighted", p, ModelFormatVersionOf(w.classical()));
 }
 
 Model ParseModel(std::string_view bytes, const std::string& name) {
@@ -168,9 +182,12 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
     return lines[i].substr(key.size() + 1);
   };
   const std::string version = value(1, "format");
-  if (version != std::to_string(kModelFormatVersion))
-    r.Fail("format version " + version + "; this build reads version " +
+  if (version != std::to_string(kModelFormatVersion) &&
+      version != std::to_string(kModelFormatVersionStumps))
+    r.Fail("format version " + version + "; this build reads versions " +
+           std::to_string(kModelFormatVersionStumps) + " and " +
            std::to_string(kModelFormatVersion));
+  const bool may_have_trees = version == std::to_string(kModelFormatVersion);
   const std::string kind = value(2, "kind");
   if (kind != "classical" && kind != "weighted")
     r.Fail("unknown model kind '" + kind + "' (expected classical or weighted)");
@@ -231,7 +248,28 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
       s.v2 = r.Float(tj[i][3], tp + "[3] (v2)");
       stumps.push_back(s);
     }
-    stages.emplace_back(std::move(stumps), alpha);
+    if (!sj[k].contains("splits")) {
+      stages.emplace_back(std::move(stumps), alpha);
+      continue;
+    }
+    if (!may_have_trees)
+      r.Fail("field '" + sp + ".splits': trees need format version " +
+             std::to_string(kModelFormatVersion) + ", the header says " + version);
+    const json& xj = r.Array(sj[k]["splits"], sp + ".splits");
+    if (xj.empty() || tj.size() != 2 * xj.size())
+      r.Fail("field '" + sp + ".splits' has " + std::to_string(xj.size()) + " trees for " +
+             std::to_string(tj.size()) + " leaf stumps (two per tree expected)");
+    std::vector<Split> splits;
+    for (size_t i = 0; i < xj.size(); ++i) {
+      const std::string tp = sp + ".splits[" + std::to_string(i) + "]";
+      if (!xj[i].is_array() || xj[i].size() != 2)
+        r.Fail("field '" + tp + "' is not [feature, threshold]");
+      Split s;
+      s.feature = r.Int(xj[i][0], tp + "[0] (feature)", 0, dsize - 1);
+      s.threshold = r.Float(xj[i][1], tp + "[1] (threshold)");
+      splits.push_back(s);
+    }
+    stages.emplace_back(std::move(splits), std::move(stumps), alpha);
   }
   Model m;
   m.classical = ClassicalCascade(hog, std::move(stages), prov);

@@ -23,8 +23,14 @@
 
 namespace lookout::cascade {
 
-inline constexpr int kModelFormatVersion = 1;
+// Version 2 added depth-2 trees (a stage's "splits"); a model of stumps is still written
+// as version 1, byte for byte as before, so older builds keep reading it. Both are read.
+inline constexpr int kModelFormatVersion = 2;
+inline constexpr int kModelFormatVersionStumps = 1;
 inline constexpr std::string_view kModelMagic = "LOOKOUT-CASCADE-MODEL";
+
+// The format version SerializeModel writes for this cascade: 2 when a stage holds trees.
+int ModelFormatVersionOf(const ClassicalCascade& c);
 
 class ModelFileError : public std::runtime_error {
  public:

@@ -1,5 +1,6 @@
 #include "cascade/stage.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace lookout::cascade {
@@ -8,24 +9,43 @@ Stage::Stage(std::vector<Stump> stumps, float alpha) : stumps_(std::move(stumps)
   if (stumps_.empty()) throw std::invalid_argument("Stage: a stage needs at least one stump");
 }
 
+Stage::Stage(std::vector<Split> splits, std::vector<Stump> leaves, float alpha)
+    : stumps_(std::move(leaves)), splits_(std::move(splits)), alpha_(alpha) {
+  if (splits_.empty()) throw std::invalid_argument("Stage: a stage needs at least one tree");
+  if (stumps_.size() != 2 * splits_.size())
+    throw std::invalid_argument("Stage: " + std::to_string(splits_.size()) + " trees need " +
+                                std::to_string(2 * splits_.size()) + " leaf stumps, not " +
+                                std::to_string(stumps_.size()));
+}
+
 float Stage::Score(const float* d) const {
-  // Summed in stump order, in float, exactly as CascadeEvaluator does, so that training,
-  // evaluation and detection agree to the bit.
+  // Summed in weak-classifier order, in float, exactly as CascadeEvaluator does, so that
+  // training, evaluation and detection agree to the bit.
   float r = 0.f;
-  for (const Stump& s : stumps_) r += s.Eval(d[s.feature]);
+  for (size_t j = 0; j < size(); ++j) {
+    const Stump& s = Leaf(j, d);
+    r += s.Eval(d[s.feature]);
+  }
   return r;
 }
 
 float Stage::MaxOmega() const {
   float w = 0.f;
-  for (const Stump& s : stumps_) w += s.PositiveValue();
+  if (!trees()) {
+    for (const Stump& s : stumps_) w += s.PositiveValue();
+    return w;
+  }
+  for (size_t j = 0; j < splits_.size(); ++j)
+    w += std::max(stumps_[2 * j].PositiveValue(), stumps_[2 * j + 1].PositiveValue());
   return w;
 }
 
 float Stage::Omega(const float* d) const {
   float w = 0.f;
-  for (const Stump& s : stumps_)
+  for (size_t j = 0; j < size(); ++j) {
+    const Stump& s = Leaf(j, d);
     if (s.PositiveDecision(d[s.feature])) w += s.PositiveValue();
+  }
   return w;
 }
 

@@ -38,6 +38,9 @@ void AddDetectorFlags(po::options_description& options) {
       ("box", po::value<std::string>()->default_value("person"),
        "reported box: person (INRIA H96: the middle 0.75 of the window's height, 0.41 wide; "
        "the window itself is kept next to it) | window")
+      ("min-score", po::value<float>(),
+       "report windows scoring at least this (default: the model's own threshold; -inf: every "
+       "window, as eval's image level does)")
       ("max-candidates", po::value<int>()->default_value(vision::DetectorOptions{}.max_candidates),
        "only the highest-scoring this many windows go to NMS (0: all)")
       ("nms", po::value<std::string>()->default_value("greedy"), "greedy | opencv | none")
@@ -73,6 +76,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   else if (box == "person") o.box = vision::BoxConvention::kPersonInWindow;
   else throw UsageError("--box '" + box + "': expected window or person");
   o.max_candidates = vm["max-candidates"].as<int>();
+  if (vm.count("min-score")) o.min_score = vm["min-score"].as<float>();
   const int threads = vm["threads"].as<int>();
   if (threads < 0) throw UsageError("--threads must be >= 0 (0: all cores)");
   o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -38,6 +38,8 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
       ("min-hit-rate", lookout::tools::Defaulted(&o.min_hit_rate), "d: per-stage hit rate on its positives")
       ("max-false-alarm", lookout::tools::Defaulted(&o.max_false_alarm), "f: per-stage false-alarm rate on its negatives")
       ("max-weak", lookout::tools::Defaulted(&o.max_weak_per_stage), "max weak classifiers per stage")
+      ("tree-depth", lookout::tools::Defaulted(&o.tree_depth),
+       "weak classifiers: 1 = the paper's stumps, 2 = depth-2 trees")
       ("positives", lookout::tools::Defaulted(&o.num_positives), "use the first N positive files [files] (0: all)")
       ("negatives", lookout::tools::Defaulted(&o.num_negatives), "negative windows per stage [windows]")
       ("neg-scale-max", lookout::tools::Defaulted(&o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")

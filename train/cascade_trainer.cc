@@ -176,22 +176,21 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     const size_t np = pos.size(), nn = mined.count;
     std::vector<const float*> samples = pos;
     for (size_t i = 0; i < nn; ++i) samples.push_back(mined.descriptors.data() + i * D);
-    StageBooster booster(samples, static_cast<int>(np), D, o.min_hit_rate);
-    while (static_cast<int>(booster.stumps().size()) < o.max_weak_per_stage) {
+    StageBooster booster(samples, static_cast<int>(np), D, o.min_hit_rate, o.tree_depth);
+    while (static_cast<int>(booster.size()) < o.max_weak_per_stage) {
       booster.AddWeak();
       if (cb.progress)
         cb.progress({tag + ": boosting (false alarm " +
                          std::to_string(booster.false_alarm()).substr(0, 5) + ")",
-                     static_cast<int64_t>(booster.stumps().size()), o.max_weak_per_stage});
+                     static_cast<int64_t>(booster.size()), o.max_weak_per_stage});
       if (booster.false_alarm() <= o.max_false_alarm) break;
     }
-    const std::vector<cascade::Stump>& stumps = booster.stumps();
     const double fa = booster.false_alarm();
     const cascade::Stage stage = booster.MakeStage();
 
     StageStats st;
     st.stage = k + 1;
-    st.weak = static_cast<int>(stumps.size());
+    st.weak = static_cast<int>(booster.size());
     st.reached_false_alarm = fa <= o.max_false_alarm;
     st.positives = static_cast<int>(np);
     st.negatives = static_cast<int>(nn);

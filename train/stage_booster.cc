@@ -17,9 +17,12 @@ float StageThreshold(std::vector<float> scores, double d) {
 }
 
 StageBooster::StageBooster(const std::vector<const float*>& samples, int num_positives, int dims,
-                           double min_hit_rate)
+                           double min_hit_rate, int tree_depth)
     : learner_(samples, dims), np_(num_positives), nn_(samples.size() - num_positives),
-      d_(min_hit_rate) {
+      d_(min_hit_rate), depth_(tree_depth) {
+  if (tree_depth != 1 && tree_depth != 2)
+    throw std::invalid_argument("StageBooster: tree depth " + std::to_string(tree_depth) +
+                                " (1 or 2 expected)");
   if (num_positives <= 0 || np_ >= samples.size())
     throw std::invalid_argument("StageBooster: needs positives and negatives");
   const size_t n = samples.size();
@@ -34,10 +37,33 @@ StageBooster::StageBooster(const std::vector<const float*>& samples, int num_pos
   }
 }
 
-const cascade::Stump& StageBooster::AddWeak() {
+void StageBooster::AddWeak() {
   const cascade::Stump s = learner_.FindBest(w_, y_);
   learner_.Eval(s, &h_);
   const size_t n = w_.size();
+  if (depth_ == 2) {
+    // The root split is the stump's; each side's leaf is fitted on that side alone. h_ holds
+    // v1 on the low side and v2 on the high side; a stump with no split (v1 == v2) sends
+    // every sample low.
+    std::vector<uint8_t> low(n);
+    for (size_t i = 0; i < n; ++i) low[i] = s.v1 == s.v2 || h_[i] == s.v1;
+    cascade::Stump leaf[2];
+    for (int side = 0; side < 2; ++side) {
+      wside_.assign(n, 0.0);
+      for (size_t i = 0; i < n; ++i)
+        if (low[i] == (side == 0)) wside_[i] = w_[i];
+      leaf[side] = learner_.FindBest(wside_, y_);
+    }
+    learner_.Eval(leaf[0], &h_);
+    learner_.Eval(leaf[1], &h2_);
+    for (size_t i = 0; i < n; ++i)
+      if (!low[i]) h_[i] = h2_[i];
+    splits_.push_back({s.feature, s.threshold});
+    stumps_.push_back(leaf[0]);
+    stumps_.push_back(leaf[1]);
+  } else {
+    stumps_.push_back(s);
+  }
   double sum = 0;
   for (size_t i = 0; i < n; ++i) {
     score_[i] += h_[i];
@@ -45,14 +71,12 @@ const cascade::Stump& StageBooster::AddWeak() {
     sum += w_[i];
   }
   for (double& wi : w_) wi /= sum;
-  stumps_.push_back(s);
   alpha_ = StageThreshold({score_.begin(), score_.begin() + np_}, d_);
   size_t fa = 0, hits = 0;
   for (size_t i = 0; i < np_; ++i) hits += score_[i] >= alpha_;
   for (size_t i = np_; i < n; ++i) fa += score_[i] >= alpha_;
   hit_rate_ = double(hits) / double(np_);
   false_alarm_ = double(fa) / double(nn_);
-  return stumps_.back();
 }
 
 }  // namespace lookout::train

@@ -5,6 +5,9 @@
 // weights to sum 1; then sets the stage threshold alpha from the sorted positive scores so
 // that at least ceil(d * n_pos) positives pass (score >= alpha), and measures the
 // false-alarm rate on the negatives. Each class starts with half the total weight.
+// With tree_depth 2 each weak classifier is a depth-2 tree (cascade/stage.h): the root is
+// the least-squares stump's split, and each side gets its own least-squares stump fitted on
+// that side's samples alone (the other side's weights set to 0), Dollár's boosted trees.
 // Not thread-safe; uses TBB inside AddWeak.
 #pragma once
 
@@ -20,19 +23,26 @@ class StageBooster {
  public:
   // `samples`: num_positives positive rows, then negatives; rows of `dims` floats that
   // must outlive the booster. Requires at least one sample of each class.
+  // tree_depth is 1 (stumps) or 2 (throws std::invalid_argument otherwise).
   StageBooster(const std::vector<const float*>& samples, int num_positives, int dims,
-               double min_hit_rate);
+               double min_hit_rate, int tree_depth = 1);
 
-  // Adds one weak classifier; returns it.
-  const cascade::Stump& AddWeak();
+  // Adds one weak classifier (a stump, or a tree: one split and two leaf stumps).
+  void AddWeak();
 
+  // The stumps (depth 1) or the trees' leaf stumps, two per tree (depth 2).
   const std::vector<cascade::Stump>& stumps() const { return stumps_; }
+  const std::vector<cascade::Split>& splits() const { return splits_; }
+  // The number of weak classifiers added.
+  size_t size() const { return depth_ == 2 ? splits_.size() : stumps_.size(); }
   float alpha() const { return alpha_; }
   double false_alarm() const { return false_alarm_; }
   double hit_rate() const { return hit_rate_; }
   const std::vector<double>& weights() const { return w_; }
   const std::vector<float>& scores() const { return score_; }
-  cascade::Stage MakeStage() const { return cascade::Stage(stumps_, alpha_); }
+  cascade::Stage MakeStage() const {
+    return depth_ == 2 ? cascade::Stage(splits_, stumps_, alpha_) : cascade::Stage(stumps_, alpha_);
+  }
 
  private:
   StumpLearner learner_;
@@ -40,8 +50,11 @@ class StageBooster {
   double d_;
   std::vector<int8_t> y_;
   std::vector<double> w_;
-  std::vector<float> score_, h_;
+  int depth_ = 1;
+  std::vector<float> score_, h_, h2_;
+  std::vector<double> wside_;
   std::vector<cascade::Stump> stumps_;
+  std::vector<cascade::Split> splits_;
   float alpha_ = 0.f;
   double false_alarm_ = 1.0, hit_rate_ = 1.0;
 };

@@ -26,6 +26,8 @@ void TrainOptions::Validate() const {
           std::to_string(max_false_alarm), "must be in (0, 1)");
   Require(max_weak_per_stage >= 1, "max_weak_per_stage", std::to_string(max_weak_per_stage),
           "must be >= 1");
+  Require(tree_depth == 1 || tree_depth == 2, "tree_depth", std::to_string(tree_depth),
+          "must be 1 (stumps) or 2 (depth-2 trees)");
   Require(num_negatives >= 1, "num_negatives", std::to_string(num_negatives), "must be >= 1");
   Require(neg_scale_max > 0 && std::isfinite(neg_scale_max), "neg_scale_max",
           std::to_string(neg_scale_max), "must be > 0");
@@ -48,6 +50,9 @@ std::string TrainOptions::Canonical() const {
     << " mirror_neg=" << mirror_negatives << " neg_scale_max=" << neg_scale_max
     << " neg_scale_step=" << neg_scale_step << " min_acceptance=" << min_acceptance_ratio
     << " seed=" << seed << " hog=[" << hog.ToString() << "]";
+  // Written only when not the paper's, so that earlier models' provenance and checkpoints
+  // keep their exact text.
+  if (tree_depth != 1) o << " tree_depth=" << tree_depth;
   return o.str();
 }
 

@@ -28,6 +28,9 @@ struct TrainOptions {
   double min_hit_rate = 0.999;     // d, per stage, on the stage's positives
   double max_false_alarm = 0.5;    // f, per stage, on the stage's negatives
   int max_weak_per_stage = 200;    // a stage that reaches it stops short of f (reported)
+  // Weak classifiers: 1 = the paper's stumps; 2 = depth-2 trees (beyond the paper,
+  // docs/TRAINING.md). max_weak_per_stage counts trees.
+  int tree_depth = 1;
   int num_negatives = 4000;        // negatives per stage (bootstrapped windows)
 
   // Negative windows: every cell-aligned position of every pyramid level of every image and

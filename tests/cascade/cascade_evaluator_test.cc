@@ -117,28 +117,71 @@ int ExitsUsed(const std::vector<int>& reached) {
 // A cascade whose thresholds are feature values of the grid's own windows (so some windows
 // tie x == threshold exactly, and zero features tie zero thresholds), with stages of the
 // shipped model's sizes, a few stumps with v1 == v2, and alphas that let windows reach
-// every depth.
-ClassicalCascade GridCascade(const hog::HogGrid& grid, uint32_t seed) {
+// every depth. With `trees`, every other stage (from the first) holds depth-2 trees whose
+// splits are also the windows' own values, so a cascade mixes both kinds of stage.
+ClassicalCascade GridCascade(const hog::HogGrid& grid, uint32_t seed, bool trees = false) {
   std::mt19937 rng(seed);
   const hog::HogOptions hog;
   std::uniform_int_distribution<int> feat(0, hog.DescriptorSize() - 1);
   std::uniform_real_distribution<float> v(-1.f, 1.f), u(0.f, 1.f);
+  auto window_value = [&](int f) {
+    return grid.WindowDescriptor(int(rng() % grid.windows_x()), int(rng() % grid.windows_y()))[f];
+  };
+  auto stump = [&](int j) {
+    const int f = feat(rng);
+    Stump t{f, window_value(f), v(rng), v(rng)};
+    if (j == 3) t.v2 = t.v1;
+    return t;
+  };
   std::vector<Stage> stages;
+  int k = 0;
   for (int per_stage : {10, 14, 16, 22, 33, 38, 44, 49}) {
     std::vector<Stump> s;
+    std::vector<Split> splits;
+    const bool tree_stage = trees && k++ % 2 == 0;
     float lo = 0, hi = 0;
     for (int j = 0; j < per_stage; ++j) {
+      if (!tree_stage) {
+        s.push_back(stump(j));
+        lo += std::min(s.back().v1, s.back().v2);
+        hi += std::max(s.back().v1, s.back().v2);
+        continue;
+      }
       const int f = feat(rng);
-      const auto d = grid.WindowDescriptor(int(rng() % grid.windows_x()), int(rng() % grid.windows_y()));
-      Stump t{f, d[f], v(rng), v(rng)};
-      if (j == 3) t.v2 = t.v1;
-      lo += std::min(t.v1, t.v2);
-      hi += std::max(t.v1, t.v2);
-      s.push_back(t);
+      splits.push_back({f, window_value(f)});
+      const Stump a = stump(j), b = stump(j + 1);
+      s.push_back(a);
+      s.push_back(b);
+      lo += std::min({a.v1, a.v2, b.v1, b.v2});
+      hi += std::max({a.v1, a.v2, b.v1, b.v2});
     }
-    stages.emplace_back(std::move(s), lo + (0.2f + 0.2f * u(rng)) * (hi - lo));
+    const float alpha = lo + (0.2f + 0.2f * u(rng)) * (hi - lo);
+    if (tree_stage)
+      stages.emplace_back(std::move(splits), std::move(s), alpha);
+    else
+      stages.emplace_back(std::move(s), alpha);
   }
   return ClassicalCascade(hog, std::move(stages));
+}
+
+// Betas picked from the grid's own confidences (the quantiles of C_l over its windows), so
+// that windows leave at every depth, as calibrated betas do.
+std::vector<float> QuantileBetas(const ClassicalCascade& g, const hog::HogGrid& grid) {
+  const WeightedCascade probe(g, std::vector<float>(g.num_stages(), 0.f));
+  std::vector<std::vector<float>> per_stage(g.num_stages());
+  std::vector<float> conf;
+  for (int cy = 0; cy < grid.windows_y(); ++cy)
+    for (int cx = 0; cx < grid.windows_x(); ++cx) {
+      probe.Confidences(grid.WindowDescriptor(cx, cy).data(), &conf);
+      for (size_t l = 0; l < conf.size(); ++l) per_stage[l].push_back(conf[l]);
+    }
+  std::vector<float> gb;
+  for (size_t l = 0; l < per_stage.size(); ++l) {
+    auto& v = per_stage[l];
+    std::sort(v.begin(), v.end());
+    gb.push_back(v[v.size() * (l + 1) / (per_stage.size() + 2)]);
+  }
+  return gb;
 }
 
 // A scene-like image: smooth noise, upright bars, and a flat region (zero gradients).
@@ -171,23 +214,8 @@ TEST(CascadeEvaluatorTest, EvaluateManyEqualsEvaluateForBothWeightedScores) {
     for (int l = 0; l < 6; ++l) beta.push_back(0.07f * (l + 1));
     EXPECT_GE(ExitsUsed(ExpectBatchEqualsPerWindow(CascadeEvaluator(WeightedCascade(c, beta), score),
                                                    random, 3)), 3);
-    // Betas picked from the scene's own confidences (the quantiles of C_l over its
-    // windows), so that windows leave at every depth, as calibrated betas do.
     const ClassicalCascade g = GridCascade(scene, 34);
-    const WeightedCascade probe(g, std::vector<float>(g.num_stages(), 0.f));
-    std::vector<std::vector<float>> per_stage(g.num_stages());
-    std::vector<float> conf;
-    for (int cy = 0; cy < scene.windows_y(); ++cy)
-      for (int cx = 0; cx < scene.windows_x(); ++cx) {
-        probe.Confidences(scene.WindowDescriptor(cx, cy).data(), &conf);
-        for (size_t l = 0; l < conf.size(); ++l) per_stage[l].push_back(conf[l]);
-      }
-    std::vector<float> gb;
-    for (size_t l = 0; l < per_stage.size(); ++l) {
-      auto& v = per_stage[l];
-      std::sort(v.begin(), v.end());
-      gb.push_back(v[v.size() * (l + 1) / (per_stage.size() + 2)]);
-    }
+    const std::vector<float> gb = QuantileBetas(g, scene);
     const auto reached =
         ExpectBatchEqualsPerWindow(CascadeEvaluator(WeightedCascade(g, gb), score), scene, 4);
     EXPECT_GE(ExitsUsed(reached), 4);
@@ -238,7 +266,61 @@ TEST_P(CascadeEvaluatorSimdTest, EvaluateManyEqualsEvaluateOnEveryTarget) {
     ExpectBatchEqualsPerWindow(CascadeEvaluator(WeightedCascade(g, beta), score), scene, 6);
 }
 
+// Depth-2 trees (mixed with stump stages): each target's kernel picks each lane's leaf as
+// Evaluate does, for both rules and both weighted scores.
+TEST_P(CascadeEvaluatorSimdTest, TreesEvaluateManyEqualsEvaluateOnEveryTarget) {
+  LOOKOUT_REQUIRE_SIMD(GetParam());
+  const hog::ScopedSimdTarget t(GetParam());
+  const hog::HogExtractor hog{hog::HogOptions{}};
+  const hog::HogGrid scene = hog.Compute(SceneImage(260, 230, 53));
+  const ClassicalCascade g = GridCascade(scene, 54, /*trees=*/true);
+  ASSERT_TRUE(g.stages()[0].trees());
+  ASSERT_FALSE(g.stages()[1].trees());
+  EXPECT_GE(ExitsUsed(ExpectBatchEqualsPerWindow(CascadeEvaluator(g), scene, 7)), 3);
+  const std::vector<float> beta = QuantileBetas(g, scene);
+  for (const WeightedScore score : {WeightedScore::kSignedConfidence, WeightedScore::kConfidence}) {
+    const auto reached =
+        ExpectBatchEqualsPerWindow(CascadeEvaluator(WeightedCascade(g, beta), score), scene, 8);
+    EXPECT_GE(ExitsUsed(reached), 4);
+    EXPECT_GT(reached.back(), 0);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets, CascadeEvaluatorSimdTest, LOOKOUT_ALL_SIMD_TARGETS);
+
+// Trees against the cascade's own descriptor-level rules: the stages passed and margins of
+// the classical rule (Stage::Score with Stage::Leaf), the weighted rule's confidences
+// (Stage::Omega), and C_L <= 1 (omega_max takes each tree's larger leaf).
+TEST(CascadeEvaluatorTest, TreeStagesMatchTheCascadeOnEveryWindow) {
+  const hog::HogGrid grid = hog::HogExtractor{hog::HogOptions{}}.Compute(SceneImage(220, 240, 55));
+  const ClassicalCascade c = GridCascade(grid, 56, /*trees=*/true);
+  const CascadeEvaluator ev(c);
+  const WeightedCascade w(c, QuantileBetas(c, grid));
+  const CascadeEvaluator ew(w);
+  std::vector<float> conf;
+  std::vector<int> reached(c.num_stages() + 1, 0);
+  int low = 0, high = 0;
+  for (int cy = 0; cy < grid.windows_y(); ++cy)
+    for (int cx = 0; cx < grid.windows_x(); ++cx) {
+      const auto d = grid.WindowDescriptor(cx, cy);
+      const WindowResult r = ev.Evaluate(grid, cx, cy);
+      ASSERT_EQ(r.stages_passed, static_cast<int>(c.StagesPassed(d.data())));
+      const int e = r.accepted ? int(c.num_stages()) - 1 : r.stages_passed;
+      EXPECT_EQ(r.margin, c.stages()[e].Score(d.data()) - c.stages()[e].alpha());
+      ++reached[r.stages_passed];
+      const WindowResult q = ew.Evaluate(grid, cx, cy);
+      ASSERT_EQ(q.stages_passed, static_cast<int>(w.StagesPassed(d.data())));
+      w.Confidences(d.data(), &conf);
+      EXPECT_LE(conf.back(), 1.f);
+      const Stage& s0 = c.stages()[0];
+      // Stage::Leaf follows the split: count both sides to see the test exercise them.
+      (&s0.Leaf(0, d.data()) == &s0.stumps()[0] ? low : high) += 1;
+      EXPECT_EQ(&s0.Leaf(0, d.data()) == &s0.stumps()[0], d[s0.splits()[0].feature] <= s0.splits()[0].threshold);
+    }
+  EXPECT_GE(ExitsUsed(reached), 3);
+  EXPECT_GT(low, 0);
+  EXPECT_GT(high, 0);
+}
 
 }  // namespace
 }  // namespace lookout::cascade

@@ -6,6 +6,7 @@
 
 #include "cascade/cascade_evaluator.h"
 #include "cascade/model_file.h"
+#include "common/atomic_file.h"
 #include "datasets/list_file.h"
 #include "hogcore/hog_extractor.h"
 #include "tests/test_support.h"
@@ -68,6 +69,41 @@ TEST(CascadeTrainerTest, SameModelWhateverTheThreadCount) {
   TrainOptions c = FastOptions(set, dir / "seed");
   c.seed = 99;
   EXPECT_FALSE(TrainCascade(c, data, false).cascade.SameClassifier(ra.cascade));
+}
+
+// --tree-depth 2: every stage holds trees, the held-out classes are still separated, the
+// file is format 2 with the depth in its provenance, and the thread count changes nothing.
+TEST(CascadeTrainerTest, DepthTwoTreesTrainDeterministicallyAndSeparateTheClasses) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 80, 40, 1);
+  const auto held = WriteSyntheticSet(dir / "held", 40, 8, 2);
+  TrainOptions a = FastOptions(set, dir / "one");
+  a.num_negatives = 250;
+  a.max_weak_per_stage = 20;
+  a.tree_depth = 2;
+  a.threads = 1;
+  TrainOptions b = a;
+  b.threads = 2;
+  b.output_dir = dir / "two";
+  const TrainResult ra = TrainCascade(a, LoadTrainingData(a), false);
+  // Trees reject faster than stumps: these few images may run out before the third stage.
+  ASSERT_GE(ra.cascade.num_stages(), 2u) << ra.message;
+  for (const cascade::Stage& st : ra.cascade.stages()) EXPECT_TRUE(st.trees());
+  const auto pos = LoadPositiveWindows(held.pos_list, held.pos_list.parent_path(), a.hog, false);
+  int kept = 0;
+  for (int i = 0; i < pos.count; ++i)
+    kept += ra.cascade.Accepts(pos.descriptors.data() + size_t(i) * pos.descriptor_size);
+  EXPECT_GE(kept, 0.9 * pos.count) << StageStatsCsv(ra.stages);
+  const std::string bytes = ReadFile(ra.model_path);
+  EXPECT_NE(bytes.find("\nformat 2\n"), std::string::npos);
+  EXPECT_NE(ra.cascade.provenance().options.find("tree_depth=2"), std::string::npos);
+  EXPECT_TRUE(cascade::LoadModel(ra.model_path).classical.SameClassifier(ra.cascade));
+  const TrainResult rb = TrainCascade(b, LoadTrainingData(b), false);
+  EXPECT_EQ(cascade::SerializeModel(ra.cascade.WithProvenance({})),
+            cascade::SerializeModel(rb.cascade.WithProvenance({})));
+  TrainOptions bad = a;
+  bad.tree_depth = 3;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
 }
 
 TEST(CascadeTrainerTest, StopsWithAValidModelWhenNegativesRunOut) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 #include <random>
 
@@ -62,6 +63,42 @@ TEST(StageBoosterTest, KeepsTheMinimumHitRateAndLowersFalseAlarms) {
   }
   EXPECT_LT(b.false_alarm(), first);
   EXPECT_LT(b.false_alarm(), 0.6);
+}
+
+// XOR of two features' signs: no sum of stumps on x0 and x1 separates it (each stump alone
+// carries no information), one depth-2 tree does. The tree's leaves come from each side of
+// the split alone, and the stage built from it scores as the booster does.
+TEST(StageBoosterTest, DepthTwoTreesLearnWhatStumpsCannot) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  Problem p;
+  std::vector<std::vector<float>> pos, neg;
+  while (pos.size() < 200 || neg.size() < 200) {
+    std::vector<float> r{u(rng), u(rng), u(rng)};
+    if (std::abs(r[0]) < 0.05f || std::abs(r[1]) < 0.05f) continue;
+    auto& side = (r[0] > 0) != (r[1] > 0) ? pos : neg;
+    if (side.size() < 200) side.push_back(r);
+  }
+  p.np = 200;
+  p.rows = pos;
+  p.rows.insert(p.rows.end(), neg.begin(), neg.end());
+  for (auto& r : p.rows) p.ptrs.push_back(r.data());
+  auto error_after = [&](int depth, int rounds) {
+    StageBooster b(p.ptrs, p.np, 3, 0.99, depth);
+    for (int t = 0; t < rounds; ++t) b.AddWeak();
+    EXPECT_EQ(b.size(), size_t(rounds));
+    const cascade::Stage stage = b.MakeStage();
+    EXPECT_EQ(stage.trees(), depth == 2);
+    int wrong = 0;
+    for (size_t i = 0; i < p.ptrs.size(); ++i) {
+      EXPECT_EQ(stage.Score(p.ptrs[i]), b.scores()[i]);
+      wrong += (stage.Score(p.ptrs[i]) > 0) != (int(i) < p.np);
+    }
+    return double(wrong) / double(p.ptrs.size());
+  };
+  EXPECT_LT(error_after(2, 6), 0.03);
+  EXPECT_GT(error_after(1, 6), 0.2);
+  EXPECT_THROW(StageBooster(p.ptrs, p.np, 3, 0.99, 3), std::invalid_argument);
 }
 
 TEST(StageBoosterTest, ThresholdKeepsCeilOfTheHitRate) {

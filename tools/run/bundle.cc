@@ -232,7 +232,7 @@ ordered_json EvaluateOnScenario(const RobotConfig& settings, const std::filesyst
 ordered_json DescribeModel(const cascade::Model& m) {
   ordered_json d;
   d["kind"] = KindName(m.kind);
-  d["format_version"] = cascade::kModelFormatVersion;
+  d["format_version"] = cascade::ModelFormatVersionOf(m.classical);
   const hog::HogOptions& h = m.classical.hog();
   d["hog"] = {{"window_width", h.window_width},
               {"window_height", h.window_height},
@@ -250,6 +250,7 @@ ordered_json DescribeModel(const cascade::Model& m) {
   for (size_t i = 0; i < m.classical.num_stages(); ++i) {
     const cascade::Stage& s = m.classical.stages()[i];
     ordered_json st = {{"stage", i + 1}, {"stumps", s.size()}, {"alpha", s.alpha()}};
+    if (s.trees()) st["trees"] = true;
     if (m.weighted) st["beta"] = m.weighted->beta()[i];
     stages.push_back(st);
     stumps += s.size();
