@@ -155,6 +155,7 @@ std::string SerializeModel(const WeightedCascade& w) {
   json beta = json::array();
   for (float b : w.beta()) beta.push_back(b);
   p["weighted"] = json{{"omega_max", w.omega_max()}, {"beta", std::move(beta)}};
+  if (w.operating_min_score()) p["weighted"]["operating_min_score"] = *w.operating_min_score();
   return Container("weighted", p, ModelFormatVersionOf(w.classical()));
 }
 
@@ -291,6 +292,14 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
     m.weighted = WeightedCascade(m.classical, std::move(beta));
   } catch (const std::exception& e) {
     r.Fail(e.what());
+  }
+  if (wj.contains("operating_min_score")) {
+    const float op = r.Float(wj["operating_min_score"], "weighted.operating_min_score");
+    try {
+      m.weighted = m.weighted->WithOperatingMinScore(op);
+    } catch (const std::exception& e) {
+      r.Fail("field 'weighted.operating_min_score': " + std::string(e.what()));
+    }
   }
   if (m.weighted->omega_max() != omega_max)
     r.Fail("field 'weighted.omega_max' = " + std::to_string(omega_max) +

@@ -35,6 +35,17 @@ WeightedCascade WeightedCascade::WithProvenance(Provenance p) const {
   return w;
 }
 
+WeightedCascade WeightedCascade::WithOperatingMinScore(float min_score) const {
+  const float L = static_cast<float>(num_stages());
+  if (!std::isfinite(min_score) || min_score < L - 0.5f || min_score > L)
+    throw std::invalid_argument("WeightedCascade: operating min score " + std::to_string(min_score) +
+                                " outside the accepted windows' range [" +
+                                std::to_string(L - 0.5f) + ", " + std::to_string(L) + "]");
+  WeightedCascade w = *this;
+  w.operating_min_score_ = min_score;
+  return w;
+}
+
 void WeightedCascade::Confidences(const float* d, std::vector<float>* c) const {
   c->resize(num_stages());
   float sum = 0.f;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "cascade/classical_cascade.h"
@@ -45,6 +46,16 @@ class WeightedCascade {
   // Number of stages passed under the weighted rule (num_stages() when accepted).
   size_t StagesPassed(const float* descriptor) const;
 
+  // The model's operating point (beyond the paper): the lowest score, on CascadeEvaluator's
+  // signed stage-ordered scale ([L - 0.5, L] for accepted windows), at which a detector
+  // reports a window by default; unset: every accepted window. It changes which windows are
+  // reported, never a decision or a ranking: a model whose betas keep many windows (SPEC's
+  // target hit rate) can rank well and still report few (`lookout convert
+  // --operating-neg-list`, train/operating_point.h).
+  const std::optional<float>& operating_min_score() const { return operating_min_score_; }
+  // Requires a finite score in [L - 0.5, L] (throws std::invalid_argument otherwise).
+  WeightedCascade WithOperatingMinScore(float min_score) const;
+
   bool SameClassifier(const WeightedCascade& o) const {
     return classical_.SameClassifier(o.classical_) && beta_ == o.beta_ &&
            omega_max_ == o.omega_max_;
@@ -55,6 +66,7 @@ class WeightedCascade {
   ClassicalCascade classical_;
   std::vector<float> beta_;
   float omega_max_ = 0.f;
+  std::optional<float> operating_min_score_;
 };
 
 }  // namespace lookout::cascade

@@ -14,6 +14,7 @@
 #include "datasets/list_file.h"
 #include "tools/command.h"
 #include "train/beta_calibration.h"
+#include "train/operating_point.h"
 #include "train/rejection_profile.h"
 #include "train/training_data.h"
 
@@ -21,6 +22,7 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
   namespace po = lookout::tools::po;
   namespace cs = lookout::cascade;
   std::string model, out, pos_list, pos_root, neg_list, neg_root, cal_neg_list, cal_neg_root;
+  std::string op_neg_list, op_neg_root;
   double target = 0, target_fppw = 0;
   bool mirror = false;
   po::options_description opts("options");
@@ -38,6 +40,11 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
       ("target-fppw", po::value(&target_fppw)->default_value(0),
        "with --calib-neg-list: share of their windows the weighted cascade may accept (0: the "
        "classical cascade's share)")
+      ("operating-neg-list", po::value(&op_neg_list),
+       "negative images (never the split you report on) to set the model's operating point: the "
+       "lowest score at which it reports no more of their windows than the classical rule "
+       "accepts (detectors report from there by default; rankings and decisions unchanged)")
+      ("operating-neg-root", po::value(&op_neg_root), "DIR: folder the operating negative list is relative to")
       ("neg-list", po::value(&neg_list), "FILE: list of negative images: report where each rule rejects their windows")
       ("neg-root", po::value(&neg_root), "DIR: folder the negative list is relative to");
   lookout::tools::AddSwitch(opts, "mirror-positives", "add left-right mirrors of the positives", &mirror);
@@ -50,6 +57,8 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
   if (target_fppw < 0 || target_fppw >= 1) throw lookout::tools::UsageError("--target-fppw must be in [0, 1)");
   if (cal_neg_list.empty() && (vm.count("calib-neg-root") || !vm["target-fppw"].defaulted()))
     throw lookout::tools::UsageError("--calib-neg-root and --target-fppw go with --calib-neg-list");
+  if (op_neg_list.empty() && vm.count("operating-neg-root"))
+    throw lookout::tools::UsageError("--operating-neg-root goes with --operating-neg-list");
   if (!cal_neg_list.empty() && !vm["target-hit-rate"].defaulted())
     throw lookout::tools::UsageError("give --target-hit-rate or --calib-neg-list, not both");
   // Readable 8-bit images of a list; the others are reported and counted.
@@ -95,10 +104,21 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
     cal_source += " and " + cal_neg_list + " (" + std::to_string(cal_images.size()) + " images, " +
                   std::to_string(cal_skipped) + " skipped)";
   }
+  std::string op_summary;
+  if (!op_neg_list.empty()) {
+    int op_skipped = 0;
+    const auto op_images = read_images(op_neg_list, op_neg_root, &op_skipped);
+    if (op_images.empty()) throw std::runtime_error(op_neg_list + ": no usable negative image");
+    const auto op = lookout::train::ChooseOperatingPoint(m.classical, *calibrated, op_images);
+    calibrated = calibrated->WithOperatingMinScore(op.min_score);
+    op_summary = op.Summary() + " of " + op_neg_list + " (" + std::to_string(op_images.size()) +
+                 " images, " + std::to_string(op_skipped) + " skipped; pyramid from scale 1, step 1.25)";
+  }
   const cs::WeightedCascade& w = *calibrated;
   cs::Provenance p = m.classical.provenance();
   p.tool = std::string(lookout::kProgramVersion) + " convert (" + p.tool + ")";
   p.notes = (p.notes.empty() ? "" : p.notes + "\n") + cal.Summary() + " on " + cal_source;
+  if (!op_summary.empty()) p.notes += "\n" + op_summary;
   p.created = cs::Provenance::NowUtc();
   cs::SaveModel(out, w.WithProvenance(p));
 
@@ -112,6 +132,7 @@ LOOKOUT_COMMAND(Convert, "convert", "convert a classical cascade to the weighted
                 double(cal.weighted_negatives_accepted) / cal.negative_windows,
                 (long long)cal.classical_negatives_accepted,
                 double(cal.classical_negatives_accepted) / cal.negative_windows);
+  if (!op_summary.empty()) std::printf("  %s\n", op_summary.c_str());
   std::printf("  omega_max %.6g\n  stage    beta      rejected positives\n", w.omega_max());
   for (size_t l = 0; l < cal.beta.size(); ++l)
     std::printf("  %5zu  %.6f  %d\n", l + 1, cal.beta[l], cal.rejected[l]);

@@ -24,6 +24,9 @@ class CascadeWindowScorer : public WindowScorer {
   const hog::HogOptions& Hog() const override { return evaluator_.hog(); }
   void ScoreWindows(const hog::HogGrid& grid, std::vector<float>* scores) const override;
   float DecisionThreshold() const override { return evaluator_.DecisionThreshold(); }
+  // The weighted model's operating point, for the signed score it was chosen on; the
+  // decision threshold otherwise.
+  float DefaultMinScore() const override { return default_min_score_; }
 
   const cascade::CascadeEvaluator* Cascade() const override { return &evaluator_; }
   const cascade::CascadeEvaluator& evaluator() const { return evaluator_; }
@@ -31,6 +34,7 @@ class CascadeWindowScorer : public WindowScorer {
  private:
   cascade::CascadeEvaluator evaluator_;
   std::string name_;
+  float default_min_score_;
 };
 
 }  // namespace lookout::scoring

@@ -29,6 +29,9 @@ class WindowScorer {
 
   // The score at or above which the scorer calls a window a person.
   virtual float DecisionThreshold() const { return 0.f; }
+  // The lowest score a detector reports by default: the model's operating point where it
+  // carries one (cascade::WeightedCascade::operating_min_score), else DecisionThreshold().
+  virtual float DefaultMinScore() const { return DecisionThreshold(); }
 
   // The cascade behind the scorer, or null. When there is one, ScoreWindows' scores are
   // its stage-ordered scores, and a caller may evaluate windows through it directly

@@ -113,7 +113,9 @@ PedestrianDetector::PedestrianDetector(std::shared_ptr<const scoring::WindowScor
   options_.Validate(scorer_->Hog());
   pyramid_ = options_.Pyramid(scorer_->Hog());
   pyramid_.Validate();
-  min_score_ = options_.min_score ? *options_.min_score : scorer_->DecisionThreshold();
+  min_score_ = options_.min_score ? *options_.min_score : scorer_->DefaultMinScore();
+  // A floor of the options' own, or a model's operating point above its decision threshold.
+  score_floor_ = options_.min_score.has_value() || min_score_ > scorer_->DecisionThreshold();
 }
 
 std::vector<double> PedestrianDetector::Scales(cv::Size image) const {
@@ -210,7 +212,7 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
           else ++out.stats.rejected_at[r.stages_passed];
           // Without a floor of its own the cascade's decision counts (the score of a
           // window rejected at the last stage may round up to the threshold in float).
-          const bool keep = options_.min_score ? r.score >= min_score_ : r.accepted;
+          const bool keep = score_floor_ ? r.score >= min_score_ : r.accepted;
           if (keep) emit(cells[j].x, cells[j].y, r.score, r.stages_passed);
         }
       }

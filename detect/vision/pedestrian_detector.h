@@ -63,7 +63,8 @@ struct DetectorOptions {
   // cannot be approximated (hog::CanApproximateLevels: OpenCV-compatible voting, as the
   // opencv-default and dt-svm peers') is scanned exactly whatever this says: Pyramid().
   int approximate_levels = 3;
-  // Windows scoring below this are not reported; unset: the scorer's DecisionThreshold().
+  // Windows scoring below this are not reported; unset: the scorer's DefaultMinScore() (a
+  // model's operating point, else its DecisionThreshold()).
   // Evaluation lowers it (the DET curve needs the weak detections too).
   std::optional<float> min_score;
   int max_candidates = 0;      // > 0: only the highest-scoring this many go to NMS
@@ -119,6 +120,7 @@ class PedestrianDetector {
   DetectorOptions options_;
   hog::PyramidOptions pyramid_;
   float min_score_;
+  bool score_floor_ = false;  // compare scores with min_score_ rather than take the decision
   hog::HogExtractor hog_;
 };
 

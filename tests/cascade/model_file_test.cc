@@ -129,6 +129,26 @@ std::string Wrap(const std::string& kind, const std::string& payload) {
          std::to_string(payload.size()) + "\ncrc32 " + hex + "\n\n" + payload;
 }
 
+// The operating point is an optional field of the weighted section: absent, the file is
+// what it was; present, it round-trips bit for bit; outside [L - 0.5, L] it is refused.
+TEST(ModelFileTest, OperatingPointRoundTripsAndIsChecked) {
+  const WeightedCascade w(Sample(), {0.01f, 0.1234567f, 0.3f, 0.31f});
+  EXPECT_EQ(SerializeModel(w).find("operating_min_score"), std::string::npos);
+  const WeightedCascade op = w.WithOperatingMinScore(3.8123457f);
+  const std::string bytes = SerializeModel(op);
+  const Model m = ParseModel(bytes, "op.lkm");
+  ASSERT_TRUE(m.weighted.has_value());
+  EXPECT_EQ(*m.weighted, op);
+  EXPECT_EQ(*m.weighted->operating_min_score(), 3.8123457f);
+  EXPECT_NE(bytes.find("\nformat 1\n"), std::string::npos);  // stumps: still format 1
+  std::string payload = bytes.substr(bytes.find("\n\n") + 2);
+  const size_t at = payload.find("3.8123457");
+  ASSERT_NE(at, std::string::npos);
+  payload.replace(at, 9, "4.5000000");
+  const std::string msg = Message(Wrap("weighted", payload));
+  EXPECT_NE(msg.find("weighted.operating_min_score"), std::string::npos) << msg;
+}
+
 TEST(ModelFileTest, RejectsOutOfRangeContentWithAValidChecksum) {
   const ClassicalCascade c = Sample();
   const std::string bytes = SerializeModel(c);

@@ -192,6 +192,23 @@ TEST(ConvertCommandTest, WritesACalibratedWeightedCascade) {
   const auto m = cascade::LoadModel(dir / "w.lkm");
   ASSERT_TRUE(m.weighted.has_value());
   EXPECT_NE(m.weighted->provenance().notes.find("target hit rate 0.95"), std::string::npos);
+  // --operating-neg-list: the floor goes into the file and its provenance, and the flag's
+  // root without its list is a usage error.
+  const auto op = lookout::testing::RunLookout(
+      "convert --model " + (dir / "t" / "cascade.lkm").string() + " --output " +
+      (dir / "op.lkm").string() + " --pos-list " + set.pos_list.string() +
+      " --operating-neg-list " + set.neg_list.string());
+  ASSERT_EQ(op.exit_code, 0) << op.output;
+  EXPECT_NE(op.output.find("operating point: signed score >= "), std::string::npos) << op.output;
+  const auto mo = cascade::LoadModel(dir / "op.lkm");
+  ASSERT_TRUE(mo.weighted && mo.weighted->operating_min_score());
+  EXPECT_GE(*mo.weighted->operating_min_score(), float(mo.weighted->num_stages()) - 0.5f);
+  EXPECT_NE(mo.weighted->provenance().notes.find("operating point"), std::string::npos);
+  EXPECT_EQ(lookout::testing::RunLookout("convert --model " + (dir / "t" / "cascade.lkm").string() +
+                                         " --output " + (dir / "x.lkm").string() + " --pos-list " +
+                                         set.pos_list.string() + " --operating-neg-root /tmp")
+                .exit_code,
+            2);
   // Converting a file that is not a model fails naming the file.
   const auto bad = lookout::testing::RunLookout("convert --model " + set.pos_list.string() +
                                                 " --output " + (dir / "x.lkm").string() +

@@ -196,6 +196,35 @@ TEST(PedestrianDetectorTest, AScoreFloorBelowTheThresholdReportsRejectedWindowsW
   EXPECT_EQ(best.back().score, scores[scores.size() - 7]);
 }
 
+// A weighted model's operating point is the detector's default floor: only windows scoring
+// at or above it are reported; an explicit min_score still overrides it; the paper score
+// (another scale) ignores it.
+TEST(PedestrianDetectorTest, AModelsOperatingPointIsTheDefaultFloor) {
+  const cv::Mat scene = Scene(6);
+  const cascade::WeightedCascade w(MedianCascade(scene, 321), {0.f});
+  DetectorOptions o;
+  o.nms.method = NmsMethod::kNone;
+  o.max_levels = 1;
+  const auto plain = PedestrianDetector(std::make_shared<scoring::CascadeWindowScorer>(w, "w"), o)
+                         .Detect(scene);
+  ASSERT_GT(plain.size(), 20u);
+  std::vector<float> scores;
+  for (const auto& d : plain) scores.push_back(d.score);
+  std::sort(scores.begin(), scores.end());
+  const float floor = scores[scores.size() / 2];
+  const auto op = std::make_shared<scoring::CascadeWindowScorer>(w.WithOperatingMinScore(floor), "op");
+  EXPECT_EQ(op->DefaultMinScore(), floor);
+  const auto kept = PedestrianDetector(op, o).Detect(scene);
+  EXPECT_EQ(kept.size(), size_t(std::count_if(scores.begin(), scores.end(),
+                                              [&](float s) { return s >= floor; })));
+  for (const auto& d : kept) EXPECT_GE(d.score, floor);
+  o.min_score = op->DecisionThreshold();
+  EXPECT_EQ(PedestrianDetector(op, o).Detect(scene).size(), plain.size());
+  const scoring::CascadeWindowScorer paper(w.WithOperatingMinScore(floor), "paper",
+                                           cascade::WeightedScore::kConfidence);
+  EXPECT_EQ(paper.DefaultMinScore(), paper.DecisionThreshold());
+}
+
 // Any WindowScorer: a template scorer (its weights are the descriptor of one window of the
 // image) scores that window best; with the person-in-window convention its box is 0.75 of
 // the window's height (96 px), 0.41 of that wide, centred on the window.
