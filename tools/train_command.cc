@@ -40,6 +40,13 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
       ("max-weak", lookout::tools::Defaulted(&o.max_weak_per_stage), "max weak classifiers per stage")
       ("tree-depth", lookout::tools::Defaulted(&o.tree_depth),
        "weak classifiers: 1 = the paper's stumps, 2 = depth-2 trees")
+      ("final-stage-weak", lookout::tools::Defaulted(&o.final_stage_weak),
+       "when the negatives run out, boost one final stage of up to N weak classifiers on those "
+       "left and end there (0: end at the exhausted stage, the paper's)")
+      ("final-stage-false-alarm", lookout::tools::Defaulted(&o.final_stage_false_alarm),
+       "the final stage stops adding weak classifiers at this false-alarm rate")
+      ("final-stage-min-negatives", lookout::tools::Defaulted(&o.final_stage_min_negatives),
+       "fewest negatives left for a final stage")
       ("positives", lookout::tools::Defaulted(&o.num_positives), "use the first N positive files [files] (0: all)")
       ("negatives", lookout::tools::Defaulted(&o.num_negatives), "negative windows per stage [windows]")
       ("neg-scale-max", lookout::tools::Defaulted(&o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")

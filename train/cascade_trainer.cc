@@ -147,7 +147,10 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     const MiningResult mined = miner.Mine(cascade, k, o.num_negatives, ck.expected_acceptance,
                                           cb.progress);
     const double mining_s = Seconds(stage_start);
-    if (mined.count < o.num_negatives) {
+    // A final stage on the negatives left (--final-stage-weak): boosted below, then stop.
+    const bool final_stage = mined.count < o.num_negatives && o.final_stage_weak > 0 &&
+                             mined.count >= o.final_stage_min_negatives;
+    if (mined.count < o.num_negatives && !final_stage) {
       std::ostringstream m;
       m << "negatives exhausted at stage " << k + 1 << ": the " << data.negative_images.size()
         << " negative images" << (o.mirror_negatives ? " and their mirrors" : "") << " ("
@@ -177,13 +180,15 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     std::vector<const float*> samples = pos;
     for (size_t i = 0; i < nn; ++i) samples.push_back(mined.descriptors.data() + i * D);
     StageBooster booster(samples, static_cast<int>(np), D, o.min_hit_rate, o.tree_depth);
-    while (static_cast<int>(booster.size()) < o.max_weak_per_stage) {
+    const int max_weak = final_stage ? o.final_stage_weak : o.max_weak_per_stage;
+    const double max_fa = final_stage ? o.final_stage_false_alarm : o.max_false_alarm;
+    while (static_cast<int>(booster.size()) < max_weak) {
       booster.AddWeak();
       if (cb.progress)
-        cb.progress({tag + ": boosting (false alarm " +
+        cb.progress({tag + (final_stage ? ": boosting the final stage (false alarm " : ": boosting (false alarm ") +
                          std::to_string(booster.false_alarm()).substr(0, 5) + ")",
-                     static_cast<int64_t>(booster.size()), o.max_weak_per_stage});
-      if (booster.false_alarm() <= o.max_false_alarm) break;
+                     static_cast<int64_t>(booster.size()), max_weak});
+      if (booster.false_alarm() <= max_fa) break;
     }
     const double fa = booster.false_alarm();
     const cascade::Stage stage = booster.MakeStage();
@@ -191,7 +196,7 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     StageStats st;
     st.stage = k + 1;
     st.weak = static_cast<int>(booster.size());
-    st.reached_false_alarm = fa <= o.max_false_alarm;
+    st.reached_false_alarm = fa <= max_fa;
     st.positives = static_cast<int>(np);
     st.negatives = static_cast<int>(nn);
     size_t hits = 0;
@@ -221,6 +226,19 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     if (cb.on_stage) cb.on_stage(st);
     if (o.checkpoint_pause_ms > 0)
       std::this_thread::sleep_for(std::chrono::milliseconds(o.checkpoint_pause_ms));
+    if (final_stage) {
+      std::ostringstream m;
+      m << "negatives exhausted at stage " << k + 1 << ": the " << data.negative_images.size()
+        << " negative images" << (o.mirror_negatives ? " and their mirrors" : "") << " ("
+        << miner.total_windows() << " windows at all positions and scales) supplied only "
+        << mined.windows_accepted << " windows accepted by the " << k << " stages before it, "
+        << o.num_negatives << " needed (acceptance ratio " << mined.AcceptanceRatio()
+        << "); stage " << k + 1 << " is the final stage (--final-stage-weak), "
+        << booster.size() << " weak classifiers trained on those " << nn
+        << " negatives, false alarm " << fa << ". The model with " << k + 1
+        << " stages is saved in " << model_path.string() << " and is valid.";
+      return finish(StopReason::kNegativesExhausted, m.str());
+    }
   }
   std::ostringstream m;
   m << "completed " << cascade.num_stages() << " stages, " << cascade.num_stumps()

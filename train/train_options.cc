@@ -28,6 +28,11 @@ void TrainOptions::Validate() const {
           "must be >= 1");
   Require(tree_depth == 1 || tree_depth == 2, "tree_depth", std::to_string(tree_depth),
           "must be 1 (stumps) or 2 (depth-2 trees)");
+  Require(final_stage_weak >= 0, "final_stage_weak", std::to_string(final_stage_weak), "must be >= 0");
+  Require(final_stage_false_alarm >= 0 && final_stage_false_alarm < 1, "final_stage_false_alarm",
+          std::to_string(final_stage_false_alarm), "must be in [0, 1)");
+  Require(final_stage_min_negatives >= 1, "final_stage_min_negatives",
+          std::to_string(final_stage_min_negatives), "must be >= 1");
   Require(num_negatives >= 1, "num_negatives", std::to_string(num_negatives), "must be >= 1");
   Require(neg_scale_max > 0 && std::isfinite(neg_scale_max), "neg_scale_max",
           std::to_string(neg_scale_max), "must be > 0");
@@ -53,6 +58,9 @@ std::string TrainOptions::Canonical() const {
   // Written only when not the paper's, so that earlier models' provenance and checkpoints
   // keep their exact text.
   if (tree_depth != 1) o << " tree_depth=" << tree_depth;
+  if (final_stage_weak > 0)
+    o << " final_weak=" << final_stage_weak << " final_f=" << final_stage_false_alarm
+      << " final_min_neg=" << final_stage_min_negatives;
   return o.str();
 }
 

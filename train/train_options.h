@@ -31,6 +31,14 @@ struct TrainOptions {
   // Weak classifiers: 1 = the paper's stumps; 2 = depth-2 trees (beyond the paper,
   // docs/TRAINING.md). max_weak_per_stage counts trees.
   int tree_depth = 1;
+  // > 0: when the negatives run out (fewer than num_negatives, at least
+  // final_stage_min_negatives), one final stage is boosted on those left, with up to this
+  // many weak classifiers or until its false alarm is <= final_stage_false_alarm, and
+  // training ends there (beyond the paper: a strong last stage, as soft cascades end).
+  // 0: training ends at the exhausted stage (the paper's).
+  int final_stage_weak = 0;
+  double final_stage_false_alarm = 0.01;
+  int final_stage_min_negatives = 500;
   int num_negatives = 4000;        // negatives per stage (bootstrapped windows)
 
   // Negative windows: every cell-aligned position of every pyramid level of every image and

@@ -126,6 +126,36 @@ TEST(CascadeTrainerTest, StopsWithAValidModelWhenNegativesRunOut) {
   EXPECT_EQ(ck.stages_done, static_cast<int>(k));
 }
 
+// --final-stage-weak: where the plain run stops at stage k + 1, the same run boosts stage
+// k + 1 on the negatives left, with more weak classifiers than the per-stage cap, and ends:
+// its first k stages are the plain run's, bit for bit.
+TEST(CascadeTrainerTest, AFinalStageUsesTheNegativesLeft) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 60, 6, 4);
+  TrainOptions o = FastOptions(set, dir / "plain");
+  o.num_stages = 40;
+  o.num_negatives = 100;
+  const TrainResult plain = TrainCascade(o, LoadTrainingData(o), false);
+  ASSERT_EQ(plain.stop, StopReason::kNegativesExhausted);
+  const size_t k = plain.cascade.num_stages();
+  TrainOptions f = o;
+  f.output_dir = dir / "final";
+  f.final_stage_weak = 3 * o.max_weak_per_stage;
+  f.final_stage_false_alarm = 0.0;
+  f.final_stage_min_negatives = 5;
+  const TrainResult r = TrainCascade(f, LoadTrainingData(f), false);
+  ASSERT_EQ(r.stop, StopReason::kNegativesExhausted) << r.message;
+  ASSERT_EQ(r.cascade.num_stages(), k + 1) << r.message;
+  EXPECT_TRUE(r.cascade.Prefix(k).SameClassifier(plain.cascade));
+  EXPECT_NE(r.message.find("final stage"), std::string::npos) << r.message;
+  EXPECT_LT(r.stages.back().negatives, o.num_negatives);
+  EXPECT_GE(r.stages.back().negatives, 5);
+  EXPECT_LE(r.stages.back().weak, f.final_stage_weak);
+  EXPECT_NE(r.cascade.provenance().options.find("final_weak="), std::string::npos);
+  EXPECT_TRUE(cascade::LoadModel(r.model_path).classical.SameClassifier(r.cascade));
+  EXPECT_TRUE(Checkpoint::Load(f.output_dir).finished);
+}
+
 TEST(CascadeTrainerTest, AcceptanceBoundStopsTraining) {
   const auto dir = lookout::testing::ScratchDir("t");
   const auto set = WriteSyntheticSet(dir / "train", 60, 16, 5);
