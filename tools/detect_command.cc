@@ -15,7 +15,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <climits>
+#include <cstdlib>
 #include <iostream>
+#include <set>
+#include <sstream>
 
 #include "common/atomic_file.h"
 #include "common/image_file.h"
@@ -112,7 +116,7 @@ void Draw(cv::Mat& img, const std::vector<lookout::Detection>& dets) {
 
 LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video or camera") {
   namespace po = lookout::tools::po;
-  std::string input, size, json_path, out_dir;
+  std::string input, size, json_path, out_dir, save_frames;
   int max_frames = 0;
   po::options_description opts("options");
   opts.add_options()
@@ -120,7 +124,10 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
       ("max-frames", po::value(&max_frames)->default_value(0), "stop after N frames [frames] (0: all)")
       ("size", po::value(&size), "WxH: resize frames first [px] (572x434: the paper's size)")
       ("jsonl", po::value(&json_path), "FILE: write JSON lines of detections, one line per frame, as they come ('-': stdout)")
-      ("out", po::value(&out_dir), "DIR: folder for annotated images (or detections.avi for a video)");
+      ("out", po::value(&out_dir), "DIR: folder for annotated images (or detections.avi for a video)")
+      ("save-frames", po::value(&save_frames),
+       "N,M,...: with --out and a video, also write these frames (0-based) as annotated "
+       "frame_NNNNNN.det.png, as docs/DETECTION.md's");
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
@@ -130,6 +137,19 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
           opts, vm, nullptr, {{"json", "jsonl", "JSON lines of detections", nullptr}}))
     return 0;
   if (max_frames < 0) throw UsageError("--max-frames must be >= 0");
+  std::set<int> saved;
+  if (!save_frames.empty()) {
+    if (out_dir.empty()) throw UsageError("--save-frames goes with --out");
+    std::stringstream list(save_frames);
+    for (std::string item; std::getline(list, item, ',');) {
+      char* end = nullptr;
+      const long v = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || v < 0 || v > INT32_MAX)
+        throw UsageError("--save-frames '" + save_frames + "': '" + item +
+                         "' is not a frame number (0-based, comma-separated)");
+      saved.insert(int(v));
+    }
+  }
   int w = 0, h = 0;
   if (!size.empty()) lookout::tools::ParseSize(size, "size", &w, &h);
   lookout::cascade::CascadeRule rule;
@@ -177,6 +197,11 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
             throw std::runtime_error(path + ": cannot open video for writing");
         }
         writer.write(frame);
+        if (saved.count(frames - 1)) {
+          char file[32];
+          std::snprintf(file, sizeof file, "frame_%06d.det.png", frames - 1);
+          lookout::WriteImageAtomically(fs::path(out_dir) / file, frame);
+        }
       } else {
         lookout::WriteImageAtomically(fs::path(out_dir) / (fs::path(name).stem().string() + ".det.png"),
                                       frame);

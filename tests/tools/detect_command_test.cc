@@ -1,6 +1,8 @@
 // `lookout detect` end to end with the shipped model: JSON lines, determinism across
 // threads and runs, the rate line, and errors.
 #include <gtest/gtest.h>
+
+#include <opencv2/videoio.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -159,6 +161,35 @@ TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
   r = testing::RunLookout("detect --model '" + Model().string() + "'" + input + " --rule classical --weighted-score paper");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("classical rule"), std::string::npos) << r.output;
+}
+
+// --save-frames: the chosen frames of a video, annotated, as PNG beside detections.avi;
+// a bad list or no --out is a usage error.
+TEST(DetectCommandTest, SaveFramesWritesTheChosenFramesOfAVideo) {
+  const auto dir = testing::ScratchDir("video");
+  const std::string video = (dir / "v.avi").string();
+  {
+    cv::VideoWriter w(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, {320, 240});
+    ASSERT_TRUE(w.isOpened());
+    cv::RNG rng(4);
+    for (int i = 0; i < 5; ++i) {
+      cv::Mat img(240, 320, CV_8UC3);
+      rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+      w.write(img);
+    }
+  }
+  const std::string args = "detect --model '" + Model().string() + "' --input '" + video +
+                           "' --threads 1 --out '" + (dir / "out").string() + "'";
+  const auto r = testing::RunLookout(args + " --save-frames 1,3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "detections.avi"));
+  EXPECT_FALSE(cv::imread((dir / "out" / "frame_000001.det.png").string()).empty());
+  EXPECT_EQ(cv::imread((dir / "out" / "frame_000003.det.png").string()).size(), cv::Size(320, 240));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "frame_000000.det.png"));
+  const auto bad = testing::RunLookout(args + " --save-frames 1,x");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("'x' is not a frame number"), std::string::npos) << bad.output;
+  EXPECT_EQ(testing::RunLookout("detect --input '" + video + "' --save-frames 1").exit_code, 2);
 }
 
 TEST(DetectCommandTest, BadModelOrInputFailsNamingIt) {
