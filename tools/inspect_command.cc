@@ -28,12 +28,15 @@ void PrintModel(const ordered_json& m) {
   std::cout << "model: " << Value(m["kind"]) << " cascade (model format " << m["format_version"] << "), "
             << m["num_stages"] << " stages, " << m["num_stumps"] << " stumps";
   if (m.contains("omega_max")) std::cout << ", omega_max " << Value(m["omega_max"]);
+  if (m.contains("operating_min_score"))
+    std::cout << ", operating point: score >= " << Value(m["operating_min_score"]);
   std::cout << "\nhog:\n";
   PrintLeaves(m["hog"], "hog");
   std::cout << "  descriptor_size = " << m["descriptor_size"] << "\nstages:\n  stage  stumps  alpha"
             << (m.contains("omega_max") ? "        beta" : "") << "\n";
   for (const auto& s : m["stages"]) {
-    std::printf("  %5d  %6d  %-11s", s["stage"].get<int>(), s["stumps"].get<int>(), Value(s["alpha"]).c_str());
+    std::printf("  %5d  %6d%s  %-11s", s["stage"].get<int>(), s["stumps"].get<int>(),
+                s.contains("trees") ? " trees" : "", Value(s["alpha"]).c_str());
     if (s.contains("beta")) std::printf("  %s", Value(s["beta"]).c_str());
     std::printf("\n");
   }

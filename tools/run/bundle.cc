@@ -258,6 +258,8 @@ ordered_json DescribeModel(const cascade::Model& m) {
   d["num_stages"] = m.classical.num_stages();
   d["num_stumps"] = stumps;
   if (m.weighted) d["omega_max"] = m.weighted->omega_max();
+  if (m.weighted && m.weighted->operating_min_score())
+    d["operating_min_score"] = *m.weighted->operating_min_score();
   d["stages"] = stages;
   const cascade::Provenance& p = m.classical.provenance();
   d["provenance"] = {{"tool", p.tool}, {"created", p.created}, {"data", p.data},
