@@ -40,6 +40,8 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
       ("max-weak", lookout::tools::Defaulted(&o.max_weak_per_stage), "max weak classifiers per stage")
       ("tree-depth", lookout::tools::Defaulted(&o.tree_depth),
        "weak classifiers: 1 = the paper's stumps, 2 = depth-2 trees")
+      ("jitter-positives", lookout::tools::Defaulted(&o.positive_jitter_px),
+       "also the windows shifted by N px left, right, up and down in each crop [px] (0: none)")
       ("final-stage-weak", lookout::tools::Defaulted(&o.final_stage_weak),
        "when the negatives run out, boost one final stage of up to N weak classifiers on those "
        "left and end there (0: end at the exhausted stage, the paper's)")

@@ -28,6 +28,8 @@ void TrainOptions::Validate() const {
           "must be >= 1");
   Require(tree_depth == 1 || tree_depth == 2, "tree_depth", std::to_string(tree_depth),
           "must be 1 (stumps) or 2 (depth-2 trees)");
+  Require(positive_jitter_px >= 0 && positive_jitter_px <= 64, "positive_jitter_px",
+          std::to_string(positive_jitter_px), "must be in [0, 64]");
   Require(final_stage_weak >= 0, "final_stage_weak", std::to_string(final_stage_weak), "must be >= 0");
   Require(final_stage_false_alarm >= 0 && final_stage_false_alarm < 1, "final_stage_false_alarm",
           std::to_string(final_stage_false_alarm), "must be in [0, 1)");
@@ -58,6 +60,7 @@ std::string TrainOptions::Canonical() const {
   // Written only when not the paper's, so that earlier models' provenance and checkpoints
   // keep their exact text.
   if (tree_depth != 1) o << " tree_depth=" << tree_depth;
+  if (positive_jitter_px > 0) o << " jitter_px=" << positive_jitter_px;
   if (final_stage_weak > 0)
     o << " final_weak=" << final_stage_weak << " final_f=" << final_stage_false_alarm
       << " final_min_neg=" << final_stage_min_negatives;

@@ -19,6 +19,9 @@ struct TrainOptions {
   std::filesystem::path pos_list, pos_root;
   std::filesystem::path neg_list, neg_root;
   bool mirror_positives = false;   // add left-right mirrors (INRIA lists already hold them)
+  // > 0: also the windows shifted by this many pixels left, right, up and down in each crop
+  // (beyond the paper; INRIA's crops leave 16 px around the window). 0: the centred one.
+  int positive_jitter_px = 0;
   int num_positives = 0;           // use the first N positives of the list (0: all)
   int min_positives = 100;         // refuse to train on fewer readable positives
 

@@ -84,7 +84,8 @@ std::string TrainingData::Describe(const TrainOptions& o) const {
 
 PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
                                     const std::filesystem::path& root, const hog::HogOptions& ho,
-                                    bool mirror, int max_files, const ProgressCallback& progress) {
+                                    bool mirror, int max_files, const ProgressCallback& progress,
+                                    int jitter_px) {
   const auto entries = datasets::ReadListFile(list, root);
   size_t npos = entries.size();
   if (max_files > 0 && static_cast<size_t>(max_files) < npos) npos = max_files;
@@ -93,7 +94,8 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
   const int D = ho.DescriptorSize();
   out.descriptor_size = D;
   const int per = mirror ? 2 : 1;
-  std::vector<std::vector<float>> desc(npos * per);
+  // Per file and side: the centred window, then the shifted ones that fit.
+  std::vector<std::vector<std::vector<float>>> desc(npos * per);
   std::vector<std::string> errors(npos);
   std::vector<uint64_t> hashes(npos);
   Report(progress, "checking positives", 0, npos);
@@ -107,11 +109,23 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
                   " is smaller than the " + std::to_string(ho.window_width) + "x" +
                   std::to_string(ho.window_height) + " window";
     } else {
-      desc[i * per] = hog.ComputeWindow(d.image, PositiveWindowCorner(d.image.size(), ho));
+      auto windows = [&](const cv::Mat& img, std::vector<std::vector<float>>* out) {
+        const cv::Point c = PositiveWindowCorner(img.size(), ho);
+        out->push_back(hog.ComputeWindow(img, c));
+        if (jitter_px <= 0) return;
+        const cv::Point shifts[4] = {{-jitter_px, 0}, {jitter_px, 0}, {0, -jitter_px}, {0, jitter_px}};
+        for (const cv::Point& s : shifts) {
+          const cv::Point p = c + s;
+          if (p.x >= 0 && p.y >= 0 && p.x + ho.window_width <= img.cols &&
+              p.y + ho.window_height <= img.rows)
+            out->push_back(hog.ComputeWindow(img, p));
+        }
+      };
+      windows(d.image, &desc[i * per]);
       if (mirror) {
         cv::Mat m;
         cv::flip(d.image, m, 1);
-        desc[i * per + 1] = hog.ComputeWindow(m, PositiveWindowCorner(m.size(), ho));
+        windows(m, &desc[i * per + 1]);
       }
     }
   });
@@ -125,13 +139,17 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
     }
     ++out.files;
     for (int m = 0; m < per; ++m) {
-      out.descriptors.insert(out.descriptors.end(), desc[i * per + m].begin(), desc[i * per + m].end());
-      ++out.count;
-      std::vector<float>().swap(desc[i * per + m]);
+      for (const auto& w : desc[i * per + m]) {
+        out.descriptors.insert(out.descriptors.end(), w.begin(), w.end());
+        ++out.count;
+      }
+      std::vector<std::vector<float>>().swap(desc[i * per + m]);
     }
   }
   const int32_t flags[2] = {mirror, static_cast<int32_t>(npos)};
   out.hash = Fnv1a(flags, sizeof flags, h);
+  // Written only when used, so that earlier runs' hashes (and --resume) stay valid.
+  if (jitter_px > 0) out.hash = Fnv1a(&jitter_px, sizeof jitter_px, out.hash);
   return out;
 }
 
@@ -139,7 +157,7 @@ TrainingData LoadTrainingData(const TrainOptions& o, const ProgressCallback& pro
   o.Validate();
   const auto neg_entries = datasets::ReadListFile(o.neg_list, o.neg_root);
   PositiveWindows pw = LoadPositiveWindows(o.pos_list, o.pos_root, o.hog, o.mirror_positives,
-                                           o.num_positives, progress);
+                                           o.num_positives, progress, o.positive_jitter_px);
   TrainingData data;
   data.descriptor_size = pw.descriptor_size;
   data.num_positives = pw.count;

@@ -43,10 +43,13 @@ struct PositiveWindows {
   uint64_t hash = 0;                // FNV-1a over the files' bytes, in list order
 };
 // Uses the first `max_files` entries of the list (0: all). Throws when the list cannot be read.
+// jitter_px > 0 (beyond the paper): also the windows shifted by jitter_px left, right, up
+// and down from the centred one, where they fit in the crop (and so for the mirror); rows
+// per file: centred, then the shifts, then the mirror's.
 PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
                                     const std::filesystem::path& root, const hog::HogOptions& hog,
                                     bool mirror, int max_files = 0,
-                                    const ProgressCallback& progress = {});
+                                    const ProgressCallback& progress = {}, int jitter_px = 0);
 
 // Reads and checks the lists of `options` (in parallel, deterministic). Throws
 // std::runtime_error when a list cannot be read, when fewer than options.min_positives
