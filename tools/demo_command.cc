@@ -55,15 +55,17 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
   const auto model_path = lookout::scoring::FindShippedModel(lookout::tools::kDefaultModelFile);
   const lookout::cascade::Model model = lookout::cascade::LoadModel(model_path);
   // vtest.avi's people are 60-90 px tall at 572x434, below the 128-px window: look for
-  // people from 72 px (the first level is upsampled 1.78x). The classical rule and
-  // OpenCV-style grouping keep the false positives of our Scene-15-trained model down
-  // (docs/DETECTION.md compares the rules on these frames).
+  // people from 72 px (the first level is upsampled 1.78x). The model's own rule and
+  // operating point, and the detector's greedy NMS, as `lookout detect --min-size 72`
+  // (docs/DETECTION.md shows these frames).
   lookout::vision::DetectorOptions options;
   options.min_object_height = 72;
-  options.nms.method = lookout::vision::NmsMethod::kOpenCvGrouping;
-  const lookout::vision::PedestrianDetector detector(
-      std::make_shared<lookout::scoring::CascadeWindowScorer>(model.classical, model_path.stem().string()),
-      options);
+  std::shared_ptr<const lookout::scoring::WindowScorer> scorer;
+  if (model.weighted)
+    scorer = std::make_shared<lookout::scoring::CascadeWindowScorer>(*model.weighted, model_path.stem().string());
+  else
+    scorer = std::make_shared<lookout::scoring::CascadeWindowScorer>(model.classical, model_path.stem().string());
+  const lookout::vision::PedestrianDetector detector(scorer, options);
   cv::VideoCapture cap(video);
   cv::VideoWriter writer;
   const auto avi = (out / "detections.avi").string();
@@ -87,9 +89,9 @@ nlohmann::json DetectStage(const std::string& video, const std::filesystem::path
   }
   if (n == 0) throw std::runtime_error(video + ": no frame");
   std::printf("detect: %d frames of %s at 572x434 with %s: %lld detections, %.1f frames/s "
-              "(1 thread, classical rule, people from 72 px) -> %s\n",
+              "(1 thread, %s rule, people from 72 px) -> %s\n",
               n, video.c_str(), model_path.filename().c_str(), (long long)dets, n / detect_s,
-              avi.c_str());
+              model.weighted ? "weighted" : "classical", avi.c_str());
   return {{"model", model_path.string()}, {"frames", n}, {"detections", dets},
           {"frames_per_second", n / detect_s}, {"video", avi}};
 }

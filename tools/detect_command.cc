@@ -127,7 +127,7 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
       ("out", po::value(&out_dir), "DIR: folder for annotated images (or detections.avi for a video)")
       ("save-frames", po::value(&save_frames),
        "N,M,...: with --out and a video, also write these frames (0-based) as annotated "
-       "frame_NNNNNN.det.png, as docs/DETECTION.md's");
+       "frame_NNNNNN.det.jpg, as docs/DETECTION.md's");
   lookout::tools::AddDetectorFlags(opts);
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(
@@ -199,7 +199,7 @@ LOOKOUT_COMMAND(Detect, "detect", "detect pedestrians in an image, folder, video
         writer.write(frame);
         if (saved.count(frames - 1)) {
           char file[32];
-          std::snprintf(file, sizeof file, "frame_%06d.det.png", frames - 1);
+          std::snprintf(file, sizeof file, "frame_%06d.det.jpg", frames - 1);
           lookout::WriteImageAtomically(fs::path(out_dir) / file, frame);
         }
       } else {

@@ -163,7 +163,7 @@ TEST(DetectCommandTest, WeightedScoreChangesTheRankingNotTheDecisions) {
   EXPECT_NE(r.output.find("classical rule"), std::string::npos) << r.output;
 }
 
-// --save-frames: the chosen frames of a video, annotated, as PNG beside detections.avi;
+// --save-frames: the chosen frames of a video, annotated, as JPEG beside detections.avi;
 // a bad list or no --out is a usage error.
 TEST(DetectCommandTest, SaveFramesWritesTheChosenFramesOfAVideo) {
   const auto dir = testing::ScratchDir("video");
@@ -183,9 +183,9 @@ TEST(DetectCommandTest, SaveFramesWritesTheChosenFramesOfAVideo) {
   const auto r = testing::RunLookout(args + " --save-frames 1,3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "detections.avi"));
-  EXPECT_FALSE(cv::imread((dir / "out" / "frame_000001.det.png").string()).empty());
-  EXPECT_EQ(cv::imread((dir / "out" / "frame_000003.det.png").string()).size(), cv::Size(320, 240));
-  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "frame_000000.det.png"));
+  EXPECT_FALSE(cv::imread((dir / "out" / "frame_000001.det.jpg").string()).empty());
+  EXPECT_EQ(cv::imread((dir / "out" / "frame_000003.det.jpg").string()).size(), cv::Size(320, 240));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "frame_000000.det.jpg"));
   const auto bad = testing::RunLookout(args + " --save-frames 1,x");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("'x' is not a frame number"), std::string::npos) << bad.output;
