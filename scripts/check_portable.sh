@@ -50,7 +50,9 @@ if [ ! -f "$video" ]; then
   echo "check_portable: $video missing (package opencv-doc): no box comparison" >&2
   exit 1
 fi
-args=(detect --input "$video" --max-frames 4 --size 572x434 --threads 1)
+# --min-size 72: vtest's people are below the window at 572x434; upsampled, the default
+# model finds them (docs/DETECTION.md), so there are boxes to compare.
+args=(detect --input "$video" --max-frames 4 --size 572x434 --min-size 72 --threads 1)
 echo "== lookout detect, native ($(LOOKOUT_SIMD= "$build/tools/lookout" version | grep '^SIMD'))"
 "$build/tools/lookout" "${args[@]}" --jsonl "$out/native.jsonl" >/dev/null
 echo "== lookout detect under qemu -cpu $cpu"
@@ -70,5 +72,6 @@ for fa, fb in zip(a, b):
         assert bx == by, f"frame {fa.get('frame')}: box {bx} native, {by} emulated"
         assert abs(x["score"] - y["score"]) < 1e-4, f"score {x['score']} native, {y['score']} emulated"
         boxes += 1
+assert boxes > 0, "no box on these frames: nothing was compared"
 print(f"check_portable: {len(a)} frames, {boxes} boxes: identical boxes native and emulated")
 PY
