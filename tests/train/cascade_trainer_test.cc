@@ -19,6 +19,31 @@ namespace {
 using testing::FastOptions;
 using testing::WriteSyntheticSet;
 
+// Held-out checks of a trained cascade: how many of the set's positive crops it keeps, and
+// how many of every window of its negative images it accepts (of how many).
+int HeldOutPositivesKept(const cascade::ClassicalCascade& c, const testing::SyntheticSet& held,
+                         const hog::HogOptions& ho, int* count) {
+  const auto pos = LoadPositiveWindows(held.pos_list, held.pos_list.parent_path(), ho, false);
+  int kept = 0;
+  for (int i = 0; i < pos.count; ++i) kept += c.Accepts(pos.descriptors.data() + size_t(i) * pos.descriptor_size);
+  *count = pos.count;
+  return kept;
+}
+
+int64_t HeldOutNegativesAccepted(const cascade::ClassicalCascade& c, const testing::SyntheticSet& held,
+                                 const hog::HogOptions& ho, int64_t* windows) {
+  const cascade::CascadeEvaluator ev(c);
+  const hog::HogExtractor hog(ho);
+  int64_t accepted = 0;
+  *windows = 0;
+  for (const auto& e : datasets::ReadListFile(held.neg_list, held.neg_list.parent_path())) {
+    const hog::HogGrid g = hog.Compute(cv::imread(e.path.string(), cv::IMREAD_GRAYSCALE));
+    for (int cy = 0; cy < g.windows_y(); ++cy)
+      for (int cx = 0; cx < g.windows_x(); ++cx, ++*windows) accepted += ev.Evaluate(g, cx, cy).accepted;
+  }
+  return accepted;
+}
+
 TEST(CascadeTrainerTest, SeparatesTheSyntheticClasses) {
   const auto dir = lookout::testing::ScratchDir("t");
   const auto set = WriteSyntheticSet(dir / "train", 80, 40, 1);
@@ -34,18 +59,10 @@ TEST(CascadeTrainerTest, SeparatesTheSyntheticClasses) {
     EXPECT_LE(s.weak, o.max_weak_per_stage);
   }
   // Held-out data: positives kept, negative windows rejected.
-  const auto pos = LoadPositiveWindows(held.pos_list, held.pos_list.parent_path(), o.hog, false);
-  int kept = 0;
-  for (int i = 0; i < pos.count; ++i) kept += r.cascade.Accepts(pos.descriptors.data() + size_t(i) * pos.descriptor_size);
-  EXPECT_GE(kept, 0.9 * pos.count) << StageStatsCsv(r.stages);
-  const cascade::CascadeEvaluator ev(r.cascade);
-  const hog::HogExtractor hog(o.hog);
-  int64_t windows = 0, accepted = 0;
-  for (const auto& e : datasets::ReadListFile(held.neg_list, held.neg_list.parent_path())) {
-    const hog::HogGrid g = hog.Compute(cv::imread(e.path.string(), cv::IMREAD_GRAYSCALE));
-    for (int cy = 0; cy < g.windows_y(); ++cy)
-      for (int cx = 0; cx < g.windows_x(); ++cx, ++windows) accepted += ev.Evaluate(g, cx, cy).accepted;
-  }
+  int count = 0;
+  EXPECT_GE(HeldOutPositivesKept(r.cascade, held, o.hog, &count), 0.9 * count) << StageStatsCsv(r.stages);
+  int64_t windows = 0;
+  const int64_t accepted = HeldOutNegativesAccepted(r.cascade, held, o.hog, &windows);
   EXPECT_LE(accepted, 0.1 * windows) << accepted << " of " << windows;
   // The saved model is the returned one.
   EXPECT_TRUE(cascade::LoadModel(r.model_path).classical.SameClassifier(r.cascade));
@@ -89,22 +106,13 @@ TEST(CascadeTrainerTest, DepthTwoTreesTrainDeterministicallyAndSeparateTheClasse
   // Trees reject faster than stumps: these few images may run out before the third stage.
   ASSERT_GE(ra.cascade.num_stages(), 2u) << ra.message;
   for (const cascade::Stage& st : ra.cascade.stages()) EXPECT_TRUE(st.trees());
-  const auto pos = LoadPositiveWindows(held.pos_list, held.pos_list.parent_path(), a.hog, false);
-  int kept = 0;
-  for (int i = 0; i < pos.count; ++i)
-    kept += ra.cascade.Accepts(pos.descriptors.data() + size_t(i) * pos.descriptor_size);
   // Trees fit these 80 crops more closely than stumps: the held-out bar is 0.8 (measured
   // 0.875-0.9 across builds; the sanitizer build's rounding trains a slightly other model),
   // with the held-out negative windows checked as for stumps.
-  EXPECT_GE(kept, 0.8 * pos.count) << StageStatsCsv(ra.stages);
-  const cascade::CascadeEvaluator ev(ra.cascade);
-  const hog::HogExtractor hog(a.hog);
-  int64_t windows = 0, accepted = 0;
-  for (const auto& e : datasets::ReadListFile(held.neg_list, held.neg_list.parent_path())) {
-    const hog::HogGrid g = hog.Compute(cv::imread(e.path.string(), cv::IMREAD_GRAYSCALE));
-    for (int cy = 0; cy < g.windows_y(); ++cy)
-      for (int cx = 0; cx < g.windows_x(); ++cx, ++windows) accepted += ev.Evaluate(g, cx, cy).accepted;
-  }
+  int count = 0;
+  EXPECT_GE(HeldOutPositivesKept(ra.cascade, held, a.hog, &count), 0.8 * count) << StageStatsCsv(ra.stages);
+  int64_t windows = 0;
+  const int64_t accepted = HeldOutNegativesAccepted(ra.cascade, held, a.hog, &windows);
   EXPECT_LE(accepted, 0.1 * windows) << accepted << " of " << windows;
   const std::string bytes = ReadFile(ra.model_path);
   EXPECT_NE(bytes.find("\nformat 2\n"), std::string::npos);
