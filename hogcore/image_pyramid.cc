@@ -194,6 +194,24 @@ void ImagePyramid::ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) cons
   }
 }
 
+void ImagePyramid::ComputeMirroredLevel(int level, HogGrid* grid, cv::Mat* scratch) const {
+  if (options_.approximate_levels > 0)
+    throw std::logic_error("ImagePyramid::ComputeMirroredLevel: exact levels only (approximate_levels 0)");
+  const double s = scale(level);
+  const cv::Size size = level_size(level);
+  cv::Mat formed;
+  if (size == image_.size()) {
+    formed = image_;
+  } else {
+    // INTER_LINEAR is what the fused kLinear path reads (bit-identical); kArea as above.
+    const int how = options_.interpolation == PyramidInterpolation::kLinear || s >= 1.0
+                        ? cv::INTER_LINEAR : cv::INTER_AREA;
+    cv::resize(image_, formed, size, 0, 0, how);
+  }
+  cv::flip(formed, *scratch, 1);
+  extractor_.Compute(*scratch, grid, {size.width % extractor_.options().cell_size, 0});
+}
+
 void ForEachPyramidLevel(const cv::Mat& image, const HogExtractor& extractor,
                          const PyramidOptions& options,
                          const std::function<void(double, const HogGrid&)>& fn) {

@@ -115,6 +115,12 @@ class ImagePyramid {
   void ComputeLevel(int level, HogGrid* grid, PyramidScratch* scratch) const;
   // The same with a scratch of its own (an approximated level recomputes its exact one).
   void ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) const;
+  // The HOG of the level's left-right mirror (its pixels as ComputeLevel's exact level forms
+  // them, flipped), on the mirrored cell lattice: its origin.x is the level's width modulo
+  // the cell size, so the mirror's window (windows_x() - 1 - cx, cy) shows the level's
+  // window (cx, cy) flipped, and both grids have the same window counts. Exact levels only:
+  // requires approximate_levels == 0 (throws std::logic_error). `scratch` as above.
+  void ComputeMirroredLevel(int level, HogGrid* grid, cv::Mat* scratch) const;
 
  private:
   cv::Mat image_;

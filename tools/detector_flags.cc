@@ -50,6 +50,9 @@ void AddDetectorFlags(po::options_description& options) {
       ("group-threshold", po::value<int>()->default_value(vision::NmsOptions{}.group_threshold),
        "opencv NMS: minimum neighbours of a group")
       ("threads", po::value<int>()->default_value(0), "threads, pyramid levels in parallel (0: all cores)");
+  AddSwitch(d, "mirror-average",
+            "score every window and its left-right mirror, report the mean (both must accept; "
+            "every level exact, twice the scan cost; default: off)");
   options.add(d);
 }
 
@@ -76,6 +79,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   else if (box == "person") o.box = vision::BoxConvention::kPersonInWindow;
   else throw UsageError("--box '" + box + "': expected window or person");
   o.max_candidates = vm["max-candidates"].as<int>();
+  o.mirror_average = vm["mirror-average"].as<bool>();
   if (vm.count("min-score")) o.min_score = vm["min-score"].as<float>();
   const int threads = vm["threads"].as<int>();
   if (threads < 0) throw UsageError("--threads must be >= 0 (0: all cores)");

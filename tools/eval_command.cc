@@ -127,6 +127,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("min-score", po::value<float>(), "image level: drop windows scoring below this")
     ("threads", po::value<int>()->default_value(0), "worker threads (0: all cores)");
   lookout::tools::AddSwitch(opts, "mirror-positives", "window level: also score each crop's mirror (default: off)");
+  lookout::tools::AddSwitch(opts, "mirror-average",
+                            "image level: score every window and its mirror, rank by the mean "
+                            "(every level exact; default: off)");
   lookout::tools::AddSwitch(opts, "quiet", "no progress line (default: off)");
   po::variables_map vm;
   if (!lookout::tools::ParseCommandLine(argc, argv,
@@ -176,7 +179,8 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   out["hog"] = scorer->Hog().ToString();
   out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale},
                     {"approximate_levels", pyramid.approximate_levels},
-                    {"pad_px", vm["pad-px"].as<int>()}};
+                    {"pad_px", vm["pad-px"].as<int>()},
+                    {"mirror_average", vm["mirror-average"].as<bool>()}};
   ds::DetCurve curve;
   ds::DetPlotOptions plot;
   plot.title = vm["title"].as<std::string>();
@@ -245,6 +249,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     d.interpolation = pyramid.interpolation;
     d.approximate_levels = pyramid.approximate_levels;
     d.pad_px = vm["pad-px"].as<int>();
+    d.mirror_average = vm["mirror-average"].as<bool>();
     d.min_score = vm.count("min-score") ? vm["min-score"].as<float>() : -std::numeric_limits<float>::infinity();
     d.max_candidates = 5000;
     d.box = vision::BoxConvention::kPersonInWindow;

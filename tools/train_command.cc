@@ -16,6 +16,7 @@ void PrintRow(const lookout::train::StageStats& s) {
               s.stage, s.weak, s.reached_false_alarm ? " " : "*", s.positives, s.negatives,
               s.hit_rate, s.false_alarm, s.cumulative_hit_rate, (long long)s.windows_scanned,
               s.acceptance_ratio, s.mining_seconds, s.boosting_seconds, s.wall_seconds);
+  if (s.part_negatives > 0) std::printf("      (%d of the negatives are on parts of people)\n", s.part_negatives);
   std::fflush(stdout);
 }
 
@@ -49,6 +50,9 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
        "the final stage stops adding weak classifiers at this false-alarm rate")
       ("final-stage-min-negatives", lookout::tools::Defaulted(&o.final_stage_min_negatives),
        "fewest negatives left for a final stage")
+      ("part-negatives", lookout::tools::Defaulted(&o.part_negative_share),
+       "up to this share of each stage's negatives are windows on a part of a person (head and "
+       "torso, or legs), mined from cuts of the positive crops (0: none, the paper's)")
       ("positives", lookout::tools::Defaulted(&o.num_positives), "use the first N positive files [files] (0: all)")
       ("negatives", lookout::tools::Defaulted(&o.num_negatives), "negative windows per stage [windows]")
       ("neg-scale-max", lookout::tools::Defaulted(&o.neg_scale_max), "largest negative pyramid scale (>1 upsamples)")
@@ -59,6 +63,9 @@ LOOKOUT_COMMAND(Train, "train", "train the Gentle-AdaBoost HOG cascade (bootstra
       ("threads", lookout::tools::Defaulted(&o.threads), "threads (0: all cores)")
       ("checkpoint-pause-ms", lookout::tools::Defaulted(&o.checkpoint_pause_ms), "sleep after each checkpoint (for interruption tests) [ms]");
   lookout::tools::AddSwitch(opts, "mirror-positives", "add left-right mirrors of the positives", &o.mirror_positives);
+  lookout::tools::AddSwitch(opts, "neg-area-shrink",
+                            "shrink negative images with INTER_AREA (as eval's pyramid does; "
+                            "default: INTER_LINEAR, the paper's)", &o.neg_area_shrink);
   lookout::tools::AddSwitch(opts, "mirror-negatives", "mine the mirrored negative images too", &o.mirror_negatives);
   lookout::tools::AddSwitch(opts, "quiet", "no progress bar", &quiet);
   po::variables_map vm;

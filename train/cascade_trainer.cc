@@ -121,6 +121,13 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
   const size_t num_pos_all = data.num_positives;
   auto pos_row = [&](size_t i) { return data.positives.data() + i * D; };
   const NegativeMiner miner(data.negative_images, o);
+  // Windows on parts of people (--part-negatives): their own miner, asked first for their
+  // share; the photographs' miner fills the rest. Both follow the same (seed, stage) order
+  // rules, so a resumed run mines what the uninterrupted one did.
+  const NegativeMiner part_miner(data.part_images, o);
+  const int part_wanted =
+      data.part_images.empty() ? 0
+                               : static_cast<int>(std::lround(o.part_negative_share * o.num_negatives));
 
   auto finish = [&](StopReason why, const std::string& message) {
     ck.finished = true;
@@ -144,19 +151,24 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     for (size_t i = 0; i < num_pos_all; ++i)
       if (cascade.Accepts(pos_row(i))) pos.push_back(pos_row(i));
 
-    const MiningResult mined = miner.Mine(cascade, k, o.num_negatives, ck.expected_acceptance,
-                                          cb.progress);
+    MiningResult parts;
+    if (part_wanted > 0)
+      parts = part_miner.Mine(cascade, k, part_wanted, ck.expected_acceptance, cb.progress);
+    const MiningResult mined = miner.Mine(cascade, k, o.num_negatives - parts.count,
+                                          ck.expected_acceptance, cb.progress);
     const double mining_s = Seconds(stage_start);
+    const int total_negatives = mined.count + parts.count;
     // A final stage on the negatives left (--final-stage-weak): boosted below, then stop.
-    const bool final_stage = mined.count < o.num_negatives && o.final_stage_weak > 0 &&
-                             mined.count >= o.final_stage_min_negatives;
-    if (mined.count < o.num_negatives && !final_stage) {
+    const bool final_stage = total_negatives < o.num_negatives && o.final_stage_weak > 0 &&
+                             total_negatives >= o.final_stage_min_negatives;
+    if (total_negatives < o.num_negatives && !final_stage) {
       std::ostringstream m;
       m << "negatives exhausted at stage " << k + 1 << ": the " << data.negative_images.size()
         << " negative images" << (o.mirror_negatives ? " and their mirrors" : "") << " ("
         << miner.total_windows() << " windows at all positions and scales) supplied only "
-        << mined.windows_accepted << " windows accepted by the " << k << " stages so far, "
-        << o.num_negatives << " needed (scanned " << mined.windows_scanned
+        << mined.windows_accepted << " windows accepted by the " << k << " stages so far"
+        << (parts.count > 0 ? " (and " + std::to_string(parts.count) + " on parts of people)" : "")
+        << ", " << o.num_negatives << " needed (scanned " << mined.windows_scanned
         << ", acceptance ratio " << mined.AcceptanceRatio() << "). The model with " << k
         << " stages is saved in " << model_path.string()
         << " and is valid. To train deeper: add more (and harder) negative images, raise "
@@ -176,9 +188,10 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
 
     // Gentle AdaBoost on this stage's samples (SPEC §4): positives then negatives.
     const auto boost_start = Clock::now();
-    const size_t np = pos.size(), nn = mined.count;
+    const size_t np = pos.size(), nn = static_cast<size_t>(total_negatives);
     std::vector<const float*> samples = pos;
-    for (size_t i = 0; i < nn; ++i) samples.push_back(mined.descriptors.data() + i * D);
+    for (int i = 0; i < mined.count; ++i) samples.push_back(mined.descriptors.data() + size_t(i) * D);
+    for (int i = 0; i < parts.count; ++i) samples.push_back(parts.descriptors.data() + size_t(i) * D);
     StageBooster booster(samples, static_cast<int>(np), D, o.min_hit_rate, o.tree_depth);
     const int max_weak = final_stage ? o.final_stage_weak : o.max_weak_per_stage;
     const double max_fa = final_stage ? o.final_stage_false_alarm : o.max_false_alarm;
@@ -199,6 +212,7 @@ TrainResult TrainCascade(const TrainOptions& o, const TrainingData& data, bool r
     st.reached_false_alarm = fa <= max_fa;
     st.positives = static_cast<int>(np);
     st.negatives = static_cast<int>(nn);
+    st.part_negatives = parts.count;
     size_t hits = 0;
     for (const float* p : pos) hits += stage.Passes(p);
     st.hit_rate = double(hits) / double(np);

@@ -21,7 +21,8 @@ void Checkpoint::Save(const std::filesystem::path& dir) const {
                   {"cumulative_hit_rate", s.cumulative_hit_rate},
                   {"windows_scanned", s.windows_scanned}, {"windows_accepted", s.windows_accepted},
                   {"acceptance_ratio", s.acceptance_ratio}, {"mining_s", s.mining_seconds},
-                  {"boosting_s", s.boosting_seconds}, {"wall_s", s.wall_seconds}});
+                  {"boosting_s", s.boosting_seconds}, {"wall_s", s.wall_seconds},
+                  {"part_negatives", s.part_negatives}});
   const json j = {{"format", 1},
                   {"options", options},
                   {"options_hash", std::to_string(options_hash)},
@@ -81,6 +82,8 @@ Checkpoint Checkpoint::Load(const std::filesystem::path& dir) {
       t.mining_seconds = s.at("mining_s");
       t.boosting_seconds = s.at("boosting_s");
       t.wall_seconds = s.at("wall_s");
+      // Absent from the checkpoints of runs before --part-negatives: none.
+      t.part_negatives = s.contains("part_negatives") ? small(s, "part_negatives") : 0;
       c.stats.push_back(t);
     }
     if (c.stages_done < 0 || static_cast<size_t>(c.stages_done) != c.stats.size())

@@ -111,7 +111,8 @@ MiningResult NegativeMiner::Pass(const cascade::ClassicalCascade& cascade, int s
         img = &s.flipped;
       }
       if (src.size != img->size()) {
-        cv::resize(*img, s.scaled, src.size, 0, 0, cv::INTER_LINEAR);
+        const bool area = options_.neg_area_shrink && src.scale < 1.0;
+        cv::resize(*img, s.scaled, src.size, 0, 0, area ? cv::INTER_AREA : cv::INTER_LINEAR);
         img = &s.scaled;
       }
       extractor.Compute(*img, &s.grid);

@@ -13,7 +13,8 @@ struct StageStats {
   int weak = 0;                    // weak classifiers in the stage
   bool reached_false_alarm = true; // false when the stage stopped at max_weak_per_stage
   int positives = 0;               // the stage's positives (those the earlier stages keep)
-  int negatives = 0;               // the stage's negatives (mined)
+  int negatives = 0;               // the stage's negatives (mined), part negatives included
+  int part_negatives = 0;          // of those, windows on a part of a person (--part-negatives)
   double hit_rate = 0;             // on the stage's positives
   double false_alarm = 0;          // on the stage's negatives
   double cumulative_hit_rate = 0;  // share of all training positives the cascade keeps

@@ -35,6 +35,8 @@ void TrainOptions::Validate() const {
           std::to_string(final_stage_false_alarm), "must be in [0, 1)");
   Require(final_stage_min_negatives >= 1, "final_stage_min_negatives",
           std::to_string(final_stage_min_negatives), "must be >= 1");
+  Require(part_negative_share >= 0 && part_negative_share <= 0.9, "part_negative_share",
+          std::to_string(part_negative_share), "must be in [0, 0.9]");
   Require(num_negatives >= 1, "num_negatives", std::to_string(num_negatives), "must be >= 1");
   Require(neg_scale_max > 0 && std::isfinite(neg_scale_max), "neg_scale_max",
           std::to_string(neg_scale_max), "must be > 0");
@@ -64,6 +66,8 @@ std::string TrainOptions::Canonical() const {
   if (final_stage_weak > 0)
     o << " final_weak=" << final_stage_weak << " final_f=" << final_stage_false_alarm
       << " final_min_neg=" << final_stage_min_negatives;
+  if (neg_area_shrink) o << " neg_area_shrink=1";
+  if (part_negative_share > 0) o << " part_negatives=" << part_negative_share;
   return o.str();
 }
 

@@ -43,6 +43,14 @@ struct TrainOptions {
   double final_stage_false_alarm = 0.01;
   int final_stage_min_negatives = 500;
   int num_negatives = 4000;        // negatives per stage (bootstrapped windows)
+  // > 0 (beyond the paper): up to this share of each stage's negatives are windows on a
+  // part of a person, bootstrapped like the others from images cut out of the positive
+  // crops (the upper and the lower PartNegativeFraction() of the person with the crop's
+  // margin, train/training_data.h) and scanned at the negative scales. No window of a cut
+  // holds the whole person (its person box has IoU < 0.5 with the person's), so they are
+  // true negatives: the windows on a head and torso, or on legs, of a person larger than
+  // the window, which a detector trained on person-free photographs never saw. 0: off.
+  double part_negative_share = 0.0;
 
   // Negative windows: every cell-aligned position of every pyramid level of every image and
   // of its mirror. Levels scale the image by step^j for integer j, from the largest
@@ -51,6 +59,11 @@ struct TrainOptions {
   bool mirror_negatives = true;
   double neg_scale_max = 4.0;
   double neg_scale_step = 1.25;
+  // How a negative image is shrunk to a level below scale 1: false, INTER_LINEAR (the
+  // paper's, and the detector's fused default); true, INTER_AREA, as `lookout eval`'s
+  // pyramid and the window-level protocol form those levels (beyond the paper). Levels
+  // above 1 are INTER_LINEAR either way.
+  bool neg_area_shrink = false;
   // Stop when the cascade so far accepts fewer than this share of the scanned negative
   // windows (0: only stop when the images cannot supply num_negatives windows).
   double min_acceptance_ratio = 0.0;

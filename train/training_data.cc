@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,7 +79,11 @@ std::string TrainingData::Describe(const TrainOptions& o) const {
   s << "positives " << o.pos_list.string() << " (" << positive_files << " files, "
     << num_positives << " windows" << (o.mirror_positives ? " with mirrors" : "")
     << "); negatives " << o.neg_list.string() << " (" << negative_images.size()
-    << " images" << (o.mirror_negatives ? " and their mirrors" : "") << "); skipped "
+    << " images" << (o.mirror_negatives ? " and their mirrors" : "") << ")";
+  if (!part_images.empty())
+    s << "; part negatives: up to " << o.part_negative_share << " of each stage's, from "
+      << part_images.size() << " cuts of the positive crops";
+  s << "; skipped "
     << skipped.size() << "; content hash " << std::hex << hash;
   return s.str();
 }
@@ -85,7 +91,7 @@ std::string TrainingData::Describe(const TrainOptions& o) const {
 PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
                                     const std::filesystem::path& root, const hog::HogOptions& ho,
                                     bool mirror, int max_files, const ProgressCallback& progress,
-                                    int jitter_px) {
+                                    int jitter_px, bool want_parts) {
   const auto entries = datasets::ReadListFile(list, root);
   size_t npos = entries.size();
   if (max_files > 0 && static_cast<size_t>(max_files) < npos) npos = max_files;
@@ -98,6 +104,7 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
   std::vector<std::vector<std::vector<float>>> desc(npos * per);
   std::vector<std::string> errors(npos);
   std::vector<uint64_t> hashes(npos);
+  std::vector<std::vector<cv::Mat>> parts(want_parts ? npos : 0);
   Report(progress, "checking positives", 0, npos);
   tbb::parallel_for(size_t(0), npos, [&](size_t i) {
     Decoded d = Decode(entries[i].path);
@@ -122,6 +129,7 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
         }
       };
       windows(d.image, &desc[i * per]);
+      if (want_parts) parts[i] = PartNegativeImages(d.image, ho);
       if (mirror) {
         cv::Mat m;
         cv::flip(d.image, m, 1);
@@ -138,6 +146,8 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
       continue;
     }
     ++out.files;
+    if (want_parts)
+      for (cv::Mat& c : parts[i]) out.part_images.push_back(std::move(c));
     for (int m = 0; m < per; ++m) {
       for (const auto& w : desc[i * per + m]) {
         out.descriptors.insert(out.descriptors.end(), w.begin(), w.end());
@@ -153,16 +163,31 @@ PositiveWindows LoadPositiveWindows(const std::filesystem::path& list,
   return out;
 }
 
+std::vector<cv::Mat> PartNegativeImages(const cv::Mat& crop, const hog::HogOptions& ho) {
+  const cv::Point corner = PositiveWindowCorner(crop.size(), ho);
+  // The person: the window's middle 0.75 of its height (H96).
+  const double top = corner.y + ho.window_height / 8.0;
+  const double height = 0.75 * ho.window_height;
+  const int upper_end = static_cast<int>(std::floor(top + kPartNegativeFraction * height));
+  const int lower_begin = static_cast<int>(std::ceil(top + (1 - kPartNegativeFraction) * height));
+  std::vector<cv::Mat> cuts;
+  if (upper_end > 0) cuts.push_back(crop.rowRange(0, std::min(upper_end, crop.rows)).clone());
+  if (lower_begin < crop.rows) cuts.push_back(crop.rowRange(std::max(lower_begin, 0), crop.rows).clone());
+  return cuts;
+}
+
 TrainingData LoadTrainingData(const TrainOptions& o, const ProgressCallback& progress) {
   o.Validate();
   const auto neg_entries = datasets::ReadListFile(o.neg_list, o.neg_root);
   PositiveWindows pw = LoadPositiveWindows(o.pos_list, o.pos_root, o.hog, o.mirror_positives,
-                                           o.num_positives, progress, o.positive_jitter_px);
+                                           o.num_positives, progress, o.positive_jitter_px,
+                                           o.part_negative_share > 0);
   TrainingData data;
   data.descriptor_size = pw.descriptor_size;
   data.num_positives = pw.count;
   data.positives = std::move(pw.descriptors);
   data.positive_files = pw.files;
+  data.part_images = std::move(pw.part_images);
   data.skipped = std::move(pw.skipped);
   uint64_t h = pw.hash;
   if (data.num_positives < o.min_positives)

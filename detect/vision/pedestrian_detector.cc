@@ -28,6 +28,12 @@ struct Scratch {
   std::vector<cv::Point> cells;
   std::vector<cascade::WindowResult> results;
   std::vector<float> scores;
+  // mirror_average: the level's mirror, its image, the mirrored windows and their results.
+  hog::HogGrid mirror;
+  cv::Mat mirror_image;
+  std::vector<cv::Point> mirror_cells;
+  std::vector<cascade::WindowResult> mirror_results;
+  std::vector<float> mirror_scores;
 };
 
 // Windows per EvaluateMany batch (whole rows until at least this many): in practice a
@@ -89,7 +95,7 @@ hog::PyramidOptions DetectorOptions::Pyramid(const hog::HogOptions& hog) const {
   p.max_levels = max_levels;
   p.max_object_height = max_object_height;
   p.interpolation = interpolation;
-  p.approximate_levels = hog::CanApproximateLevels(hog) ? approximate_levels : 0;
+  p.approximate_levels = hog::CanApproximateLevels(hog) && !mirror_average ? approximate_levels : 0;
   return p;
 }
 
@@ -167,6 +173,8 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
     const cv::Size size = pyramid.level_size(int(i));
     pyramid.ComputeLevel(int(i), &scratch.grid, &scratch.pyramid);
     const hog::HogGrid& grid = scratch.grid;
+    const bool mirrored = options_.mirror_average;
+    if (mirrored) pyramid.ComputeMirroredLevel(int(i), &scratch.mirror, &scratch.mirror_image);
     const double sx = double(image.cols) / size.width, sy = double(image.rows) / size.height;
     LevelResult& out = results[i];
     out.detections.clear();
@@ -205,6 +213,22 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
           for (int cx = 0; cx < grid.windows_x(); cx += step) cells.emplace_back(cx, cy0);
         res.resize(cells.size());
         cascade->EvaluateMany(grid, cells, res.data());
+        if (mirrored) {
+          // Window (cx, cy) is the mirror's (windows_x - 1 - cx, cy): the mean score, accepted
+          // by both (rejected at the earlier of the two stages where not).
+          auto& mc = scratch.mirror_cells;
+          auto& mr = scratch.mirror_results;
+          mc.clear();
+          for (const cv::Point& c : cells) mc.emplace_back(grid.windows_x() - 1 - c.x, c.y);
+          mr.resize(mc.size());
+          cascade->EvaluateMany(scratch.mirror, mc, mr.data());
+          for (size_t j = 0; j < cells.size(); ++j) {
+            const bool both = res[j].accepted && mr[j].accepted;
+            res[j].score = 0.5f * (res[j].score + mr[j].score);
+            res[j].stages_passed = std::min(res[j].stages_passed, mr[j].stages_passed);
+            res[j].accepted = both;
+          }
+        }
         for (size_t j = 0; j < cells.size(); ++j) {
           const cascade::WindowResult& r = res[j];
           ++out.stats.windows;
@@ -218,9 +242,12 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
       }
     } else {
       scorer_->ScoreWindows(grid, &scratch.scores);
+      if (mirrored) scorer_->ScoreWindows(scratch.mirror, &scratch.mirror_scores);
       for (int cy = 0; cy < grid.windows_y(); cy += step)
         for (int cx = 0; cx < grid.windows_x(); cx += step) {
-          const float v = scratch.scores[size_t(cy) * grid.windows_x() + cx];
+          const size_t row = size_t(cy) * grid.windows_x();
+          float v = scratch.scores[row + cx];
+          if (mirrored) v = 0.5f * (v + scratch.mirror_scores[row + grid.windows_x() - 1 - cx]);
           ++out.stats.windows;
           if (v >= threshold) ++out.stats.accepted;
           if (v >= min_score_) emit(cx, cy, v, 0);

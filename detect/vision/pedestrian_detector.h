@@ -72,6 +72,12 @@ struct DetectorOptions {
   double box_height_fraction = 0.75;  // kPersonInWindow only
   double box_aspect = 0.41;           // kPersonInWindow only
   int threads = 1;             // >= 1
+  // Beyond the paper: every window is also scored on the frame's left-right mirror (the
+  // same window flipped: hog::ImagePyramid::ComputeMirroredLevel), and its score is the
+  // mean of the two; it is accepted when both are. The models learn from mirrored pairs, so
+  // this averages two looks of one classifier at twice the scan cost. Every level is then
+  // scanned exactly (approximate_levels is not used). Off by default.
+  bool mirror_average = false;
   // Measure the thread CPU time of each phase into DetectionStats (two clock reads per
   // level and phase; off by default).
   bool measure_phases = false;

@@ -176,6 +176,38 @@ TEST(CascadeTrainerTest, AFinalStageUsesTheNegativesLeft) {
   EXPECT_TRUE(Checkpoint::Load(f.output_dir).finished);
 }
 
+// --part-negatives: each stage takes its share of windows on parts of the positives (while
+// they last) and the photographs the rest; the run is deterministic, says so in its
+// provenance and stage table, and a run without it mines none.
+TEST(CascadeTrainerTest, PartNegativesTakeTheirShareOfEachStage) {
+  const auto dir = lookout::testing::ScratchDir("t");
+  const auto set = WriteSyntheticSet(dir / "train", 60, 10, 7);
+  TrainOptions o = FastOptions(set, dir / "a");
+  o.num_stages = 2;
+  o.neg_scale_max = 2.0;  // the 64x128 crops' cuts hold a window from 1.55 up
+  o.part_negative_share = 0.3;
+  const TrainingData data = LoadTrainingData(o);
+  ASSERT_EQ(data.part_images.size(), 2u * 60);
+  const TrainResult r = TrainCascade(o, data, false);
+  ASSERT_EQ(r.stages.size(), 2u) << r.message;
+  EXPECT_EQ(r.stages[0].part_negatives, 30);
+  EXPECT_EQ(r.stages[0].negatives, o.num_negatives);
+  EXPECT_GT(r.stages[1].part_negatives, 0);
+  EXPECT_LE(r.stages[1].part_negatives, 30);
+  EXPECT_NE(r.cascade.provenance().options.find(" part_negatives=0."), std::string::npos);
+  EXPECT_NE(ReadFile(o.output_dir / "stages.csv").find(",part_negatives\n"), std::string::npos);
+  EXPECT_EQ(Checkpoint::Load(o.output_dir).stats, r.stages);
+  TrainOptions again = o;
+  again.output_dir = dir / "b";
+  EXPECT_TRUE(TrainCascade(again, LoadTrainingData(again), false).cascade.SameClassifier(r.cascade));
+  TrainOptions none = o;
+  none.output_dir = dir / "c";
+  none.part_negative_share = 0;
+  const TrainResult n = TrainCascade(none, LoadTrainingData(none), false);
+  EXPECT_EQ(n.stages[0].part_negatives, 0);
+  EXPECT_FALSE(n.cascade.SameClassifier(r.cascade));
+}
+
 TEST(CascadeTrainerTest, AcceptanceBoundStopsTraining) {
   const auto dir = lookout::testing::ScratchDir("t");
   const auto set = WriteSyntheticSet(dir / "train", 60, 16, 5);

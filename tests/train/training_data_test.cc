@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "hogcore/hog_extractor.h"
@@ -43,6 +45,58 @@ TEST(TrainingDataTest, JitteredPositivesAreTheShiftedWindowsThatFit) {
   EXPECT_NE(j8.hash, plain.hash);
   EXPECT_EQ(LoadPositiveWindows(dir / "pos.lst", dir, ho, false, 0, {}, 20).count, 1);
   EXPECT_EQ(LoadPositiveWindows(dir / "pos.lst", dir, ho, true, 0, {}, 8).count, 10);
+}
+
+// Part negatives (--part-negatives): a 96x160 crop gives two cuts, the rows above 70 % of
+// the person (head and torso) and those below 30 % of it (legs), each the crop's own
+// pixels. No window the miner scans in them (every cell-aligned position at every scale
+// step^j <= 4 that holds a window) has a person box with an IoU of 0.5 or more with the
+// person's (Caltech-standardised widths, as the image-level protocol matches), and some
+// overlap it well: they are windows on parts of the person, not on the background.
+TEST(TrainingDataTest, PartNegativesAreCutsWhoseWindowsNeverHoldThePerson) {
+  const hog::HogOptions ho;
+  cv::Mat crop(160, 96, CV_8UC3);
+  cv::RNG rng(9);
+  rng.fill(crop, cv::RNG::UNIFORM, 0, 256);
+  const std::vector<cv::Mat> cuts = PartNegativeImages(crop, ho);
+  ASSERT_EQ(cuts.size(), 2u);
+  // The person: rows 32..128 of the crop (window at (16, 16), its middle 0.75).
+  EXPECT_EQ(cuts[0].size(), cv::Size(96, 99));   // rows 0 .. 32 + 0.7 * 96
+  EXPECT_EQ(cuts[1].size(), cv::Size(96, 99));   // rows 32 + 0.3 * 96 .. 160
+  EXPECT_EQ(cv::norm(cuts[0], crop.rowRange(0, 99), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(cuts[1], crop.rowRange(61, 160), cv::NORM_INF), 0.0);
+  auto iou = [](cv::Rect2d a, cv::Rect2d b) { return (a & b).area() / (a | b).area(); };
+  auto person_box = [](double x, double y, double w, double h) {  // of a window, standardised
+    const double ph = 0.75 * h, pw = 0.41 * ph;
+    return cv::Rect2d(x + (w - pw) / 2, y + h / 8, pw, ph);
+  };
+  const cv::Rect2d person = person_box(16, 16, 64, 128);
+  const int offset[2] = {0, 61};
+  for (int c = 0; c < 2; ++c) {
+    double best = 0;
+    int windows = 0;
+    for (int j = 0; std::pow(1.1, j) <= 4.0; ++j) {
+      const double s = std::pow(1.1, j);
+      const int w = int(std::lround(cuts[c].cols * s)), h = int(std::lround(cuts[c].rows * s));
+      for (int y = 0; y + 128 <= h; y += 8)
+        for (int x = 0; x + 64 <= w; x += 8, ++windows) {
+          const double o = iou(person_box(x / s, offset[c] + y / s, 64 / s, 128 / s), person);
+          EXPECT_LT(o, 0.5) << "cut " << c << " scale " << s << " at " << x << "," << y;
+          best = std::max(best, o);
+        }
+    }
+    EXPECT_GT(windows, 100) << c;
+    EXPECT_GT(best, 0.3) << c;
+  }
+  // Loaded with the positives on request: two cuts per usable file, none otherwise.
+  const auto dir = lookout::testing::ScratchDir("parts");
+  cv::imwrite((dir / "a.png").string(), crop);
+  cv::imwrite((dir / "b.png").string(), crop(cv::Rect(0, 0, 40, 40)));  // too small: skipped
+  std::ofstream(dir / "pos.lst") << "a.png\nb.png\n";
+  const auto with = LoadPositiveWindows(dir / "pos.lst", dir, ho, false, 0, {}, 0, true);
+  EXPECT_EQ(with.part_images.size(), 2u);
+  EXPECT_EQ(with.skipped.size(), 1u);
+  EXPECT_TRUE(LoadPositiveWindows(dir / "pos.lst", dir, ho, false).part_images.empty());
 }
 
 }  // namespace

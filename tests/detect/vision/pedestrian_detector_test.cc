@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include <opencv2/videoio.hpp>
@@ -194,6 +195,49 @@ TEST(PedestrianDetectorTest, AScoreFloorBelowTheThresholdReportsRejectedWindowsW
   const auto best = PedestrianDetector(scorer, o).Detect(scene);
   ASSERT_EQ(best.size(), 7u);
   EXPECT_EQ(best.back().score, scores[scores.size() - 7]);
+}
+
+// mirror_average: each window's score is the mean of its own and its mirror's, the mirror
+// read on the flipped frame's lattice. With a width that is no multiple of the cell (405),
+// the flipped frame's lattice starts at 405 mod 8 = 5: the plain detector on the flipped
+// frame without its first 5 columns has those windows on its own lattice, so the expected
+// scores come from two plain scans (windows whose mirror touches that crop's left edge,
+// where the crop changes the gradient, are left out). Every level is then exact.
+TEST(PedestrianDetectorTest, MirrorAverageScoresAreTheMeanOfAWindowAndItsMirror) {
+  cv::Mat scene = Scene(11);
+  cv::copyMakeBorder(scene, scene, 0, 0, 0, 5, cv::BORDER_REFLECT);
+  ASSERT_EQ(scene.cols, 405);
+  const auto scorer = Scorer(MedianCascade(scene, 1234));
+  DetectorOptions o;
+  o.nms.method = NmsMethod::kNone;
+  o.max_levels = 1;
+  o.min_score = -1.f;
+  cv::Mat flipped;
+  cv::flip(scene, flipped, 1);
+  const cv::Mat crop = flipped.colRange(5, 405).clone();
+  auto by_corner = [&](const cv::Mat& img) {
+    std::map<std::pair<int, int>, float> m;
+    for (const Detection& d : PedestrianDetector(scorer, o).Detect(img))
+      m[{int(std::lround(d.window.x)), int(std::lround(d.window.y))}] = d.score;
+    return m;
+  };
+  const auto plain = by_corner(scene), mirror_plain = by_corner(crop);
+  o.mirror_average = true;
+  EXPECT_EQ(o.Pyramid(hog::HogOptions{}).approximate_levels, 0);
+  const auto mean = by_corner(scene);
+  ASSERT_EQ(mean.size(), plain.size());
+  int checked = 0, differ = 0;
+  for (const auto& [corner, score] : mean) {
+    const int x = corner.first, y = corner.second;
+    const int mx = 405 - x - 64 - 5;  // the mirror's corner in the crop
+    if (mx == 0) continue;
+    ASSERT_TRUE(plain.count(corner) && mirror_plain.count({mx, y})) << x << "," << y;
+    EXPECT_EQ(score, 0.5f * (plain.at(corner) + mirror_plain.at({mx, y}))) << x << "," << y;
+    differ += score != plain.at(corner);
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+  EXPECT_GT(differ, checked / 4);  // the mirror changes many windows' scores
 }
 
 // A weighted model's operating point is the detector's default floor: only windows scoring
