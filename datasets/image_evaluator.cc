@@ -19,6 +19,9 @@ void ImageEvalOptions::Validate() const {
   if (!(aspect >= 0 && aspect <= 4))
     throw std::invalid_argument("image evaluation option aspect = " + std::to_string(aspect) +
                                 ": must be in [0, 4] (0: off)");
+  if (!(min_height >= 0 && std::isfinite(min_height)))
+    throw std::invalid_argument("image evaluation option min_height = " +
+                                std::to_string(min_height) + ": must be >= 0 (0: off)");
 }
 
 cv::Rect2d StandardiseAspect(const cv::Rect2d& b, double aspect) {
@@ -30,8 +33,9 @@ cv::Rect2d StandardiseAspect(const cv::Rect2d& b, double aspect) {
 std::vector<int> MatchDetections(const AnnotatedImage& truth,
                                  const std::vector<Detection>& detections,
                                  const ImageEvalOptions& o) {
-  std::vector<cv::Rect2d> gt;
-  for (const auto& b : truth.boxes) gt.push_back(StandardiseAspect(b, o.aspect));
+  std::vector<cv::Rect2d> gt, ignore = truth.ignore;
+  for (const auto& b : truth.boxes)
+    (b.height >= o.min_height ? gt : ignore).push_back(StandardiseAspect(b, o.aspect));
   std::vector<size_t> order(detections.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
@@ -60,7 +64,7 @@ std::vector<int> MatchDetections(const AnnotatedImage& truth,
     }
     // Ignore regions may absorb any number of detections; their overlap is measured on
     // the detection's own area, since a region may be far larger than a person.
-    for (const auto& r : truth.ignore) {
+    for (const auto& r : ignore) {
       if (box.area() <= 0) break;
       if ((box & r).area() / box.area() >= o.iou_threshold) {
         label[d] = -1;
@@ -87,7 +91,7 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
   };
   std::vector<Scored> all;
   for (size_t i = 0; i < truth.size(); ++i) {
-    r.ground_truth += int64_t(truth[i].boxes.size());
+    for (const auto& b : truth[i].boxes) r.ground_truth += b.height >= o.min_height;
     const auto labels = MatchDetections(truth[i], detections[i], o);
     for (size_t d = 0; d < labels.size(); ++d) {
       all.push_back({detections[i][d].score, labels[d]});

@@ -27,6 +27,10 @@ namespace lookout::datasets {
 struct ImageEvalOptions {
   double iou_threshold = 0.5;
   double aspect = 0.41;  // standardised width / height; 0 leaves boxes as they are
+  // People shorter than this [px] are not counted: each becomes an ignore region (its
+  // standardised box), as Caltech's "reasonable" setting (50) turns people outside its
+  // height range into ignored ground truth. 0: every person counts.
+  double min_height = 0;
   void Validate() const;
 };
 
@@ -39,7 +43,7 @@ std::vector<int> MatchDetections(const AnnotatedImage& truth,
 struct ImageEvalResult {
   std::string scorer;
   int images = 0;                   // images evaluated
-  int64_t ground_truth = 0;         // people (not ignore regions) in them
+  int64_t ground_truth = 0;         // people counted (not ignore regions, none under min_height)
   int64_t detections = 0;           // all detections, ignored included
   int64_t true_positives = 0;       // at the lowest threshold
   int64_t false_positives = 0;

@@ -121,6 +121,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("approximate-levels", po::value<int>()->default_value(0),
      "approximated feature pyramid: after each exact level this many levels resample its HOG "
      "cells (0: exact; docs/BENCHMARKS.md)")
+    ("min-height", po::value<double>()->default_value(50),
+     "image level: people shorter than this [px] are ignored, neither found nor missed "
+     "(Caltech's reasonable subset: 50; 0: every person counts)")
     ("nms-iou", po::value<double>()->default_value(0.5), "image level: NMS overlap")
     ("nms-min-overlap", po::value<double>()->default_value(0),
      "image level: NMS also suppresses above this intersection over the smaller box (0: off)")
@@ -262,9 +265,16 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     } catch (const std::invalid_argument& e) {
       throw lookout::tools::UsageError(e.what());
     }
+    ds::ImageEvalOptions protocol;
+    protocol.min_height = vm["min-height"].as<double>();
+    try {
+      protocol.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw lookout::tools::UsageError(std::string("--min-height: ") + e.what());
+    }
     const auto r = ds::EvaluateImages(
-        scorer->Name(), [&](const cv::Mat& image) { return detector->Detect(image); }, truth, {},
-        console.Callback());
+        scorer->Name(), [&](const cv::Mat& image) { return detector->Detect(image); }, truth,
+        protocol, console.Callback());
     console.Finish();
     skipped = problems;
     skipped.insert(skipped.end(), r.skipped.begin(), r.skipped.end());
@@ -272,6 +282,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     out["level"] = "image";
     out["images"] = r.images;
     out["positives"] = r.ground_truth;
+    out["min_height"] = protocol.min_height;
     out["detections"] = r.detections;
     out["true_positives"] = r.true_positives;
     out["false_positives"] = r.false_positives;

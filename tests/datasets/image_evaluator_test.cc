@@ -74,6 +74,30 @@ TEST(ImageEvaluatorTest, IgnoreRegionAbsorbsManyDetectionsButPeopleComeFirst) {
   EXPECT_EQ(MatchDetections(t, d, {}), (std::vector<int>{1, -1, -1, 0}));
 }
 
+// min_height (Caltech's reasonable subset): a person shorter than it is neither found nor
+// missed: it leaves the count, and detections on it are ignored (as an ignore region's,
+// any number of them, measured on the detection's area) unless a counted person takes
+// them first; without min_height it is a person like the others.
+TEST(ImageEvaluatorTest, PeopleUnderTheMinimumHeightAreIgnoredNotCounted) {
+  AnnotatedImage t;
+  t.boxes = {{0, 0, 41, 100}, {300, 0, 16, 40}};  // a person, and one 40 px tall
+  const std::vector<Detection> d = {{{300, 0, 16, 40}, 3},   // on the small one
+                                    {{302, 2, 16, 36}, 2},   // again
+                                    {{0, 0, 41, 100}, 1},    // on the person
+                                    {{600, 0, 41, 100}, 0}}; // background
+  ImageEvalOptions reasonable;
+  reasonable.min_height = 50;
+  EXPECT_EQ(MatchDetections(t, d, reasonable), (std::vector<int>{-1, -1, 1, 0}));
+  EXPECT_EQ(MatchDetections(t, d, {}), (std::vector<int>{1, 0, 1, 0}));
+  const auto r = EvaluateDetections({t}, {d}, reasonable);
+  EXPECT_EQ(r.ground_truth, 1);
+  EXPECT_EQ(r.true_positives, 1);
+  EXPECT_EQ(r.ignored_detections, 2);
+  EXPECT_EQ(EvaluateDetections({t}, {d}, {}).ground_truth, 2);
+  reasonable.min_height = -1;
+  EXPECT_THROW(reasonable.Validate(), std::invalid_argument);
+}
+
 TEST(ImageEvaluatorTest, NoDetectionsMeansMissRateOne) {
   const std::vector<AnnotatedImage> truth = {{{}, {{0, 0, 41, 100}}, {}, ""}};
   const auto r = EvaluateDetections(truth, {{}}, {});
