@@ -121,6 +121,9 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     ("approximate-levels", po::value<int>()->default_value(0),
      "approximated feature pyramid: after each exact level this many levels resample its HOG "
      "cells (0: exact; docs/BENCHMARKS.md)")
+    ("interpolation", po::value<std::string>()->default_value("area"),
+     "pyramid levels: area (INTER_AREA when shrinking, the protocol's) | linear (bilinear, "
+     "`lookout detect`'s fused default)")
     ("min-height", po::value<double>()->default_value(50),
      "image level: people shorter than this [px] are ignored, neither found nor missed "
      "(Caltech's reasonable subset: 50; 0: every person counts)")
@@ -163,6 +166,10 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);
   pyramid.first_scale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
   pyramid.approximate_levels = vm["approximate-levels"].as<int>();
+  const std::string interpolation = vm["interpolation"].as<std::string>();
+  if (interpolation == "linear") pyramid.interpolation = lookout::hog::PyramidInterpolation::kLinear;
+  else if (interpolation != "area")
+    throw lookout::tools::UsageError("--interpolation '" + interpolation + "': expected area or linear");
   try {
     pyramid.Validate();
   } catch (const std::invalid_argument& e) {
@@ -182,6 +189,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   out["hog"] = scorer->Hog().ToString();
   out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale},
                     {"approximate_levels", pyramid.approximate_levels},
+                    {"interpolation", interpolation},
                     {"pad_px", vm["pad-px"].as<int>()},
                     {"mirror_average", vm["mirror-average"].as<bool>()}};
   ds::DetCurve curve;

@@ -128,6 +128,12 @@ TEST(EvalCommandTest, ImageLevelOnAnnotationFile) {
   for (const char* k : {"1e-2", "1e-1", "1"}) EXPECT_TRUE(j["miss_rate_at_fppi"].contains(k)) << k;
   EXPECT_EQ(j["miss_rate_at_fppi"]["1"], ref[8][1]);
   EXPECT_EQ(j["miss_rate_at_fppi"]["1e-2"], ref[0][1]);
+  EXPECT_EQ(j["min_height"], 50);  // the reasonable subset by default
+  EXPECT_EQ(j["pyramid"]["interpolation"], "area");
+  const auto bad = testing::RunLookout("eval --peer opencv-default --annotations " +
+                                       (d / "a.csv").string() + " --interpolation cubic --quiet");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("--interpolation 'cubic'"), std::string::npos) << bad.output;
   // The same ground truth as a PASCAL v1 list (boxes counted from (1, 1), as Penn-Fudan's)
   // gives the same evaluation.
   std::ofstream(d / "a.txt") << "Image filename : \"a.png\"\n# Top left pixel co-ordinates : (1, 1)\n"
