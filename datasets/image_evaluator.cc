@@ -24,6 +24,15 @@ void ImageEvalOptions::Validate() const {
                                 std::to_string(min_height) + ": must be >= 0 (0: off)");
 }
 
+namespace {
+
+// Whether an annotated person counts (is found or missed) rather than being ignored.
+bool Counted(const cv::Rect2d& person, const ImageEvalOptions& o) {
+  return person.height >= o.min_height;
+}
+
+}  // namespace
+
 cv::Rect2d StandardiseAspect(const cv::Rect2d& b, double aspect) {
   if (aspect <= 0) return b;
   const double w = aspect * b.height;
@@ -35,7 +44,7 @@ std::vector<int> MatchDetections(const AnnotatedImage& truth,
                                  const ImageEvalOptions& o) {
   std::vector<cv::Rect2d> gt, ignore = truth.ignore;
   for (const auto& b : truth.boxes)
-    (b.height >= o.min_height ? gt : ignore).push_back(StandardiseAspect(b, o.aspect));
+    (Counted(b, o) ? gt : ignore).push_back(StandardiseAspect(b, o.aspect));
   std::vector<size_t> order(detections.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
@@ -91,7 +100,7 @@ ImageEvalResult EvaluateDetections(const std::vector<AnnotatedImage>& truth,
   };
   std::vector<Scored> all;
   for (size_t i = 0; i < truth.size(); ++i) {
-    for (const auto& b : truth[i].boxes) r.ground_truth += b.height >= o.min_height;
+    for (const auto& b : truth[i].boxes) r.ground_truth += Counted(b, o);
     const auto labels = MatchDetections(truth[i], detections[i], o);
     for (size_t d = 0; d < labels.size(); ++d) {
       all.push_back({detections[i][d].score, labels[d]});

@@ -180,7 +180,6 @@ void ImagePyramid::ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) cons
     ComputeLevel(level, grid, &own);
     return;
   }
-  const double s = scale(level);
   const cv::Size size = level_size(level);
   if (size == image_.size()) {
     extractor_.Compute(image_, grid);
@@ -189,25 +188,24 @@ void ImagePyramid::ComputeLevel(int level, HogGrid* grid, cv::Mat* scratch) cons
     // planes (bit-identical), which saves writing and re-reading every level's pixels.
     extractor_.ComputeResized(planar_, size, grid);
   } else {
-    cv::resize(image_, *scratch, size, 0, 0, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    FormLevel(level, scratch);
     extractor_.Compute(*scratch, grid);
   }
+}
+
+void ImagePyramid::FormLevel(int level, cv::Mat* out) const {
+  const bool area = options_.interpolation == PyramidInterpolation::kAreaWhenShrinking &&
+                    scale(level) < 1.0;
+  cv::resize(image_, *out, level_size(level), 0, 0, area ? cv::INTER_AREA : cv::INTER_LINEAR);
 }
 
 void ImagePyramid::ComputeMirroredLevel(int level, HogGrid* grid, cv::Mat* scratch) const {
   if (options_.approximate_levels > 0)
     throw std::logic_error("ImagePyramid::ComputeMirroredLevel: exact levels only (approximate_levels 0)");
-  const double s = scale(level);
   const cv::Size size = level_size(level);
   cv::Mat formed;
-  if (size == image_.size()) {
-    formed = image_;
-  } else {
-    // INTER_LINEAR is what the fused kLinear path reads (bit-identical); kArea as above.
-    const int how = options_.interpolation == PyramidInterpolation::kLinear || s >= 1.0
-                        ? cv::INTER_LINEAR : cv::INTER_AREA;
-    cv::resize(image_, formed, size, 0, 0, how);
-  }
+  if (size == image_.size()) formed = image_;
+  else FormLevel(level, &formed);
   cv::flip(formed, *scratch, 1);
   extractor_.Compute(*scratch, grid, {size.width % extractor_.options().cell_size, 0});
 }

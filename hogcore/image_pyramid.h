@@ -129,6 +129,10 @@ class ImagePyramid {
   std::vector<double> scales_;
   // The raw cells of exact level `level` into scratch->exact.
   void ExactCells(int level, PyramidScratch* scratch) const;
+  // The pixels of level `level` (not the image's own size) as cv::resize forms them:
+  // INTER_AREA when kAreaWhenShrinking shrinks, else INTER_LINEAR (what the fused kLinear
+  // path reads, bit-identical).
+  void FormLevel(int level, cv::Mat* out) const;
 
   PlanarImage planar_;  // kLinear: the image's planes, read by every level
   uint64_t id_ = 0;     // unique per pyramid (PyramidScratch's key)

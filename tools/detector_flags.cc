@@ -61,6 +61,13 @@ std::string ModelPath(const po::variables_map& vm) {
   return scoring::FindShippedModel(kDefaultModelFile).string();
 }
 
+hog::PyramidInterpolation ParseInterpolationFlag(const po::variables_map& vm) {
+  const std::string interpolation = vm["interpolation"].as<std::string>();
+  if (interpolation == "linear") return hog::PyramidInterpolation::kLinear;
+  if (interpolation == "area") return hog::PyramidInterpolation::kAreaWhenShrinking;
+  throw UsageError("--interpolation '" + interpolation + "': expected linear or area");
+}
+
 vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   vision::DetectorOptions o;
   o.scale_step = vm["scale-step"].as<double>();
@@ -70,10 +77,7 @@ vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm) {
   o.first_scale = vm["first-scale"].as<double>();
   o.approximate_levels = vm["approximate-levels"].as<int>();
   o.pad_px = vm["pad-px"].as<int>();
-  const std::string interpolation = vm["interpolation"].as<std::string>();
-  if (interpolation == "linear") o.interpolation = hog::PyramidInterpolation::kLinear;
-  else if (interpolation == "area") o.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
-  else throw UsageError("--interpolation '" + interpolation + "': expected linear or area");
+  o.interpolation = ParseInterpolationFlag(vm);
   const std::string box = vm["box"].as<std::string>();
   if (box == "window") o.box = vision::BoxConvention::kWindow;
   else if (box == "person") o.box = vision::BoxConvention::kPersonInWindow;

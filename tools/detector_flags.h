@@ -26,6 +26,10 @@ std::string ModelPath(const po::variables_map& vm);
 // validated when a detector is built).
 vision::DetectorOptions DetectorOptionsFromFlags(const po::variables_map& vm);
 
+// --interpolation as given: "linear" or "area" (anything else: UsageError naming it);
+// also for `eval`, whose default is "area".
+hog::PyramidInterpolation ParseInterpolationFlag(const po::variables_map& vm);
+
 // --weighted-score as given (bad name: UsageError naming it); also for `eval`, whose
 // cascade adapter takes the score before it knows whether the model is weighted.
 cascade::WeightedScore ParseWeightedScoreFlag(const po::variables_map& vm);

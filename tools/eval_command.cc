@@ -166,10 +166,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);
   pyramid.first_scale = vm.count("max-upscale") ? vm["max-upscale"].as<double>() : (window_level ? 2.0 : 1.0);
   pyramid.approximate_levels = vm["approximate-levels"].as<int>();
-  const std::string interpolation = vm["interpolation"].as<std::string>();
-  if (interpolation == "linear") pyramid.interpolation = lookout::hog::PyramidInterpolation::kLinear;
-  else if (interpolation != "area")
-    throw lookout::tools::UsageError("--interpolation '" + interpolation + "': expected area or linear");
+  pyramid.interpolation = lookout::tools::ParseInterpolationFlag(vm);
   try {
     pyramid.Validate();
   } catch (const std::invalid_argument& e) {
@@ -189,7 +186,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
   out["hog"] = scorer->Hog().ToString();
   out["pyramid"] = {{"scale_step", pyramid.scale_step}, {"max_upscale", pyramid.first_scale},
                     {"approximate_levels", pyramid.approximate_levels},
-                    {"interpolation", interpolation},
+                    {"interpolation", vm["interpolation"].as<std::string>()},
                     {"pad_px", vm["pad-px"].as<int>()},
                     {"mirror_average", vm["mirror-average"].as<bool>()}};
   ds::DetCurve curve;

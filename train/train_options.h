@@ -45,8 +45,8 @@ struct TrainOptions {
   int num_negatives = 4000;        // negatives per stage (bootstrapped windows)
   // > 0 (beyond the paper): up to this share of each stage's negatives are windows on a
   // part of a person, bootstrapped like the others from images cut out of the positive
-  // crops (the upper and the lower PartNegativeFraction() of the person with the crop's
-  // margin, train/training_data.h) and scanned at the negative scales. No window of a cut
+  // crops (the upper and the lower kPartNegativeFraction of the person with the crop's
+  // margin: PartNegativeImages, train/training_data.h) and scanned at the negative scales. No window of a cut
   // holds the whole person (its person box has IoU < 0.5 with the person's), so they are
   // true negatives: the windows on a head and torso, or on legs, of a person larger than
   // the window, which a detector trained on person-free photographs never saw. 0: off.
