@@ -102,6 +102,10 @@ class CascadeEvaluator {
   void EvaluateAll(const hog::HogGrid& grid, std::vector<float>* scores,
                    std::vector<int16_t>* stages_passed = nullptr) const;
 
+  // Weighted rule: the range (max - min) of the signed sum sum_l r_l over every window, which
+  // maps accepted windows' sums affinely onto [L - 0.5, L] (0 for the classical rule).
+  float signed_range() const { return signed_scale_ > 0.f ? 1.f / signed_scale_ : 0.f; }
+
   // The stage-ordered score from the stopping stage and its margin (see above).
   static float StageOrderedScore(int stop_stage, float margin);
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "hogcore/window_channels.h"
 
 namespace lookout::cascade {
 namespace {
@@ -33,19 +34,21 @@ json HogToJson(const hog::HogOptions& h) {
               {"l2hys_clip", h.l2hys_clip}};
 }
 
+json StageToJson(const Stage& s) {
+  json stumps = json::array();
+  for (const Stump& t : s.stumps()) stumps.push_back(json::array({t.feature, t.threshold, t.v1, t.v2}));
+  json st{{"alpha", s.alpha()}, {"stumps", std::move(stumps)}};
+  if (s.trees()) {
+    json splits = json::array();
+    for (const Split& t : s.splits()) splits.push_back(json::array({t.feature, t.threshold}));
+    st["splits"] = std::move(splits);
+  }
+  return st;
+}
+
 json PayloadOf(const ClassicalCascade& c) {
   json stages = json::array();
-  for (const Stage& s : c.stages()) {
-    json stumps = json::array();
-    for (const Stump& t : s.stumps()) stumps.push_back(json::array({t.feature, t.threshold, t.v1, t.v2}));
-    json st{{"alpha", s.alpha()}, {"stumps", std::move(stumps)}};
-    if (s.trees()) {
-      json splits = json::array();
-      for (const Split& t : s.splits()) splits.push_back(json::array({t.feature, t.threshold}));
-      st["splits"] = std::move(splits);
-    }
-    stages.push_back(std::move(st));
-  }
+  for (const Stage& s : c.stages()) stages.push_back(StageToJson(s));
   const Provenance& p = c.provenance();
   return json{{"hog", HogToJson(c.hog())},
               {"descriptor_size", c.hog().DescriptorSize()},
@@ -138,6 +141,45 @@ hog::HogOptions HogFromJson(const Reader& r, const json& j) {
   return h;
 }
 
+// A stage; `no_trees_version` non-empty: the header's version, which holds no trees.
+Stage StageFromJson(const Reader& r, const json& st, const std::string& sp, int dsize,
+                    const std::string& no_trees_version) {
+  const float alpha = r.Float(r.Field(st, "alpha", sp), sp + ".alpha");
+  const json& tj = r.Array(r.Field(st, "stumps", sp), sp + ".stumps");
+  if (tj.empty()) r.Fail("field '" + sp + ".stumps' is empty");
+  std::vector<Stump> stumps;
+  for (size_t i = 0; i < tj.size(); ++i) {
+    const std::string tp = sp + ".stumps[" + std::to_string(i) + "]";
+    if (!tj[i].is_array() || tj[i].size() != 4)
+      r.Fail("field '" + tp + "' is not [feature, threshold, v1, v2]");
+    Stump s;
+    s.feature = r.Int(tj[i][0], tp + "[0] (feature)", 0, dsize - 1);
+    s.threshold = r.Float(tj[i][1], tp + "[1] (threshold)");
+    s.v1 = r.Float(tj[i][2], tp + "[2] (v1)");
+    s.v2 = r.Float(tj[i][3], tp + "[3] (v2)");
+    stumps.push_back(s);
+  }
+  if (!st.contains("splits")) return Stage(std::move(stumps), alpha);
+  if (!no_trees_version.empty())
+    r.Fail("field '" + sp + ".splits': trees need format version " +
+           std::to_string(kModelFormatVersion) + " or later, the header says " + no_trees_version);
+  const json& xj = r.Array(st["splits"], sp + ".splits");
+  if (xj.empty() || tj.size() != 2 * xj.size())
+    r.Fail("field '" + sp + ".splits' has " + std::to_string(xj.size()) + " trees for " +
+           std::to_string(tj.size()) + " leaf stumps (two per tree expected)");
+  std::vector<Split> splits;
+  for (size_t i = 0; i < xj.size(); ++i) {
+    const std::string tp = sp + ".splits[" + std::to_string(i) + "]";
+    if (!xj[i].is_array() || xj[i].size() != 2)
+      r.Fail("field '" + tp + "' is not [feature, threshold]");
+    Split s;
+    s.feature = r.Int(xj[i][0], tp + "[0] (feature)", 0, dsize - 1);
+    s.threshold = r.Float(xj[i][1], tp + "[1] (threshold)");
+    splits.push_back(s);
+  }
+  return Stage(std::move(splits), std::move(stumps), alpha);
+}
+
 }  // namespace
 
 int ModelFormatVersionOf(const ClassicalCascade& c) {
@@ -156,7 +198,11 @@ std::string SerializeModel(const WeightedCascade& w) {
   for (float b : w.beta()) beta.push_back(b);
   p["weighted"] = json{{"omega_max", w.omega_max()}, {"beta", std::move(beta)}};
   if (w.operating_min_score()) p["weighted"]["operating_min_score"] = *w.operating_min_score();
-  return Container("weighted", p, ModelFormatVersionOf(w.classical()));
+  if (!w.verifier()) return Container("weighted", p, ModelFormatVersionOf(w.classical()));
+  p["verifier"] = json{{"features", kVerifierFeatures},
+                       {"descriptor_size", w.verifier()->descriptor_size()},
+                       {"stage", StageToJson(w.verifier()->stage())}};
+  return Container("weighted", p, kModelFormatVersionVerifier);
 }
 
 Model ParseModel(std::string_view bytes, const std::string& name) {
@@ -183,12 +229,14 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
     return lines[i].substr(key.size() + 1);
   };
   const std::string version = value(1, "format");
-  if (version != std::to_string(kModelFormatVersion) &&
+  if (version != std::to_string(kModelFormatVersionVerifier) &&
+      version != std::to_string(kModelFormatVersion) &&
       version != std::to_string(kModelFormatVersionStumps))
     r.Fail("format version " + version + "; this build reads versions " +
-           std::to_string(kModelFormatVersionStumps) + " and " +
-           std::to_string(kModelFormatVersion));
-  const bool may_have_trees = version == std::to_string(kModelFormatVersion);
+           std::to_string(kModelFormatVersionStumps) + " to " +
+           std::to_string(kModelFormatVersionVerifier));
+  const bool may_have_trees = version != std::to_string(kModelFormatVersionStumps);
+  const bool may_have_verifier = version == std::to_string(kModelFormatVersionVerifier);
   const std::string kind = value(2, "kind");
   if (kind != "classical" && kind != "weighted")
     r.Fail("unknown model kind '" + kind + "' (expected classical or weighted)");
@@ -232,51 +280,15 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
 
   const json& sj = r.Array(r.Field(j, "stages", ""), "stages");
   std::vector<Stage> stages;
-  for (size_t k = 0; k < sj.size(); ++k) {
-    const std::string sp = "stages[" + std::to_string(k) + "]";
-    const float alpha = r.Float(r.Field(sj[k], "alpha", sp), sp + ".alpha");
-    const json& tj = r.Array(r.Field(sj[k], "stumps", sp), sp + ".stumps");
-    if (tj.empty()) r.Fail("field '" + sp + ".stumps' is empty");
-    std::vector<Stump> stumps;
-    for (size_t i = 0; i < tj.size(); ++i) {
-      const std::string tp = sp + ".stumps[" + std::to_string(i) + "]";
-      if (!tj[i].is_array() || tj[i].size() != 4)
-        r.Fail("field '" + tp + "' is not [feature, threshold, v1, v2]");
-      Stump s;
-      s.feature = r.Int(tj[i][0], tp + "[0] (feature)", 0, dsize - 1);
-      s.threshold = r.Float(tj[i][1], tp + "[1] (threshold)");
-      s.v1 = r.Float(tj[i][2], tp + "[2] (v1)");
-      s.v2 = r.Float(tj[i][3], tp + "[3] (v2)");
-      stumps.push_back(s);
-    }
-    if (!sj[k].contains("splits")) {
-      stages.emplace_back(std::move(stumps), alpha);
-      continue;
-    }
-    if (!may_have_trees)
-      r.Fail("field '" + sp + ".splits': trees need format version " +
-             std::to_string(kModelFormatVersion) + ", the header says " + version);
-    const json& xj = r.Array(sj[k]["splits"], sp + ".splits");
-    if (xj.empty() || tj.size() != 2 * xj.size())
-      r.Fail("field '" + sp + ".splits' has " + std::to_string(xj.size()) + " trees for " +
-             std::to_string(tj.size()) + " leaf stumps (two per tree expected)");
-    std::vector<Split> splits;
-    for (size_t i = 0; i < xj.size(); ++i) {
-      const std::string tp = sp + ".splits[" + std::to_string(i) + "]";
-      if (!xj[i].is_array() || xj[i].size() != 2)
-        r.Fail("field '" + tp + "' is not [feature, threshold]");
-      Split s;
-      s.feature = r.Int(xj[i][0], tp + "[0] (feature)", 0, dsize - 1);
-      s.threshold = r.Float(xj[i][1], tp + "[1] (threshold)");
-      splits.push_back(s);
-    }
-    stages.emplace_back(std::move(splits), std::move(stumps), alpha);
-  }
+  for (size_t k = 0; k < sj.size(); ++k)
+    stages.push_back(StageFromJson(r, sj[k], "stages[" + std::to_string(k) + "]", dsize,
+                                   may_have_trees ? "" : version));
   Model m;
   m.classical = ClassicalCascade(hog, std::move(stages), prov);
   const bool has_weighted = j.contains("weighted");
   if (kind == "classical") {
     if (has_weighted) r.Fail("kind is classical but the payload holds a 'weighted' section");
+    if (j.contains("verifier")) r.Fail("kind is classical but the payload holds a 'verifier' section");
     return m;
   }
   const json& wj = r.Field(j, "weighted", "");
@@ -305,6 +317,27 @@ Model ParseModel(std::string_view bytes, const std::string& name) {
     r.Fail("field 'weighted.omega_max' = " + std::to_string(omega_max) +
            " does not match the stages' sum of positive values " +
            std::to_string(m.weighted->omega_max()));
+  if (j.contains("verifier")) {
+    if (!may_have_verifier)
+      r.Fail("field 'verifier': a verification stage needs format version " +
+             std::to_string(kModelFormatVersionVerifier) + ", the header says " + version);
+    const json& vj = r.Field(j, "verifier", "");
+    const std::string features = r.String(r.Field(vj, "features", "verifier"), "verifier.features");
+    if (features != kVerifierFeatures)
+      r.Fail("field 'verifier.features' = '" + features + "'; this build reads '" +
+             std::string(kVerifierFeatures) + "'");
+    const int vsize = hog::WindowChannelsDescriptorSize(hog);
+    r.Int(r.Field(vj, "descriptor_size", "verifier"), "verifier.descriptor_size", vsize, vsize);
+    Stage stage = StageFromJson(r, r.Field(vj, "stage", "verifier"), "verifier.stage", vsize, "");
+    const std::optional<float> op = m.weighted->operating_min_score();
+    try {
+      m.weighted = m.weighted->WithVerifier(ColourVerifier(hog, std::move(stage)));
+      // The operating point of a verified model is on the verified scores: kept as read.
+      if (op) m.weighted = m.weighted->WithOperatingMinScore(*op);
+    } catch (const std::exception& e) {
+      r.Fail("field 'verifier': " + std::string(e.what()));
+    }
+  }
   m.kind = CascadeRule::kWeighted;
   return m;
 }

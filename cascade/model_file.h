@@ -25,9 +25,14 @@ namespace lookout::cascade {
 
 // Version 2 added depth-2 trees (a stage's "splits"); a model of stumps is still written
 // as version 1, byte for byte as before, so older builds keep reading it. Both are read.
+// Version 3 adds a weighted model's colour verification stage ("verifier", cascade/
+// colour_verifier.h); only models with one are written as 3.
+inline constexpr int kModelFormatVersionVerifier = 3;
 inline constexpr int kModelFormatVersion = 2;
 inline constexpr int kModelFormatVersionStumps = 1;
 inline constexpr std::string_view kModelMagic = "LOOKOUT-CASCADE-MODEL";
+// The verifier's descriptor, as hog::DescribeWindowChannels computes it.
+inline constexpr const char* kVerifierFeatures = "hog+luv+gradient-magnitude-cells/context-2-cells";
 
 // The format version SerializeModel writes for this cascade: 2 when a stage holds trees.
 int ModelFormatVersionOf(const ClassicalCascade& c);

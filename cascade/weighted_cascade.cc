@@ -46,6 +46,15 @@ WeightedCascade WeightedCascade::WithOperatingMinScore(float min_score) const {
   return w;
 }
 
+WeightedCascade WeightedCascade::WithVerifier(ColourVerifier verifier) const {
+  if (!(verifier.hog() == hog()))
+    throw std::invalid_argument("WeightedCascade: the verifier's HOG options differ from the model's");
+  WeightedCascade w = *this;
+  w.verifier_ = std::move(verifier);
+  w.operating_min_score_.reset();
+  return w;
+}
+
 void WeightedCascade::Confidences(const float* d, std::vector<float>* c) const {
   c->resize(num_stages());
   float sum = 0.f;

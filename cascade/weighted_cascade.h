@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cascade/classical_cascade.h"
+#include "cascade/colour_verifier.h"
 
 namespace lookout::cascade {
 
@@ -56,9 +57,17 @@ class WeightedCascade {
   // Requires a finite score in [L - 0.5, L] (throws std::invalid_argument otherwise).
   WeightedCascade WithOperatingMinScore(float min_score) const;
 
+  // The colour verification stage (cascade/colour_verifier.h), when the model has one: it
+  // re-ranks accepted windows from the image's pixels (scoring::CascadeWindowScorer::Verify);
+  // decisions are the cascade's. Requires verifier.hog() == hog() (throws
+  // std::invalid_argument). Attaching one clears the operating point, which was chosen on
+  // the unverified scores (`lookout train-verifier` chooses it again).
+  const std::optional<ColourVerifier>& verifier() const { return verifier_; }
+  WeightedCascade WithVerifier(ColourVerifier verifier) const;
+
   bool SameClassifier(const WeightedCascade& o) const {
     return classical_.SameClassifier(o.classical_) && beta_ == o.beta_ &&
-           omega_max_ == o.omega_max_;
+           omega_max_ == o.omega_max_ && verifier_ == o.verifier_;
   }
   bool operator==(const WeightedCascade&) const = default;
 
@@ -67,6 +76,7 @@ class WeightedCascade {
   std::vector<float> beta_;
   float omega_max_ = 0.f;
   std::optional<float> operating_min_score_;
+  std::optional<ColourVerifier> verifier_;
 };
 
 }  // namespace lookout::cascade

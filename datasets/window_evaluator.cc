@@ -8,8 +8,37 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <span>
 
 namespace lookout::datasets {
+
+namespace {
+
+// A verifying scorer's final scores for the accepted windows of one pyramid level of
+// `image` (level `scale`: window (cx, cy) covers the image's pixels from cell (cx, cy) / scale).
+void VerifyLevel(const scoring::WindowScorer& scorer, const cv::Mat& image, double scale,
+                 const hog::HogGrid& g, std::vector<float>* scores,
+                 std::vector<cv::Rect2d>* windows, std::vector<float>* accepted) {
+  const auto& h = scorer.Hog();
+  const float threshold = scorer.DecisionThreshold();
+  std::vector<size_t> idx;
+  windows->clear();
+  accepted->clear();
+  for (size_t k = 0; k < scores->size(); ++k) {
+    if (!((*scores)[k] >= threshold)) continue;
+    const int cx = int(k % size_t(g.windows_x())), cy = int(k / size_t(g.windows_x()));
+    windows->emplace_back((g.origin().x + cx * h.cell_size) / scale,
+                          (g.origin().y + cy * h.cell_size) / scale, h.window_width / scale,
+                          h.window_height / scale);
+    accepted->push_back((*scores)[k]);
+    idx.push_back(k);
+  }
+  if (idx.empty()) return;
+  scorer.Verify(image, *windows, *accepted);
+  for (size_t j = 0; j < idx.size(); ++j) (*scores)[idx[j]] = (*accepted)[j];
+}
+
+}  // namespace
 
 WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
                                  const std::vector<ListEntry>& positives,
@@ -19,6 +48,8 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
   options.Validate();
   const auto start = std::chrono::steady_clock::now();
   const hog::HogExtractor extractor(scorer.Hog());
+  const bool verifies = scorer.Verifies();
+  const float threshold = scorer.DecisionThreshold();
   WindowEvalResult r;
   r.scorer = scorer.Name();
   const int64_t total = int64_t(positives.size() + negatives.size());
@@ -35,7 +66,13 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
           if (m == 1) cv::flip(img, img, 1);
           const CropGrid g = ComputeCropGrid(img, extractor, options.crops);
           scorer.ScoreWindows(g.grid, &scores);
-          pos[i].push_back(scores[size_t(g.cy) * g.grid.windows_x() + g.cx]);
+          float score = scores[size_t(g.cy) * g.grid.windows_x() + g.cx];
+          if (verifies && score >= threshold) {
+            const cv::Point off = CropWindowOffset(img.size(), scorer.Hog(), options.crops);
+            const cv::Rect2d window(off.x, off.y, scorer.Hog().window_width, scorer.Hog().window_height);
+            scorer.Verify(img, std::span(&window, 1), std::span(&score, 1));
+          }
+          pos[i].push_back(score);
         }
       },
       [&](int64_t done) {
@@ -57,8 +94,11 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
       negatives, 16,
       [&](size_t i, cv::Mat& img) {
         std::vector<float> scores;
-        hog::ForEachPyramidLevel(img, extractor, options.pyramid, [&](double, const hog::HogGrid& g) {
+        std::vector<cv::Rect2d> windows;
+        std::vector<float> accepted;
+        hog::ForEachPyramidLevel(img, extractor, options.pyramid, [&](double scale, const hog::HogGrid& g) {
           scorer.ScoreWindows(g, &scores);
+          if (verifies) VerifyLevel(scorer, img, scale, g, &scores, &windows, &accepted);
           neg[i].insert(neg[i].end(), scores.begin(), scores.end());
         });
       },

@@ -12,7 +12,7 @@
 namespace lookout::tools {
 
 // The model shipped in models/ and used when --model is not given.
-inline constexpr const char* kDefaultModelFile = "inria_trees_weighted.lkm";
+inline constexpr const char* kDefaultModelFile = "inria_trees_verified.lkm";
 // The runtime's fusion model is run::kRuntimeModelFile (tools/run/robot_config.h).
 
 // --model, --rule, --weighted-score, --scale-step, --stride, --min-size, --max-size, --nms, --nms-iou,

@@ -41,6 +41,12 @@ void PrintModel(const ordered_json& m) {
     std::printf("\n");
   }
   std::fflush(stdout);
+  if (m.contains("verifier")) {
+    const auto& v = m["verifier"];
+    std::cout << "verifier: " << v["weak"] << (v["trees"].get<bool>() ? " trees" : " stumps") << " on "
+              << Value(v["features"]) << " (" << v["descriptor_size"] << " values), "
+              << v["leaves_on_colour_cells"] << " leaves on the colour cells\n";
+  }
   std::cout << "provenance:\n";
   PrintLeaves(m["provenance"], "provenance");
 }

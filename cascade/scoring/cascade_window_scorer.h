@@ -3,9 +3,15 @@
 // stage-ordered scores (cascade/cascade_evaluator.h): a window rejected at stage e scores
 // in [e, e + 0.5), an accepted one in [L - 0.5, L), so rejected windows stay ordered by how
 // far they got and by their margin there; DecisionThreshold() = L - 0.5.
-// Immutable; ScoreWindows is const and thread-safe.
+// A weighted model with a colour verification stage verifies (WindowScorer::Verify) under
+// the signed score: an accepted window's final score is the signed sum with the verifier's
+// sum as one more stage, mapped affinely onto [L - 0.5, L] over the larger range
+//   final = L - 0.5 + 0.5 * ((R - R_min) + (v - v_min)) / ((R_max - R_min) + (v_max - v_min))
+// (R the cascade's signed sum, v the verifier's), so the ranking is that of R + v.
+// Immutable; ScoreWindows and Verify are const and thread-safe.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "cascade/cascade_evaluator.h"
@@ -29,12 +35,20 @@ class CascadeWindowScorer : public WindowScorer {
   float DefaultMinScore() const override { return default_min_score_; }
 
   const cascade::CascadeEvaluator* Cascade() const override { return &evaluator_; }
+
+  bool Verifies() const override { return verifier_.has_value(); }
+  void Verify(const cv::Mat& image, std::span<const cv::Rect2d> windows,
+              std::span<float> scores) const override;
+  float MaxVerifiedScore(float score) const override;
+  // The final score of an accepted window of grid score `score` and verifier sum `sum`.
+  float VerifiedScore(float score, float sum) const;
   const cascade::CascadeEvaluator& evaluator() const { return evaluator_; }
 
  private:
   cascade::CascadeEvaluator evaluator_;
   std::string name_;
   float default_min_score_;
+  std::optional<cascade::ColourVerifier> verifier_;  // only under the signed score
 };
 
 }  // namespace lookout::scoring

@@ -3,6 +3,10 @@
 // reads HOG features from a dense grid computed with its own options (Hog()).
 #pragma once
 
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +41,19 @@ class WindowScorer {
   // its stage-ordered scores, and a caller may evaluate windows through it directly
   // (early rejection, CascadeEvaluator::EvaluateMany) with the same scores.
   virtual const cascade::CascadeEvaluator* Cascade() const { return nullptr; }
+
+  // Beyond the grid: a scorer may re-rank the windows it accepted from the pixels of the
+  // image they lie in (a model's colour verification stage, cascade/colour_verifier.h).
+  // Where Verifies(), callers pass each window scoring >= DecisionThreshold() to Verify:
+  // `windows[i]` is a rectangle of `image` (the image the pyramid was built from, in its
+  // pixels), `scores[i]` its grid score on entry and its final score on return, still >=
+  // DecisionThreshold(). Const and thread-safe.
+  virtual bool Verifies() const { return false; }
+  virtual void Verify(const cv::Mat& image, std::span<const cv::Rect2d> windows,
+                      std::span<float> scores) const {}
+  // An upper bound of the final score of an accepted window of grid score `score`, so that a
+  // caller may skip verifying windows that cannot reach its floor.
+  virtual float MaxVerifiedScore(float score) const { return score; }
 };
 
 }  // namespace lookout::scoring

@@ -19,6 +19,9 @@
 // Threads: 1 runs on the caller's thread; more runs pyramid levels in parallel with TBB
 // (thread-local results merged in level order, so detections never depend on threads).
 //
+// Verification: a scorer that Verifies() (a model's colour verification stage) re-scores
+// the accepted windows from the (padded) image's pixels after every level is scanned and
+// before NMS; the score floor then applies to the final scores.
 // Thread safety: Detect is const and may be called from several threads at once (each
 // call keeps its own scratch buffers).
 #pragma once
@@ -121,6 +124,9 @@ class PedestrianDetector {
  private:
   // Detect on the (padded) image itself.
   std::vector<Detection> DetectUnpadded(const cv::Mat& image, DetectionStats* stats) const;
+  // A verifying scorer (scoring::WindowScorer::Verify): the final scores of the accepted
+  // detections (windows in `image`'s pixels), then the floor.
+  void VerifyAccepted(const cv::Mat& image, int stages, std::vector<Detection>* all) const;
 
   std::shared_ptr<const scoring::WindowScorer> scorer_;
   DetectorOptions options_;

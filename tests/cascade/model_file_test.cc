@@ -111,7 +111,7 @@ TEST(ModelFileTest, RejectsAnotherFormatVersion) {
   bytes.replace(bytes.find("format 1"), 8, "format 9");
   const std::string m = Message(bytes);
   EXPECT_NE(m.find("format version 9"), std::string::npos) << m;
-  EXPECT_NE(m.find("reads versions 1 and 2"), std::string::npos) << m;
+  EXPECT_NE(m.find("reads versions 1 to 3"), std::string::npos) << m;
 }
 
 TEST(ModelFileTest, RejectsAFileThatIsNoModel) {
@@ -147,6 +147,40 @@ TEST(ModelFileTest, OperatingPointRoundTripsAndIsChecked) {
   payload.replace(at, 9, "4.5000000");
   const std::string msg = Message(Wrap("weighted", payload));
   EXPECT_NE(msg.find("weighted.operating_min_score"), std::string::npos) << msg;
+}
+
+// A verified model is format 3 and round-trips bit for bit, its operating point included;
+// a verifier's bad fields are named; models without one keep their formats.
+TEST(ModelFileTest, AVerifierRoundTripsAsFormatThree) {
+  const WeightedCascade w(Sample(), {0.01f, 0.1234567f, 0.3f, 0.31f});
+  EXPECT_NE(SerializeModel(w).find("\nformat 1\n"), std::string::npos);
+  const int dims = 3780 + 512;
+  const Stage stage({Split{dims - 1, 4.5f}},
+                    {Stump{3781, -2.5f, -0.75f, 0.5f}, Stump{12, 0.125f, 0.25f, -1.f}}, 0.f);
+  const WeightedCascade v = w.WithVerifier(ColourVerifier(hog::HogOptions{}, stage)).WithOperatingMinScore(3.9f);
+  const std::string bytes = SerializeModel(v);
+  EXPECT_NE(bytes.find("\nformat 3\n"), std::string::npos);
+  const Model m = ParseModel(bytes, "v.lkm");
+  ASSERT_TRUE(m.weighted.has_value());
+  EXPECT_EQ(*m.weighted, v);
+  EXPECT_EQ(SerializeModel(*m.weighted), bytes);
+  std::string payload = bytes.substr(bytes.find("\n\n") + 2);
+  auto wrap3 = [](const std::string& p) {
+    std::string b = Wrap("weighted", p);
+    return b.replace(b.find("format 1"), 8, "format 3");
+  };
+  ASSERT_EQ(wrap3(payload), bytes);
+  // The same payload under format 2 is refused: a verifier needs 3.
+  std::string msg = Message(Wrap("weighted", payload).replace(22, 8, "format 2"));
+  EXPECT_NE(msg.find("'verifier'"), std::string::npos) << msg;
+  std::string bad = payload;
+  bad.replace(bad.find("hog+luv"), 7, "hog+rgb");
+  msg = Message(wrap3(bad));
+  EXPECT_NE(msg.find("verifier.features"), std::string::npos) << msg;
+  bad = payload;
+  bad.replace(bad.find("3781"), 4, "5000");
+  msg = Message(wrap3(bad));
+  EXPECT_NE(msg.find("verifier.stage.stumps[0][0] (feature)"), std::string::npos) << msg;
 }
 
 TEST(ModelFileTest, RejectsOutOfRangeContentWithAValidChecksum) {

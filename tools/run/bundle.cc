@@ -261,6 +261,17 @@ ordered_json DescribeModel(const cascade::Model& m) {
   if (m.weighted && m.weighted->operating_min_score())
     d["operating_min_score"] = *m.weighted->operating_min_score();
   d["stages"] = stages;
+  if (m.weighted && m.weighted->verifier()) {
+    const cascade::ColourVerifier& v = *m.weighted->verifier();
+    int channel_leaves = 0;
+    for (const cascade::Stump& t : v.stage().stumps()) channel_leaves += t.feature >= h.DescriptorSize();
+    d["format_version"] = cascade::kModelFormatVersionVerifier;
+    d["verifier"] = {{"features", cascade::kVerifierFeatures},
+                     {"descriptor_size", v.descriptor_size()},
+                     {"weak", v.stage().size()},
+                     {"trees", v.stage().trees()},
+                     {"leaves_on_colour_cells", channel_leaves}};
+  }
   const cascade::Provenance& p = m.classical.provenance();
   d["provenance"] = {{"tool", p.tool}, {"created", p.created}, {"data", p.data},
                      {"options", p.options}, {"notes", p.notes}};

@@ -16,6 +16,7 @@
 #include "cascade/scoring/cascade_window_scorer.h"
 #include "cascade/scoring/linear_window_scorer.h"
 #include "hogcore/simd_target.h"
+#include "tests/cascade/verifier_test_util.h"
 #include "tests/test_support.h"
 
 namespace lookout::vision {
@@ -267,6 +268,46 @@ TEST(PedestrianDetectorTest, AModelsOperatingPointIsTheDefaultFloor) {
   const scoring::CascadeWindowScorer paper(w.WithOperatingMinScore(floor), "paper",
                                            cascade::WeightedScore::kConfidence);
   EXPECT_EQ(paper.DefaultMinScore(), paper.DecisionThreshold());
+}
+
+// A verifying model re-ranks accepted windows from the frame's pixels before NMS: every
+// window is accepted with one score, and only those whose middle cell lies on the red
+// "person" rise to the top; a floor above the grey windows' final score keeps only them.
+TEST(PedestrianDetectorTest, AVerifierReranksAcceptedWindowsByTheirColour) {
+  cv::Mat scene = Scene(4);
+  const cv::Rect red(200, 60, 40, 100);
+  scene(red).setTo(cv::Scalar(0, 0, 255));
+  const cascade::WeightedCascade w = cascade::testing::AcceptAll();
+  DetectorOptions o;
+  o.nms.method = NmsMethod::kNone;
+  o.max_levels = 1;
+  o.threads = 2;
+  const auto plain = PedestrianDetector(std::make_shared<scoring::CascadeWindowScorer>(w, "w"), o).Detect(scene);
+  const auto vs = std::make_shared<scoring::CascadeWindowScorer>(w.WithVerifier(cascade::testing::RedVerifier()), "v");
+  const auto verified = PedestrianDetector(vs, o).Detect(scene);
+  ASSERT_EQ(verified.size(), plain.size());
+  for (const auto& d : plain) EXPECT_EQ(d.score, 1.f);
+  // The middle cell (3, 8) of a window at scale 1: its centre in the frame.
+  auto middle = [](const Detection& d) { return cv::Point2d(d.window.x + 3 * 8 + 4, d.window.y + 8 * 8 + 4); };
+  int high = 0;
+  for (const auto& d : verified) {
+    if (d.score > 0.9f) {
+      ++high;
+      EXPECT_TRUE(cv::Rect2d(red.x - 4, red.y - 4, red.width + 8, red.height + 8).contains(middle(d)))
+          << d.window;
+    } else {
+      EXPECT_FLOAT_EQ(d.score, 0.75f);
+      EXPECT_FALSE(cv::Rect2d(red.x + 4, red.y + 4, red.width - 8, red.height - 8).contains(middle(d)))
+          << d.window;
+    }
+  }
+  EXPECT_GE(high, 4 * 11);  // at least the windows whose middle cell lies wholly inside
+  EXPECT_GT(verified.front().score, 0.9f);  // best first
+  o.min_score = 0.9f;
+  const auto floored = PedestrianDetector(vs, o).Detect(scene);
+  EXPECT_EQ(int(floored.size()), high);
+  o.threads = 1;
+  EXPECT_EQ(PedestrianDetector(vs, o).Detect(scene).size(), floored.size());
 }
 
 // Any WindowScorer: a template scorer (its weights are the descriptor of one window of the
