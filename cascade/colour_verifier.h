@@ -1,10 +1,10 @@
 // ColourVerifier: the colour verification stage of a weighted cascade (beyond the paper;
-// docs/EVALUATION.md, session 14). One boosted stage over hog::DescribeWindowChannels'
-// descriptor of a window (its HOG and its cells' L*, u*, v* and gradient magnitude, read
-// from the image's pixels around the window), learned on the windows the cascade accepts
-// on negative photographs (`lookout train-verifier`). It never rejects: it re-ranks the
-// windows the cascade accepted, its sum counting as one more stage of the signed sum the
-// weighted rule ranks by (cascade/cascade_evaluator.h), so no weight is tuned.
+// docs/EVALUATION.md, session 14). One boosted stage over a window's HOG (from the grid
+// it was scored on) and its cells' L*u*v* colours (hogcore/window_channels.h), learned on
+// the windows the cascade accepts on negative photographs (`lookout train-verifier`). It
+// never rejects: it re-ranks the windows the cascade accepted, its sum counting as one more
+// stage of the signed sum the weighted rule ranks by (cascade/cascade_evaluator.h), so no
+// weight is tuned.
 // An immutable value; thread-safe.
 #pragma once
 

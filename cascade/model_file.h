@@ -31,8 +31,9 @@ inline constexpr int kModelFormatVersionVerifier = 3;
 inline constexpr int kModelFormatVersion = 2;
 inline constexpr int kModelFormatVersionStumps = 1;
 inline constexpr std::string_view kModelMagic = "LOOKOUT-CASCADE-MODEL";
-// The verifier's descriptor, as hog::DescribeWindowChannels computes it.
-inline constexpr const char* kVerifierFeatures = "hog+luv+gradient-magnitude-cells/context-2-cells";
+// The verifier's descriptor: the window's HOG from its grid, then its cells' L*u*v*
+// (hogcore/window_channels.h).
+inline constexpr const char* kVerifierFeatures = "hog+luv-cells";
 
 // The format version SerializeModel writes for this cascade: 2 when a stage holds trees.
 int ModelFormatVersionOf(const ClassicalCascade& c);

@@ -58,7 +58,7 @@ class WeightedCascade {
   WeightedCascade WithOperatingMinScore(float min_score) const;
 
   // The colour verification stage (cascade/colour_verifier.h), when the model has one: it
-  // re-ranks accepted windows from the image's pixels (scoring::CascadeWindowScorer::Verify);
+  // re-ranks accepted windows with their colours (scoring::CascadeWindowScorer::Verify);
   // decisions are the cascade's. Requires verifier.hog() == hog() (throws
   // std::invalid_argument). Attaching one clears the operating point, which was chosen on
   // the unverified scores (`lookout train-verifier` chooses it again).

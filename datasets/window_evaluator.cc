@@ -8,34 +8,37 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 
 namespace lookout::datasets {
 
 namespace {
 
-// A verifying scorer's final scores for the accepted windows of one pyramid level of
-// `image` (level `scale`: window (cx, cy) covers the image's pixels from cell (cx, cy) / scale).
-void VerifyLevel(const scoring::WindowScorer& scorer, const cv::Mat& image, double scale,
-                 const hog::HogGrid& g, std::vector<float>* scores,
-                 std::vector<cv::Rect2d>* windows, std::vector<float>* accepted) {
+// A verifying scorer's final scores for the accepted windows of one pyramid level of an
+// image (level `scale`: window (cx, cy) covers the image's pixels from cell (cx, cy) / scale;
+// `colour` built on the image).
+void VerifyLevel(const scoring::WindowScorer& scorer, const hog::WindowColour& colour, double scale,
+                 const hog::HogGrid& g, std::vector<float>* scores) {
   const auto& h = scorer.Hog();
   const float threshold = scorer.DecisionThreshold();
   std::vector<size_t> idx;
-  windows->clear();
-  accepted->clear();
+  std::vector<cv::Point> cells;
+  std::vector<cv::Rect2d> windows;
+  std::vector<float> accepted;
   for (size_t k = 0; k < scores->size(); ++k) {
     if (!((*scores)[k] >= threshold)) continue;
     const int cx = int(k % size_t(g.windows_x())), cy = int(k / size_t(g.windows_x()));
-    windows->emplace_back((g.origin().x + cx * h.cell_size) / scale,
-                          (g.origin().y + cy * h.cell_size) / scale, h.window_width / scale,
-                          h.window_height / scale);
-    accepted->push_back((*scores)[k]);
+    cells.emplace_back(cx, cy);
+    windows.emplace_back((g.origin().x + cx * h.cell_size) / scale,
+                         (g.origin().y + cy * h.cell_size) / scale, h.window_width / scale,
+                         h.window_height / scale);
+    accepted.push_back((*scores)[k]);
     idx.push_back(k);
   }
   if (idx.empty()) return;
-  scorer.Verify(image, *windows, *accepted);
-  for (size_t j = 0; j < idx.size(); ++j) (*scores)[idx[j]] = (*accepted)[j];
+  scorer.Verify(g, cells, colour, windows, accepted);
+  for (size_t j = 0; j < idx.size(); ++j) (*scores)[idx[j]] = accepted[j];
 }
 
 }  // namespace
@@ -70,7 +73,9 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
           if (verifies && score >= threshold) {
             const cv::Point off = CropWindowOffset(img.size(), scorer.Hog(), options.crops);
             const cv::Rect2d window(off.x, off.y, scorer.Hog().window_width, scorer.Hog().window_height);
-            scorer.Verify(img, std::span(&window, 1), std::span(&score, 1));
+            const cv::Point cell(g.cx, g.cy);
+            scorer.Verify(g.grid, std::span(&cell, 1), hog::WindowColour(img), std::span(&window, 1),
+                          std::span(&score, 1));
           }
           pos[i].push_back(score);
         }
@@ -94,11 +99,11 @@ WindowEvalResult EvaluateWindows(const scoring::WindowScorer& scorer,
       negatives, 16,
       [&](size_t i, cv::Mat& img) {
         std::vector<float> scores;
-        std::vector<cv::Rect2d> windows;
-        std::vector<float> accepted;
+        std::optional<hog::WindowColour> colour;
+        if (verifies) colour.emplace(img);
         hog::ForEachPyramidLevel(img, extractor, options.pyramid, [&](double scale, const hog::HogGrid& g) {
           scorer.ScoreWindows(g, &scores);
-          if (verifies) VerifyLevel(scorer, img, scale, g, &scores, &windows, &accepted);
+          if (verifies) VerifyLevel(scorer, *colour, scale, g, &scores);
           neg[i].insert(neg[i].end(), scores.begin(), scores.end());
         });
       },

@@ -3,12 +3,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <functional>
 #include <numeric>
 #include <random>
+#include <span>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
 #include "cascade/scoring/cascade_window_scorer.h"
@@ -21,29 +22,39 @@
 namespace lookout::train {
 namespace {
 
-// A window the cascade accepted: its photograph, its rectangle there, its score.
-struct Found {
-  int image = 0;
-  cv::Rect2d window;
-  float score = 0.f;
+// What one photograph gives: the scores of the windows the cascade accepts over `pyramid`
+// (final scores when `verified` is given), and, with `rows`, their verifier descriptors.
+struct Accepted {
+  std::vector<float> scores;
+  std::vector<float> rows;
 };
 
-// The accepted windows of one photograph over `pyramid`, in level and row-major order.
-std::vector<Found> AcceptedWindows(const scoring::CascadeWindowScorer& scorer, const cv::Mat& img,
-                                   int index, const hog::PyramidOptions& pyramid) {
-  const hog::HogExtractor extractor(scorer.Hog());
-  const auto& h = scorer.Hog();
-  std::vector<Found> out;
+Accepted AcceptedWindows(const scoring::CascadeWindowScorer& plain,
+                         const scoring::CascadeWindowScorer* verified, const cv::Mat& img,
+                         const hog::PyramidOptions& pyramid, bool rows) {
+  const hog::HogExtractor extractor(plain.Hog());
+  const auto& h = plain.Hog();
+  const int dims = hog::WindowChannelsDescriptorSize(h);
+  const hog::WindowColour colour(img);
+  Accepted out;
   std::vector<float> scores;
   hog::ForEachPyramidLevel(img, extractor, pyramid, [&](double s, const hog::HogGrid& g) {
-    scorer.ScoreWindows(g, &scores);
+    plain.ScoreWindows(g, &scores);
     for (size_t k = 0; k < scores.size(); ++k) {
-      if (!(scores[k] >= scorer.DecisionThreshold())) continue;
-      const int cx = int(k % size_t(g.windows_x())), cy = int(k / size_t(g.windows_x()));
-      out.push_back({index,
-                     cv::Rect2d((g.origin().x + cx * h.cell_size) / s, (g.origin().y + cy * h.cell_size) / s,
-                                h.window_width / s, h.window_height / s),
-                     scores[k]});
+      if (!(scores[k] >= plain.DecisionThreshold())) continue;
+      const cv::Point cell(int(k % size_t(g.windows_x())), int(k / size_t(g.windows_x())));
+      const cv::Rect2d window((g.origin().x + cell.x * h.cell_size) / s,
+                              (g.origin().y + cell.y * h.cell_size) / s, h.window_width / s,
+                              h.window_height / s);
+      float score = scores[k];
+      if (verified) verified->Verify(g, std::span(&cell, 1), colour, std::span(&window, 1), std::span(&score, 1));
+      out.scores.push_back(score);
+      if (rows) {
+        const size_t at = out.rows.size();
+        out.rows.resize(at + size_t(dims));
+        g.WindowDescriptor(cell.x, cell.y, out.rows.data() + at);
+        colour.Describe(h, window, out.rows.data() + at + h.DescriptorSize());
+      }
     }
   });
   return out;
@@ -65,7 +76,7 @@ std::string VerifierTrainResult::Summary() const {
   std::ostringstream o;
   o.precision(9);
   o << "colour verification stage: " << (hog_leaves + channel_leaves) << " leaf stumps (" << hog_leaves
-    << " on HOG, " << channel_leaves << " on the L*u*v* and gradient-magnitude cells), learned on "
+    << " on HOG, " << channel_leaves << " on the cells' L*u*v*), learned on "
     << positives << " positives and " << negatives_used << " of the " << negatives_accepted
     << " windows the cascade accepts on " << mining_images << " negative photographs; its false alarm "
     << false_alarm;
@@ -103,15 +114,15 @@ VerifierTrainResult TrainVerifier(const cascade::WeightedCascade& model,
   pyramid.first_scale = 1.0;
   pyramid.max_levels = 1 << 20;
   pyramid.interpolation = hog::PyramidInterpolation::kAreaWhenShrinking;
-  std::vector<std::vector<Found>> per(mine.size());
-  std::atomic<int64_t> done{0};
+  std::vector<Accepted> per(mine.size());
   tbb::parallel_for(size_t(0), mine.size(), [&](size_t k) {
-    per[k] = AcceptedWindows(plain, negatives[size_t(mine[k])], mine[k], pyramid);
-    ++done;
+    per[k] = AcceptedWindows(plain, nullptr, negatives[size_t(mine[k])], pyramid, true);
   });
   if (progress) progress({"verifier: mining accepted windows", int64_t(mine.size()), int64_t(mine.size())});
-  std::vector<Found> found;
-  for (auto& p : per) found.insert(found.end(), p.begin(), p.end());
+  // Every accepted window as (photograph, index); at most max_negatives of them, drawn.
+  std::vector<std::pair<int, int>> found;
+  for (size_t k = 0; k < per.size(); ++k)
+    for (size_t i = 0; i < per[k].scores.size(); ++i) found.emplace_back(int(k), int(i));
   r.negatives_accepted = int64_t(found.size());
   if (found.empty())
     throw std::runtime_error("TrainVerifier: the cascade accepts no window of the " +
@@ -120,27 +131,26 @@ VerifierTrainResult TrainVerifier(const cascade::WeightedCascade& model,
     std::mt19937_64 rng(options.seed);
     std::shuffle(found.begin(), found.end(), rng);
     found.resize(size_t(options.max_negatives));
-    std::stable_sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.image < b.image; });
+    std::sort(found.begin(), found.end());
   }
   r.negatives_used = int(found.size());
   r.positives = int(positives.size());
 
-  // Descriptors: positives first (StageBooster's layout), then negatives.
-  const size_t n = positives.size() + found.size();
-  std::vector<float> rows(n * size_t(dims));
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    float* out = rows.data() + i * size_t(dims);
-    if (i < positives.size()) {
-      const cv::Mat& crop = positives[i];
-      const cv::Point off = datasets::CropWindowOffset(crop.size(), h, {});
-      hog::DescribeWindowChannels(extractor, crop, cv::Rect2d(off.x, off.y, h.window_width, h.window_height), out);
-    } else {
-      const Found& f = found[i - positives.size()];
-      hog::DescribeWindowChannels(extractor, negatives[size_t(f.image)], f.window, out);
-    }
+  // Samples: positives first (StageBooster's layout), then the drawn negatives. A crop is
+  // described as the window evaluation scores it: its grid with the window on the lattice.
+  std::vector<float> pos_rows(positives.size() * size_t(dims));
+  tbb::parallel_for(size_t(0), positives.size(), [&](size_t i) {
+    const cv::Mat& crop = positives[i];
+    const datasets::CropGrid g = datasets::ComputeCropGrid(crop, extractor, {});
+    const cv::Point off = datasets::CropWindowOffset(crop.size(), h, {});
+    float* out = pos_rows.data() + i * size_t(dims);
+    g.grid.WindowDescriptor(g.cx, g.cy, out);
+    hog::WindowColour(crop).Describe(h, cv::Rect2d(off.x, off.y, h.window_width, h.window_height),
+                                     out + h.DescriptorSize());
   });
-  std::vector<const float*> samples(n);
-  for (size_t i = 0; i < n; ++i) samples[i] = rows.data() + i * size_t(dims);
+  std::vector<const float*> samples;
+  for (size_t i = 0; i < positives.size(); ++i) samples.push_back(pos_rows.data() + i * size_t(dims));
+  for (const auto& [k, i] : found) samples.push_back(per[size_t(k)].rows.data() + size_t(i) * size_t(dims));
   StageBooster booster(samples, int(positives.size()), dims, 0.99, options.tree_depth);
   for (int k = 0; k < options.weak; ++k) {
     booster.AddWeak();
@@ -157,14 +167,8 @@ VerifierTrainResult TrainVerifier(const cascade::WeightedCascade& model,
     std::vector<std::vector<float>> before(held.size()), after(held.size());
     tbb::parallel_for(size_t(0), held.size(), [&](size_t k) {
       const cv::Mat& img = negatives[size_t(held[k])];
-      const auto acc = AcceptedWindows(plain, img, held[k], ReportPyramid(1.25));
-      std::vector<cv::Rect2d> windows;
-      for (const Found& f : acc) {
-        before[k].push_back(f.score);
-        windows.push_back(f.window);
-        after[k].push_back(f.score);
-      }
-      verified.Verify(img, windows, after[k]);
+      before[k] = AcceptedWindows(plain, nullptr, img, ReportPyramid(1.25), false).scores;
+      after[k] = AcceptedWindows(plain, &verified, img, ReportPyramid(1.25), false).scores;
     });
     std::vector<float> all;
     int64_t reported = 0;

@@ -4,9 +4,11 @@
 // Negatives are the hard cases the cascade leaves: every window it accepts on negative
 // photographs, over a pyramid scanned as the image-level evaluation scans (from scale 1,
 // `scale_step`, INTER_AREA when shrinking), at most `max_negatives` of them drawn at random
-// (seeded). Positives are the crops' windows (centred, the INRIA H96 layout). Each window
-// is described from its pixels (hog::DescribeWindowChannels) and one Gentle-AdaBoost stage
-// of `weak` weak classifiers is boosted on them (StageBooster: depth-2 trees by default).
+// (seeded). Positives are the crops' windows (centred, the INRIA H96 layout, on the crop's
+// grid as the window evaluation scores them). Each window is described by its HOG from the
+// grid it was scored on and its cells' colours (hogcore/window_channels.h), and one
+// Gentle-AdaBoost stage of `weak` weak classifiers is boosted on them (StageBooster:
+// depth-2 trees by default).
 //
 // Operating point: when the model has one, every `operating_every`-th negative photograph
 // (list order, from the last of each group) is kept out of the mining, and the new floor is

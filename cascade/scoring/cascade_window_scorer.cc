@@ -35,17 +35,21 @@ float CascadeWindowScorer::MaxVerifiedScore(float score) const {
   return std::nextafter(VerifiedScore(score, verifier_->max_sum()), 1e30f);
 }
 
-void CascadeWindowScorer::Verify(const cv::Mat& image, std::span<const cv::Rect2d> windows,
+void CascadeWindowScorer::Verify(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+                                 const hog::WindowColour& colour, std::span<const cv::Rect2d> windows,
                                  std::span<float> scores) const {
   if (!verifier_) return;
-  if (windows.size() != scores.size())
-    throw std::invalid_argument("CascadeWindowScorer::Verify: windows and scores differ in size");
-  // One extractor and descriptor per call: callers verify a frame's or level's windows at once.
-  const hog::HogExtractor extractor(evaluator_.hog());
-  std::vector<float> d(size_t(verifier_->descriptor_size()));
-  for (size_t i = 0; i < windows.size(); ++i) {
+  if (windows.size() != scores.size() || cells.size() != scores.size())
+    throw std::invalid_argument("CascadeWindowScorer::Verify: cells, windows and scores differ in size");
+  if (!(grid.options() == evaluator_.hog()))
+    throw std::invalid_argument("CascadeWindowScorer::Verify: grid HOG options differ from the model's");
+  thread_local std::vector<float> d;
+  d.resize(size_t(verifier_->descriptor_size()));
+  const int hog_size = evaluator_.hog().DescriptorSize();
+  for (size_t i = 0; i < scores.size(); ++i) {
     if (!(scores[i] >= evaluator_.DecisionThreshold())) continue;
-    hog::DescribeWindowChannels(extractor, image, windows[i], d.data());
+    grid.WindowDescriptor(cells[i].x, cells[i].y, d.data());
+    colour.Describe(evaluator_.hog(), windows[i], d.data() + hog_size);
     scores[i] = VerifiedScore(scores[i], verifier_->Sum(d.data()));
   }
 }

@@ -37,7 +37,8 @@ class CascadeWindowScorer : public WindowScorer {
   const cascade::CascadeEvaluator* Cascade() const override { return &evaluator_; }
 
   bool Verifies() const override { return verifier_.has_value(); }
-  void Verify(const cv::Mat& image, std::span<const cv::Rect2d> windows,
+  void Verify(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+              const hog::WindowColour& colour, std::span<const cv::Rect2d> windows,
               std::span<float> scores) const override;
   float MaxVerifiedScore(float score) const override;
   // The final score of an accepted window of grid score `score` and verifier sum `sum`.

@@ -13,6 +13,7 @@
 #include "cascade/cascade_evaluator.h"
 #include "hogcore/hog_grid.h"
 #include "hogcore/hog_options.h"
+#include "hogcore/window_channels.h"
 
 namespace lookout::scoring {
 
@@ -42,14 +43,16 @@ class WindowScorer {
   // (early rejection, CascadeEvaluator::EvaluateMany) with the same scores.
   virtual const cascade::CascadeEvaluator* Cascade() const { return nullptr; }
 
-  // Beyond the grid: a scorer may re-rank the windows it accepted from the pixels of the
-  // image they lie in (a model's colour verification stage, cascade/colour_verifier.h).
-  // Where Verifies(), callers pass each window scoring >= DecisionThreshold() to Verify:
-  // `windows[i]` is a rectangle of `image` (the image the pyramid was built from, in its
-  // pixels), `scores[i]` its grid score on entry and its final score on return, still >=
+  // Beyond the grid: a scorer may re-rank the windows it accepted with what the grid does not
+  // hold, the colours of the image (a model's colour verification stage,
+  // cascade/colour_verifier.h). Where Verifies(), callers pass the windows of one grid that
+  // score >= DecisionThreshold() to Verify: `cells[i]` is window i's top-left cell in `grid`
+  // (the grid it was scored on), `windows[i]` its rectangle in the image `colour` was built
+  // from, `scores[i]` its grid score on entry and its final score on return, still >=
   // DecisionThreshold(). Const and thread-safe.
   virtual bool Verifies() const { return false; }
-  virtual void Verify(const cv::Mat& image, std::span<const cv::Rect2d> windows,
+  virtual void Verify(const hog::HogGrid& grid, std::span<const cv::Point> cells,
+                      const hog::WindowColour& colour, std::span<const cv::Rect2d> windows,
                       std::span<float> scores) const {}
   // An upper bound of the final score of an accepted window of grid score `score`, so that a
   // caller may skip verifying windows that cannot reach its floor.

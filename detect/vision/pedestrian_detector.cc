@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +35,11 @@ struct Scratch {
   std::vector<cv::Point> mirror_cells;
   std::vector<cascade::WindowResult> mirror_results;
   std::vector<float> mirror_scores;
+  // A verifying scorer: the accepted windows sent to Verify, and their places in the batch.
+  std::vector<cv::Point> verify_cells;
+  std::vector<cv::Rect2d> verify_windows;
+  std::vector<float> verify_scores;
+  std::vector<size_t> verify_index;
 };
 
 // Windows per EvaluateMany batch (whole rows until at least this many): in practice a
@@ -153,37 +159,6 @@ std::vector<Detection> PedestrianDetector::Detect(const cv::Mat& image, Detectio
   return out;
 }
 
-void PedestrianDetector::VerifyAccepted(const cv::Mat& image, int stages,
-                                        std::vector<Detection>* all) const {
-  std::vector<size_t> idx;
-  for (size_t i = 0; i < all->size(); ++i)
-    if ((*all)[i].stages_passed == stages) idx.push_back(i);
-  std::vector<cv::Rect2d> windows(idx.size());
-  std::vector<float> scores(idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) {
-    windows[k] = (*all)[idx[k]].window;
-    scores[k] = (*all)[idx[k]].score;
-  }
-  // Blocks of windows in parallel; each window's score depends on it alone.
-  constexpr size_t kBlock = 64;
-  auto verify = [&](size_t b) {
-    const size_t n = std::min(kBlock, idx.size() - b);
-    scorer_->Verify(image, std::span(windows).subspan(b, n), std::span(scores).subspan(b, n));
-  };
-  const size_t blocks = (idx.size() + kBlock - 1) / kBlock;
-  if (options_.threads == 1 || blocks < 2) {
-    for (size_t b = 0; b < idx.size(); b += kBlock) verify(b);
-  } else {
-    tbb::task_arena arena(options_.threads);
-    arena.execute([&] {
-      tbb::parallel_for(size_t(0), blocks, [&](size_t j) { verify(j * kBlock); });
-    });
-  }
-  for (size_t k = 0; k < idx.size(); ++k) (*all)[idx[k]].score = scores[k];
-  if (score_floor_)
-    std::erase_if(*all, [&](const Detection& d) { return d.score < min_score_; });
-}
-
 std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
                                                           DetectionStats* stats) const {
   // The frame split into channel planes once (kLinear), read by every level (and thread).
@@ -197,6 +172,9 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
   const float threshold = scorer_->DecisionThreshold();
   const bool person_box = options_.box == BoxConvention::kPersonInWindow;
   const bool verifies = cascade && scorer_->Verifies();
+  // The frame's colours for a verifying scorer, built once and read by every level.
+  std::optional<hog::WindowColour> colour;
+  if (verifies) colour.emplace(image);
 
   auto run_level = [&](size_t i, Scratch& scratch) {
     const bool timed = options_.measure_phases;
@@ -261,6 +239,29 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
             res[j].accepted = both;
           }
         }
+        if (verifies) {
+          // The accepted windows that can still reach the floor get their final scores
+          // (the level's grid for their HOG, the frame's colours), before the floor.
+          auto& vc = scratch.verify_cells;
+          auto& vw = scratch.verify_windows;
+          auto& vs = scratch.verify_scores;
+          auto& vi = scratch.verify_index;
+          vc.clear();
+          vw.clear();
+          vs.clear();
+          vi.clear();
+          for (size_t j = 0; j < cells.size(); ++j) {
+            if (!res[j].accepted) continue;
+            if (score_floor_ && scorer_->MaxVerifiedScore(res[j].score) < min_score_) continue;
+            vc.push_back(cells[j]);
+            vw.emplace_back(cells[j].x * h.cell_size * sx, cells[j].y * h.cell_size * sy,
+                            h.window_width * sx, h.window_height * sy);
+            vs.push_back(res[j].score);
+            vi.push_back(j);
+          }
+          scorer_->Verify(grid, vc, *colour, vw, vs);
+          for (size_t k = 0; k < vi.size(); ++k) res[vi[k]].score = vs[k];
+        }
         for (size_t j = 0; j < cells.size(); ++j) {
           const cascade::WindowResult& r = res[j];
           ++out.stats.windows;
@@ -268,11 +269,7 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
           else ++out.stats.rejected_at[r.stages_passed];
           // Without a floor of its own the cascade's decision counts (the score of a
           // window rejected at the last stage may round up to the threshold in float).
-          // A verifying scorer's accepted window is kept while its final score can still
-          // reach the floor; it is verified, and the floor applied, once all levels are in.
-          const bool keep = r.accepted && verifies
-                                ? !score_floor_ || scorer_->MaxVerifiedScore(r.score) >= min_score_
-                                : (score_floor_ ? r.score >= min_score_ : r.accepted);
+          const bool keep = score_floor_ ? r.score >= min_score_ : r.accepted;
           if (keep) emit(cells[j].x, cells[j].y, r.score, r.stages_passed);
         }
       }
@@ -318,7 +315,6 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
     total.Add(r.stats);
   }
   total.levels = int(scales.size());
-  if (verifies) VerifyAccepted(image, stages, &all);
   const double t_nms = options_.measure_phases ? ThreadSeconds() : 0.0;
   if (options_.max_candidates > 0 && int(all.size()) > options_.max_candidates) {
     std::nth_element(all.begin(), all.begin() + options_.max_candidates, all.end(),

@@ -20,8 +20,9 @@
 // (thread-local results merged in level order, so detections never depend on threads).
 //
 // Verification: a scorer that Verifies() (a model's colour verification stage) re-scores
-// the accepted windows from the (padded) image's pixels after every level is scanned and
-// before NMS; the score floor then applies to the final scores.
+// each level's accepted windows from the level's grid and the (padded) frame's colours,
+// those that can still reach the floor (WindowScorer::MaxVerifiedScore); the floor then
+// applies to the final scores.
 // Thread safety: Detect is const and may be called from several threads at once (each
 // call keeps its own scratch buffers).
 #pragma once
@@ -124,9 +125,6 @@ class PedestrianDetector {
  private:
   // Detect on the (padded) image itself.
   std::vector<Detection> DetectUnpadded(const cv::Mat& image, DetectionStats* stats) const;
-  // A verifying scorer (scoring::WindowScorer::Verify): the final scores of the accepted
-  // detections (windows in `image`'s pixels), then the floor.
-  void VerifyAccepted(const cv::Mat& image, int stages, std::vector<Detection>* all) const;
 
   std::shared_ptr<const scoring::WindowScorer> scorer_;
   DetectorOptions options_;

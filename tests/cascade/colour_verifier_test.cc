@@ -30,7 +30,7 @@ Stage RandomTrees(int n, uint32_t seed) {
 
 TEST(ColourVerifierTest, ItsBoundsHoldEverySum) {
   const ColourVerifier cv(hog::HogOptions{}, RandomTrees(30, 4));
-  EXPECT_EQ(cv.descriptor_size(), 3780 + 512);
+  EXPECT_EQ(cv.descriptor_size(), 3780 + 384);
   EXPECT_LT(cv.min_sum(), cv.max_sum());
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> x(0.f, 1.f);

@@ -154,7 +154,7 @@ TEST(ModelFileTest, OperatingPointRoundTripsAndIsChecked) {
 TEST(ModelFileTest, AVerifierRoundTripsAsFormatThree) {
   const WeightedCascade w(Sample(), {0.01f, 0.1234567f, 0.3f, 0.31f});
   EXPECT_NE(SerializeModel(w).find("\nformat 1\n"), std::string::npos);
-  const int dims = 3780 + 512;
+  const int dims = 3780 + 384;
   const Stage stage({Split{dims - 1, 4.5f}},
                     {Stump{3781, -2.5f, -0.75f, 0.5f}, Stump{12, 0.125f, 0.25f, -1.f}}, 0.f);
   const WeightedCascade v = w.WithVerifier(ColourVerifier(hog::HogOptions{}, stage)).WithOperatingMinScore(3.9f);
@@ -174,7 +174,7 @@ TEST(ModelFileTest, AVerifierRoundTripsAsFormatThree) {
   std::string msg = Message(Wrap("weighted", payload).replace(22, 8, "format 2"));
   EXPECT_NE(msg.find("'verifier'"), std::string::npos) << msg;
   std::string bad = payload;
-  bad.replace(bad.find("hog+luv"), 7, "hog+rgb");
+  bad.replace(bad.find("hog+luv-cells"), 13, "hog+rgb-cells");
   msg = Message(wrap3(bad));
   EXPECT_NE(msg.find("verifier.features"), std::string::npos) << msg;
   bad = payload;

@@ -18,7 +18,7 @@ inline WeightedCascade AcceptAll() {
 // The u* (red-green) channel of the window's cell (3, 8), near its middle.
 inline int MiddleCellU() {
   const hog::HogOptions h;
-  return h.DescriptorSize() + hog::kWindowChannels * (8 * (h.window_width / h.cell_size) + 3) + 1;
+  return h.DescriptorSize() + hog::kColourChannels * (8 * (h.window_width / h.cell_size) + 3) + 1;
 }
 
 // +1 when that cell is red (u* > 20), -1 otherwise.

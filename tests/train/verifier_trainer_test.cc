@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cascade/scoring/cascade_window_scorer.h"
+#include "hogcore/hog_extractor.h"
 #include "hogcore/image_pyramid.h"
 #include "tests/cascade/verifier_test_util.h"
 #include "train/rejection_profile.h"
@@ -53,14 +54,20 @@ TEST(VerifierTrainerTest, LearnsTheColourThatTellsPositivesFromTheAcceptedWindow
   EXPECT_TRUE(r.model.classical().SameClassifier(model.classical()));
   // The verified model ranks a red crop above every window of a held-out photograph.
   const scoring::CascadeWindowScorer s(r.model, "v");
+  const hog::HogExtractor hx;
   std::vector<float> pos_score{1.f};
   const std::vector<cv::Rect2d> crop_window{{16, 16, 64, 128}};
-  s.Verify(data.pos[3], crop_window, pos_score);
+  const std::vector<cv::Point> crop_cell{{2, 2}};
+  s.Verify(hx.Compute(data.pos[3]), crop_cell, hog::WindowColour(data.pos[3]), crop_window, pos_score);
   std::vector<cv::Rect2d> windows;
+  std::vector<cv::Point> cells;
   for (int y = 0; y + 128 <= data.neg[1].rows; y += 16)
-    for (int x = 0; x + 64 <= data.neg[1].cols; x += 16) windows.emplace_back(x, y, 64, 128);
+    for (int x = 0; x + 64 <= data.neg[1].cols; x += 16) {
+      windows.emplace_back(x, y, 64, 128);
+      cells.emplace_back(x / 8, y / 8);
+    }
   std::vector<float> neg_scores(windows.size(), 1.f);
-  s.Verify(data.neg[1], windows, neg_scores);
+  s.Verify(hx.Compute(data.neg[1]), cells, hog::WindowColour(data.neg[1]), windows, neg_scores);
   for (float v : neg_scores) EXPECT_LT(v, pos_score[0]);
   // Operating point: the unverified model reported every window of the held-out photographs
   // (all score 1 = its floor), so the verified one reports them all too.

@@ -54,7 +54,10 @@ TEST(CascadeWindowScorerTest, AVerifierReranksAcceptedWindowsByTheSignedSumWithI
   const std::vector<cv::Rect2d> windows{{10, 10, 64, 128}, {250, 10, 64, 128}, {20, 30, 64, 128},
                                         {160, 0, 128, 256}};
   std::vector<float> scores{1.f, 1.f, 0.2f, 1.f};
-  s.Verify(img, windows, scores);
+  const hog::HogGrid grid = hog::HogExtractor().Compute(img);
+  const std::vector<cv::Point> cells(4, cv::Point(0, 0));  // the HOG part: AcceptAll reads none
+  const hog::WindowColour colour(img);
+  s.Verify(grid, cells, colour, windows, scores);
   EXPECT_FLOAT_EQ(scores[0], 1.f);    // red: v = +1
   EXPECT_FLOAT_EQ(scores[1], 0.75f);  // grey: v = -1
   EXPECT_EQ(scores[2], 0.2f);         // rejected: left alone
@@ -69,7 +72,7 @@ TEST(CascadeWindowScorerTest, AVerifierReranksAcceptedWindowsByTheSignedSumWithI
     EXPECT_LT(s.VerifiedScore(g, -1.f), s.VerifiedScore(g, 1.f));
   }
   std::vector<float> two(1, 1.f);
-  EXPECT_THROW(s.Verify(img, windows, two), std::invalid_argument);
+  EXPECT_THROW(s.Verify(grid, cells, colour, windows, two), std::invalid_argument);
 }
 
 }  // namespace
