@@ -36,19 +36,7 @@ CascadeEvaluator::CascadeEvaluator(const WeightedCascade& c, WeightedScore score
   // The range of the signed sum sum_l r_l over all stumps, for an affine map into
   // [L - 0.5, L]: no sigmoid, so no saturation into ties among strong windows.
   double lo = 0, hi = 0;
-  for (size_t k = 0; k < stage_end_.size(); ++k) {
-    const uint32_t s0 = k ? stage_end_[k - 1] : 0;
-    const uint32_t step = stage_trees_[k] ? 2 : 1;
-    for (uint32_t j = s0; j < stage_end_[k]; j += step) {
-      float l = std::min(stumps_[j].v1, stumps_[j].v2), h = std::max(stumps_[j].v1, stumps_[j].v2);
-      if (step == 2) {
-        l = std::min({l, stumps_[j + 1].v1, stumps_[j + 1].v2});
-        h = std::max({h, stumps_[j + 1].v1, stumps_[j + 1].v2});
-      }
-      lo += l;
-      hi += h;
-    }
-  }
+  for (const Stage& st : c.stages()) st.ScoreRange(&lo, &hi);
   signed_min_ = static_cast<float>(lo);
   signed_scale_ = hi > lo ? static_cast<float>(1.0 / (hi - lo)) : 0.f;
 }

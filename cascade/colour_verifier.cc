@@ -23,17 +23,7 @@ ColourVerifier::ColourVerifier(const hog::HogOptions& hog, Stage stage)
   for (const Stump& s : stage_.stumps()) check(s.feature);
   // Summed in double, then widened by a float ulp each way, so Sum stays inside.
   double lo = 0, hi = 0;
-  const size_t step = stage_.trees() ? 2 : 1;
-  const auto& st = stage_.stumps();
-  for (size_t j = 0; j < st.size(); j += step) {
-    float l = std::min(st[j].v1, st[j].v2), h = std::max(st[j].v1, st[j].v2);
-    if (step == 2) {
-      l = std::min({l, st[j + 1].v1, st[j + 1].v2});
-      h = std::max({h, st[j + 1].v1, st[j + 1].v2});
-    }
-    lo += l;
-    hi += h;
-  }
+  stage_.ScoreRange(&lo, &hi);
   min_sum_ = std::nextafter(float(lo), -1e30f);
   max_sum_ = std::nextafter(float(hi), 1e30f);
 }

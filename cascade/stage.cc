@@ -40,6 +40,19 @@ float Stage::MaxOmega() const {
   return w;
 }
 
+void Stage::ScoreRange(double* lo, double* hi) const {
+  const size_t step = trees() ? 2 : 1;
+  for (size_t j = 0; j < stumps_.size(); j += step) {
+    float l = std::min(stumps_[j].v1, stumps_[j].v2), h = std::max(stumps_[j].v1, stumps_[j].v2);
+    if (step == 2) {
+      l = std::min({l, stumps_[j + 1].v1, stumps_[j + 1].v2});
+      h = std::max({h, stumps_[j + 1].v1, stumps_[j + 1].v2});
+    }
+    *lo += l;
+    *hi += h;
+  }
+}
+
 float Stage::Omega(const float* d) const {
   float w = 0.f;
   for (size_t j = 0; j < size(); ++j) {

@@ -57,6 +57,11 @@ class Stage {
   float Score(const float* descriptor) const;
   bool Passes(const float* descriptor) const { return Score(descriptor) >= alpha_; }
 
+  // Adds to *lo and *hi the smallest and largest score the stage can give: each weak
+  // classifier's smallest and largest output (over both leaves of a tree), summed in order
+  // in double. The signed score's range (CascadeEvaluator) and the verifier's bounds.
+  void ScoreRange(double* lo, double* hi) const;
+
   // Sum of the weak classifiers' positive-decision values (one stage's share of omega_max,
   // Eq. 7).
   float MaxOmega() const;

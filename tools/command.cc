@@ -156,4 +156,11 @@ void RequireOneOf(const po::variables_map& vm, const std::vector<std::string>& n
   if (set == 0 && !allow_none) throw UsageError("give one of " + list);
 }
 
+std::unique_ptr<tbb::global_control> LimitThreads(int threads) {
+  if (threads < 0) throw UsageError("--threads must be >= 0");
+  if (threads == 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               size_t(threads));
+}
+
 }  // namespace lookout::tools

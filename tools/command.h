@@ -7,8 +7,10 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <tbb/global_control.h>
 
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -91,6 +93,11 @@ bool ParseCommandLine(int argc, char** argv, const std::string& usage,
 // Throws UsageError unless exactly one (or, with allow_none, at most one) of `names` is set.
 void RequireOneOf(const po::variables_map& vm, const std::vector<std::string>& names,
                   bool allow_none = false);
+
+// `--threads N` of the batch commands (eval, train-svm, train-verifier): 0 is every core (no
+// limit), N > 0 caps TBB's parallelism for as long as the result lives. Throws UsageError
+// for N < 0.
+std::unique_ptr<tbb::global_control> LimitThreads(int threads);
 
 }  // namespace lookout::tools
 

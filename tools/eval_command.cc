@@ -3,7 +3,6 @@
 // image level (full annotated images: miss rate vs FPPI, log-average miss rate), prints
 // a summary and optionally writes JSON, a DET plot (PNG) and its points (CSV).
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstdio>
@@ -157,10 +156,7 @@ LOOKOUT_COMMAND(Eval, "eval", "evaluate a model or a peer detector (DET, FPPW, l
     for (const char* k : {"pos-list", "pos-root", "neg-list", "neg-root"})
       if (!vm.count(k)) throw lookout::tools::UsageError(std::string("window level needs --") + k);
   if (image_level) lookout::tools::RequireOneOf(vm, {"inria", "annotations"});
-  const int threads = vm["threads"].as<int>();
-  if (threads < 0) throw lookout::tools::UsageError("--threads must be >= 0");
-  std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const auto limit = lookout::tools::LimitThreads(vm["threads"].as<int>());
 
   lookout::hog::PyramidOptions pyramid = ds::kProtocolPyramid;
   pyramid.scale_step = vm.count("scale-step") ? vm["scale-step"].as<double>() : (window_level ? 1.2 : 1.1);

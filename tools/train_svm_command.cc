@@ -1,9 +1,7 @@
 // `lookout train-svm`: trains the Dalal-Triggs peer (HOG + linear SVM, one round of hard
 // negatives; train/linear_svm.h) on list files and writes its weights file.
-#include <tbb/global_control.h>
 
 #include <iostream>
-#include <optional>
 
 #include "common/progress.h"
 #include "datasets/list_file.h"
@@ -45,10 +43,7 @@ LOOKOUT_COMMAND(TrainSvm, "train-svm", "train the Dalal-Triggs HOG + linear SVM 
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
-  const int threads = vm["threads"].as<int>();
-  if (threads < 0) throw lookout::tools::UsageError("--threads must be >= 0");
-  std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const auto limit = lookout::tools::LimitThreads(vm["threads"].as<int>());
   const auto pos = lookout::datasets::ReadListFile(vm["pos-list"].as<std::string>(), vm["pos-root"].as<std::string>());
   const auto neg = lookout::datasets::ReadListFile(vm["neg-list"].as<std::string>(), vm["neg-root"].as<std::string>());
   lookout::ConsoleProgress console(!vm["quiet"].as<bool>());

@@ -1,10 +1,7 @@
 // `lookout train-verifier`: learns a weighted model's colour verification stage on the
 // windows it accepts on negative photographs (train/verifier_trainer.h) and writes the
 // model with it (format 3). Thin: lists in, TrainVerifier, the model out.
-#include <tbb/global_control.h>
-
 #include <iostream>
-#include <optional>
 
 #include "cascade/model_file.h"
 #include "common/progress.h"
@@ -67,10 +64,7 @@ LOOKOUT_COMMAND(TrainVerifier, "train-verifier",
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
-  const int threads = vm["threads"].as<int>();
-  if (threads < 0) throw lookout::tools::UsageError("--threads must be >= 0");
-  std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  const auto limit = lookout::tools::LimitThreads(vm["threads"].as<int>());
   const lookout::cascade::WeightedCascade in = lookout::cascade::LoadWeightedModel(model);
   if (in.verifier()) throw std::runtime_error(model + ": already has a verification stage");
   int pos_skipped = 0, neg_skipped = 0;
