@@ -79,7 +79,7 @@ TEST(WindowChannelsTest, AGreyImageHasNoChromaAndBadInputIsRefused) {
     EXPECT_NEAR(d[i + 1], 0.f, 0.05f);
     EXPECT_NEAR(d[i + 2], 0.f, 0.05f);
   }
-  EXPECT_THROW(WindowColour(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(WindowColour{cv::Mat()}, std::invalid_argument);
   EXPECT_THROW(WindowColour(cv::Mat(10, 10, CV_32FC1)), std::invalid_argument);
   std::vector<float> out(384);
   EXPECT_THROW(WindowColour(grey).Describe(HogOptions{}, cv::Rect2d(0, 0, 0, 128), out.data()), std::invalid_argument);
