@@ -13,7 +13,25 @@ int WindowChannelsDescriptorSize(const HogOptions& hog) {
   return hog.DescriptorSize() + kColourChannels * cells;
 }
 
+namespace {
+
+// OpenCV builds its L*u*v* tables on the first conversion, unguarded: two threads converting
+// for the first time at once race on them (and leak one set, which LeakSanitizer reports).
+// One conversion behind a function-local static (initialised once, other threads waiting)
+// builds them before any detector or trainer thread converts.
+void BuildLuvTablesOnce() {
+  static const bool built = [] {
+    cv::Mat px(1, 1, CV_32FC3, cv::Scalar::all(0.5)), luv;
+    cv::cvtColor(px, luv, cv::COLOR_BGR2Luv);
+    return true;
+  }();
+  (void)built;
+}
+
+}  // namespace
+
 WindowColour::WindowColour(const cv::Mat& image) {
+  BuildLuvTablesOnce();
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw std::invalid_argument("WindowColour: image must be 8-bit, 1 or 3 channels");
   size_ = image.size();
