@@ -124,6 +124,12 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("max-incidence-deg", lookout::tools::Defaulted(&m.max_incidence_deg), "grazing hits: a cell hit only by beams this far from the surface normal is no moving-cell candidate [deg] (0: off)")
       ("incidence-window", lookout::tools::Defaulted(&m.incidence_window), "grazing hits: returns on each side the surface is fitted to [beams]")
       ("incidence-link", lookout::tools::Defaulted(&m.incidence_link), "grazing hits: consecutive returns this many beam spacings apart (at their range) are one surface")
+      ("blob-min-cells", lookout::tools::Defaulted(&m.blob_min_cells), "blobs: a cluster under --min-cells is reported with this many cells when each holds a return of a blob of the scan [cells] (0: off)")
+      ("blob-min-range", lookout::tools::Defaulted(&m.blob_min_range_m), "blobs: only clusters this far from the laser [m]")
+      ("blob-static-radius", lookout::tools::Defaulted(&m.blob_static_radius_m), "blobs: no static occupied cell this close to any of the cluster's cells [m]")
+      ("blob-link", lookout::tools::Defaulted(&m.blob_link_m), "blobs: returns this close are one run [m]")
+      ("blob-max-width", lookout::tools::Defaulted(&m.blob_max_width_m), "blobs: widest run, end to end [m]")
+      ("blob-min-jump", lookout::tools::Defaulted(&m.blob_min_jump_m), "blobs: the returns beside a run lie this much farther [m]")
       ("split-separation", lookout::tools::Defaulted(&m.split_min_separation_m), "divide a cluster between previous moving objects at least this far apart [m] (0: off)")
       ("leg-model", po::value(&leg_model_path), "FILE: leg classifier (.lkleg, lookout train-legs): score each object's person-likeness and, with --legs, report leg-like segments near moving people")
       ("leg-reach", lookout::tools::Defaulted(&legs.reach_m), "--legs: a leg-like segment this close to a moving object is reported [m]")
@@ -384,7 +390,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"track_gate_m", m.track_gate_m}, {"track_min_cells", m.track_min_cells},
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
-                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m}, {"max_incidence_deg", m.max_incidence_deg}, {"incidence_window", m.incidence_window}, {"incidence_link", m.incidence_link},
+                  {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m}, {"max_incidence_deg", m.max_incidence_deg}, {"incidence_window", m.incidence_window}, {"incidence_link", m.incidence_link}, {"blob_min_cells", m.blob_min_cells}, {"blob_link_m", m.blob_link_m}, {"blob_max_width_m", m.blob_max_width_m}, {"blob_min_jump_m", m.blob_min_jump_m}, {"blob_min_range_m", m.blob_min_range_m}, {"blob_static_radius_m", m.blob_static_radius_m},
                   {"scan_matching", scan_matching}, {"track_motion", evidence.require_track_motion},
                   {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps}, {"track_motion_origin", tracker.moving_origin_hit}, {"track_motion_min_step_m", evidence.track_motion_min_step_m},
                   {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},

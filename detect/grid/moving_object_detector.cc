@@ -98,6 +98,16 @@ void MovingObjectOptions::Validate() const {
     Bad("split_min_separation_m", split_min_separation_m, "must be >= 0");
   if (!(max_incidence_deg >= 0.0 && max_incidence_deg < 90.0))
     Bad("max_incidence_deg", max_incidence_deg, "must lie in [0, 90) degrees");
+  if (blob_min_cells < 0) Bad("blob_min_cells", blob_min_cells, "must be >= 0");
+  if (!(blob_link_m > 0.0) || !std::isfinite(blob_link_m)) Bad("blob_link_m", blob_link_m, "must be > 0");
+  if (!(blob_max_width_m >= 0.0) || !std::isfinite(blob_max_width_m))
+    Bad("blob_max_width_m", blob_max_width_m, "must be >= 0");
+  if (!(blob_min_jump_m >= 0.0) || !std::isfinite(blob_min_jump_m))
+    Bad("blob_min_jump_m", blob_min_jump_m, "must be >= 0");
+  if (!(blob_min_range_m >= 0.0) || !std::isfinite(blob_min_range_m))
+    Bad("blob_min_range_m", blob_min_range_m, "must be >= 0");
+  if (!(blob_static_radius_m >= 0.0) || !std::isfinite(blob_static_radius_m))
+    Bad("blob_static_radius_m", blob_static_radius_m, "must be >= 0");
   if (incidence_window < 1 || incidence_window > 16) Bad("incidence_window", incidence_window, "must lie in [1, 16] beams");
   if (!(incidence_link >= 1.0) || !std::isfinite(incidence_link)) Bad("incidence_link", incidence_link, "must be >= 1");
 }
@@ -150,6 +160,22 @@ std::vector<char> MovingObjectDetector::GrazingBeams(const LaserScan& scan, doub
   return grazing;
 }
 
+namespace {
+
+int64_t CellKey(const CellIndex& c) { return (static_cast<int64_t>(c.x) << 32) ^ (c.y & 0xffffffffLL); }
+
+// The cell the grid puts the return of beam b in (occupancy_grid.cc, InsertScan).
+CellIndex ReturnCell(const OccupancyGrid& grid, const LaserScan& scan, size_t b) {
+  const double inv_res = 1.0 / grid.options().resolution_m;
+  const double sx = (scan.laser_pose.x - grid.options().origin_x_m) * inv_res;
+  const double sy = (scan.laser_pose.y - grid.options().origin_y_m) * inv_res;
+  const double a = scan.laser_pose.theta + scan.Angle(b), r = scan.ranges[b];
+  return {static_cast<int>(std::floor(sx + r * std::cos(a) * inv_res)),
+          static_cast<int>(std::floor(sy + r * std::sin(a) * inv_res))};
+}
+
+}  // namespace
+
 void MovingObjectDetector::MarkGrazingCells(const OccupancyGrid& grid, const LaserScan& scan) {
   const auto& hits = grid.HitCells();
   grazing_hit_.assign(hits.size(), 0);
@@ -157,26 +183,62 @@ void MovingObjectDetector::MarkGrazingCells(const OccupancyGrid& grid, const Las
   const std::vector<char> grazing =
       GrazingBeams(scan, options_.max_incidence_deg, options_.incidence_window, options_.incidence_link);
   // Each hit cell: 1 = only grazing beams seen ending in it so far, 2 = a beam that is not.
-  // The end cells as the grid computes them (occupancy_grid.cc, InsertScan).
   std::vector<std::pair<int64_t, int>> index(hits.size());
-  const auto key = [](const CellIndex& c) { return (static_cast<int64_t>(c.x) << 32) ^ (c.y & 0xffffffffLL); };
-  for (size_t i = 0; i < hits.size(); ++i) index[i] = {key(hits[i]), static_cast<int>(i)};
+  for (size_t i = 0; i < hits.size(); ++i) index[i] = {CellKey(hits[i]), static_cast<int>(i)};
   std::sort(index.begin(), index.end());
-  const double inv_res = 1.0 / grid.options().resolution_m;
-  const double sx = (scan.laser_pose.x - grid.options().origin_x_m) * inv_res;
-  const double sy = (scan.laser_pose.y - grid.options().origin_y_m) * inv_res;
   std::vector<char> state(hits.size(), 0);
   for (size_t b = 0; b < scan.ranges.size(); ++b) {
     if (scan.Kind(b) != BeamKind::kHit) continue;
-    const double a = scan.laser_pose.theta + scan.Angle(b), r = scan.ranges[b];
-    const CellIndex c{static_cast<int>(std::floor(sx + r * std::cos(a) * inv_res)),
-                      static_cast<int>(std::floor(sy + r * std::sin(a) * inv_res))};
-    const auto it = std::lower_bound(index.begin(), index.end(), std::pair<int64_t, int>(key(c), -1));
-    if (it == index.end() || it->first != key(c)) continue;
+    const int64_t k = CellKey(ReturnCell(grid, scan, b));
+    const auto it = std::lower_bound(index.begin(), index.end(), std::pair<int64_t, int>(k, -1));
+    if (it == index.end() || it->first != k) continue;
     char& s = state[static_cast<size_t>(it->second)];
     s = grazing[b] ? std::max<char>(s, 1) : 2;
   }
   for (size_t i = 0; i < hits.size(); ++i) grazing_hit_[i] = state[i] == 1;
+}
+
+std::vector<char> MovingObjectDetector::BlobBeams(const LaserScan& scan, double link_m, double max_width_m,
+                                                  double min_jump_m) {
+  const int nb = static_cast<int>(scan.ranges.size());
+  std::vector<char> blob(nb, 0);
+  std::vector<Eigen::Vector2d> p(nb);
+  std::vector<char> hit(nb, 0);
+  for (int i = 0; i < nb; ++i) {
+    if (scan.Kind(i) != BeamKind::kHit) continue;
+    const double a = scan.Angle(i), r = scan.ranges[i];
+    p[i] = {r * std::cos(a), r * std::sin(a)};
+    hit[i] = 1;
+  }
+  // Does beam j (beside a run whose nearest end is at range r) let the run stand out? A
+  // beam without a return does; the scan's edges do not (nothing is known beyond them).
+  const auto behind = [&](int j, double r) {
+    if (j < 0 || j >= nb) return false;
+    return !hit[j] || scan.ranges[j] >= r + min_jump_m;
+  };
+  for (int i = 0; i < nb;) {
+    if (!hit[i]) {
+      ++i;
+      continue;
+    }
+    int end = i;  // the run of linked returns i..end
+    while (end + 1 < nb && hit[end + 1] && (p[end + 1] - p[end]).norm() <= link_m) ++end;
+    if ((p[end] - p[i]).norm() <= max_width_m && behind(i - 1, scan.ranges[i]) &&
+        behind(end + 1, scan.ranges[end]))
+      std::fill(blob.begin() + i, blob.begin() + end + 1, 1);
+    i = end + 1;
+  }
+  return blob;
+}
+
+void MovingObjectDetector::MarkBlobCells(const OccupancyGrid& grid, const LaserScan& scan) {
+  blob_cells_.clear();
+  const std::vector<char> blob =
+      BlobBeams(scan, options_.blob_link_m, options_.blob_max_width_m, options_.blob_min_jump_m);
+  for (size_t b = 0; b < blob.size(); ++b)
+    if (blob[b]) blob_cells_.push_back(CellKey(ReturnCell(grid, scan, b)));
+  std::sort(blob_cells_.begin(), blob_cells_.end());
+  blob_cells_.erase(std::unique(blob_cells_.begin(), blob_cells_.end()), blob_cells_.end());
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -205,6 +267,8 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
   } else {
     grazing_hit_.assign(grid.HitCells().size(), 0);
   }
+  blob_cells_.clear();
+  if (scan != nullptr && options_.blob_min_cells > 0) MarkBlobCells(grid, *scan);
   candidates_.clear();
   for (size_t i = 0; i < grid.HitCells().size(); ++i)
     if (!grazing_hit_[i]) candidates_.push_back(grid.HitCells()[i]);
@@ -251,12 +315,13 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     }
     return false;
   };
-  const auto near_static = [&](CellIndex c) {
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx)
+  const auto near_static_within = [&](CellIndex c, int radius) {
+    for (int dy = -radius; dy <= radius; ++dy)
+      for (int dx = -radius; dx <= radius; ++dx)
         if ((dx != 0 || dy != 0) && is_static({c.x + dx, c.y + dy})) return true;
     return false;
   };
+  const auto near_static = [&](CellIndex c) { return near_static_within(c, r); };
   for (const CellIndex& c : candidates_) {
     if (!IsMoving(grid, c, n)) continue;
     ++out.eq3_moving;
@@ -409,6 +474,14 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     }
     return false;
   };
+  const int blob_r = static_cast<int>(std::lround(options_.blob_static_radius_m / grid.options().resolution_m));
+  // Blobs: which objects have a return of a blob of the scan in every cell.
+  std::vector<char> on_blobs(objects.size(), !blob_cells_.empty());
+  if (!blob_cells_.empty())
+    for (int i = 0; i < m; ++i)
+      if (!std::binary_search(blob_cells_.begin(), blob_cells_.end(), CellKey(cells[i])) ||
+          near_static_within(cells[i], blob_r))
+        on_blobs[cell_object[i]] = 0;
   for (size_t j = 0; j < objects.size(); ++j) {
     MovingObject& o = objects[j];
     o.centroid /= o.cells;
@@ -429,6 +502,9 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
           continue;
         }
         ++out.kept_by_gate;
+      } else if (on_blobs[j] && laser != nullptr && o.cells >= options_.blob_min_cells &&
+                 (o.centroid - *laser).norm() >= options_.blob_min_range_m) {
+        ++out.kept_as_blob;
       } else {
         ++out.dropped_small;
         continue;

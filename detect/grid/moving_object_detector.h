@@ -49,12 +49,16 @@
 // but decimetres apart along the wall, so a small pose error puts them in cells that earlier
 // beams, passing just beside the wall, saw free: moving cells that travel with the robot
 // (csail.log, docs/GRID.md). A person's leg faces the beam (only its edges graze).
+// Blobs (Detect(grid, scan) only, blob_min_cells > 0): small clusters on a few returns that
+// stand out of the scan, far from the laser (see the option).
 // The SPEC §3 rules without any of this: track_gate_m = 0, continue_gate_m = 0,
-// max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0, max_incidence_deg = 0.
+// max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0, max_incidence_deg = 0,
+// blob_min_cells = 0.
 //
 // Thread safety: Detect reuses scratch buffers, so one detector per thread.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "common/laser_scan.h"
@@ -134,6 +138,25 @@ struct MovingObjectOptions {
   double max_incidence_deg = 0.0;
   int incidence_window = 2;
   double incidence_link = 8.0;
+  // Blobs (Detect(grid, scan) only, blob_min_cells > 0): a cluster under min_cells that the
+  // gate does not keep is still reported when it has at least blob_min_cells cells, lies at
+  // least blob_min_range_m from the laser, and every one of its cells holds a return of a
+  // blob of the latest scan and has no static occupied cell (the filter's rule) within
+  // blob_static_radius_m. A blob is a run of returns, each within blob_link_m of the next,
+  // at most blob_max_width_m from end to end, standing out at least blob_min_jump_m in front
+  // of the returns beside it (a beam without a return stands out for it; the scan's first
+  // and last beams end no blob). Why: a far walker's legs are hit by a few beams that fall
+  // in one or two cells, under min_cells (crowded scenario, docs/GRID.md); a wall, or the
+  // end of one, is no blob. Nearer than blob_min_range_m a walker is hit by enough beams
+  // for min_cells moving cells (a 0.12 m leg at 4 m spans 7 beams of 0.25 deg), and the
+  // small clusters there were clutter (csail.log); the static radius keeps out the flicker
+  // of thin structure (the leg logs). 0: off.
+  int blob_min_cells = 1;
+  double blob_min_range_m = 4.0;
+  double blob_static_radius_m = 0.06;
+  double blob_link_m = 0.2;       // joins a walker's two legs (0.2 m apart) at range
+  double blob_max_width_m = 0.4;  // two legs side by side
+  double blob_min_jump_m = 0.3;
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -153,6 +176,7 @@ struct MovingDetection {
   int unsupported = 0;          // objects not reported for want of support (min_support_cells)
   int split = 0;                // clusters divided between previous objects (split_min_separation_m)
   int grazing_cells = 0;        // hit cells of the scan left out as grazing (max_incidence_deg)
+  int kept_as_blob = 0;         // clusters under min_cells kept as blobs of the scan (blob_min_cells)
 };
 
 class MovingObjectDetector {
@@ -180,6 +204,9 @@ class MovingObjectDetector {
   // Per beam of `scan`: 1 when it is a hit at grazing incidence (above), else 0.
   static std::vector<char> GrazingBeams(const LaserScan& scan, double max_incidence_deg, int window, double link);
 
+  // Per beam of `scan`: 1 when it is a return of a blob (blob_min_cells above), else 0.
+  static std::vector<char> BlobBeams(const LaserScan& scan, double link_m, double max_width_m, double min_jump_m);
+
   // Eq. 3 for one cell of the grid as of its latest scan.
   static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
 
@@ -191,7 +218,10 @@ class MovingObjectDetector {
   MovingDetection DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser, const LaserScan* scan);
   // Per cell of grid.HitCells(): 1 when every hit of `scan` in it is grazing.
   void MarkGrazingCells(const OccupancyGrid& grid, const LaserScan& scan);
+  // Sorted cells of the latest scan that hold a return of a blob (BlobBeams).
+  void MarkBlobCells(const OccupancyGrid& grid, const LaserScan& scan);
   std::vector<char> grazing_hit_;
+  std::vector<int64_t> blob_cells_;
   MovingObjectOptions options_;
   std::vector<int> order_, parent_;
   std::vector<CellIndex> candidates_;

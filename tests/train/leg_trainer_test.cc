@@ -128,6 +128,9 @@ TEST(LegTrainerTest, HeldOutClassifierRaisesLegRecallOnPositive2) {
   const auto truth = datasets::ReadGroundTruthCsv(root / dir / "positive_2.gt_legs.csv");
   const auto run = [&](bool legs) {
     grid::LaserPipelineOptions p;  // `lookout track` defaults, --cluster-distance 0.1
+    // "Today" is the baseline, before the detector's blobs (session 15): without
+    // the model, with the blobs off.
+    if (!legs) p.objects.blob_min_cells = 0;
     p.grid.origin_x_m = log.scans[0].laser_pose.x - p.grid.width_m / 2;
     p.grid.origin_y_m = log.scans[0].laser_pose.y - p.grid.height_m / 2;
     p.objects.cluster_distance_m = 0.1;

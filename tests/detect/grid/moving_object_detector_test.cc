@@ -240,6 +240,89 @@ TEST(MovingObjectDetectorTest, GrazingBeamsFollowTheIncidenceAngle) {
   EXPECT_TRUE(std::all_of(off.begin(), off.end(), [](char c) { return c == 0; }));
 }
 
+// Blob beams: the returns of a narrow run standing out in front of the returns beside it.
+// A 180-degree scan (0.25 deg) of a wall at x = 10: a leg disc at 6 m is a blob; a plate
+// 0.8 m wide is too wide; a post 0.1 m wide just in front of the wall (0.1 m) does not stand
+// out; the wall is no blob, nor is a post hit by the scan's first beam.
+TEST(MovingObjectDetectorTest, BlobBeamsAreNarrowRunsStandingOut) {
+  LaserScan s;
+  s.start_angle = -M_PI / 2;
+  s.angle_increment = M_PI / 720;
+  s.max_range = 30;
+  const Eigen::Vector2d leg(6.0, -1.0);
+  for (int i = 0; i < 721; ++i) {
+    const double a = s.Angle(i);
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    double r = d.x() > 1e-6 ? 10.0 / d.x() : std::numeric_limits<double>::infinity();
+    const double b = -leg.dot(d), disc = b * b - (leg.squaredNorm() - 0.06 * 0.06);
+    if (disc >= 0) r = std::min(r, -b - std::sqrt(disc));
+    const double y6 = 6.0 * std::tan(a), y9 = 9.9 * std::tan(a);
+    if (d.x() > 0 && y6 > 0.5 && y6 < 1.3) r = 6.0 / d.x();  // the plate, 0.8 m wide
+    if (d.x() > 0 && y9 > 3.0 && y9 < 3.1) r = 9.9 / d.x();  // the post on the wall
+    s.ranges.push_back(static_cast<float>(r > 29 ? std::numeric_limits<double>::infinity() : r));
+  }
+  s.ranges[0] = 2.0f;  // a post seen by the first beam only
+  const std::vector<char> blob = MovingObjectDetector::BlobBeams(s, 0.2, 0.4, 0.3);
+  ASSERT_EQ(blob.size(), 721u);
+  int leg_beams = 0;
+  for (int i = 0; i < 721; ++i) {
+    const Eigen::Vector2d p = s.ranges[i] * Eigen::Vector2d(std::cos(s.Angle(i)), std::sin(s.Angle(i)));
+    const bool on_leg = (p - leg).norm() < 0.07;
+    leg_beams += on_leg;
+    EXPECT_EQ(blob[i] != 0, on_leg) << "beam " << i << " at " << p.transpose();
+  }
+  EXPECT_GE(leg_beams, 3);
+  // Wider runs are blobs once the width allows them (the plate), and nothing needs to stand
+  // out with a jump of 0 but the wall is still too wide.
+  const std::vector<char> wide = MovingObjectDetector::BlobBeams(s, 0.2, 1.0, 0.3);
+  int plate = 0;
+  for (int i = 0; i < 721; ++i)
+    if (wide[i] && std::abs(s.ranges[i] * std::cos(s.Angle(i)) - 6.0) < 0.01) ++plate;
+  EXPECT_GE(plate, 20);
+}
+
+// Blobs (blob_min_cells): after 12 scans seeing through a fan of 9 beams (0.25 deg, to 8 m),
+// beams 4 and 5 end at range r: one or two Eq. 3 cells, under min_cells (10 here, so that
+// every cluster below is small). At 6 m, in front of the 8 m returns beside them, they are a
+// blob: reported with the option, dropped without. At 3 m (under blob_min_range_m) they are
+// dropped; and when beams 3 and 6 end at 6.2 m, the two returns no longer stand out (0.2 m,
+// under blob_min_jump_m) and the cluster holds cells of returns of no blob: dropped.
+TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
+  const auto detect = [](int blob_min_cells, double r, double beside) {
+    MovingObjectOptions o;
+    o.min_cells = 10;
+    o.blob_min_cells = blob_min_cells;
+    MovingObjectDetector detector(o);
+    OccupancyGrid grid(Grid());
+    LaserScan s = SeenThroughFan(grid);
+    s.ranges[4] = s.ranges[5] = static_cast<float>(r);
+    if (beside > 0) s.ranges[3] = s.ranges[6] = static_cast<float>(beside);
+    grid.InsertScan(s);
+    return detector.Detect(grid, s);
+  };
+  const MovingDetection blob = detect(1, 6.0, 0);
+  ASSERT_EQ(blob.objects.size(), 1u);
+  EXPECT_EQ(blob.kept_as_blob, 1);
+  EXPECT_LE(blob.objects[0].cells, 2);
+  EXPECT_NEAR(blob.objects[0].centroid.norm(), 6.0, 0.05);
+  const MovingDetection off = detect(0, 6.0, 0);
+  EXPECT_TRUE(off.objects.empty());
+  EXPECT_EQ(off.dropped_small, 1);
+  const MovingDetection near = detect(1, 3.0, 0);
+  EXPECT_TRUE(near.objects.empty());
+  EXPECT_EQ(near.kept_as_blob, 0);
+  const MovingDetection beside = detect(1, 6.0, 6.2);
+  EXPECT_TRUE(beside.objects.empty());
+  EXPECT_EQ(beside.kept_as_blob, 0);
+  EXPECT_EQ(beside.dropped_small, 1);
+  MovingObjectOptions bad;
+  bad.blob_link_m = 0;
+  EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
+  bad = MovingObjectOptions{};
+  bad.blob_min_range_m = -1;
+  EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
+}
+
 // Cells hit only at grazing incidence are no Eq. 3 candidates (max_incidence_deg): hits
 // stepping along the line of sight (a wall grazed) leave no moving object, the same hits
 // across it (a leg's front) do; without the option (and without the line-of-sight shape
