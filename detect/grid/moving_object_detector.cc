@@ -104,6 +104,12 @@ void MovingObjectOptions::Validate() const {
     Bad("blob_max_width_m", blob_max_width_m, "must be >= 0");
   if (!(blob_min_jump_m >= 0.0) || !std::isfinite(blob_min_jump_m))
     Bad("blob_min_jump_m", blob_min_jump_m, "must be >= 0");
+  if (!(recede_max_m >= 0.0) || !std::isfinite(recede_max_m)) Bad("recede_max_m", recede_max_m, "must be >= 0");
+  if (!(recede_min_m >= 0.0) || !std::isfinite(recede_min_m)) Bad("recede_min_m", recede_min_m, "must be >= 0");
+  if (!(recede_max_step_m >= 0.0) || !std::isfinite(recede_max_step_m))
+    Bad("recede_max_step_m", recede_max_step_m, "must be >= 0");
+  if (!(recede_max_turn_rad >= 0.0) || !std::isfinite(recede_max_turn_rad))
+    Bad("recede_max_turn_rad", recede_max_turn_rad, "must be >= 0");
   if (!(blob_min_range_m >= 0.0) || !std::isfinite(blob_min_range_m))
     Bad("blob_min_range_m", blob_min_range_m, "must be >= 0");
   if (!(blob_static_radius_m >= 0.0) || !std::isfinite(blob_static_radius_m))
@@ -235,8 +241,33 @@ void MovingObjectDetector::MarkBlobCells(const OccupancyGrid& grid, const LaserS
   blob_cells_.clear();
   const std::vector<char> blob =
       BlobBeams(scan, options_.blob_link_m, options_.blob_max_width_m, options_.blob_min_jump_m);
-  for (size_t b = 0; b < blob.size(); ++b)
-    if (blob[b]) blob_cells_.push_back(CellKey(ReturnCell(grid, scan, b)));
+  receding_cells_.clear();
+  const double res = grid.options().resolution_m;
+  // The laser's step since the previous scan (recede_max_step_m); the first scan has none.
+  const Pose2D& pose = scan.laser_pose;
+  const bool small_step =
+      has_last_laser_ && std::hypot(pose.x - last_laser_.x, pose.y - last_laser_.y) <= options_.recede_max_step_m &&
+      std::abs(std::remainder(pose.theta - last_laser_.theta, 2 * std::numbers::pi)) <= options_.recede_max_turn_rad;
+  last_laser_ = pose;
+  has_last_laser_ = true;
+  for (size_t b = 0; b < blob.size(); ++b) {
+    if (!blob[b]) continue;
+    const CellIndex c = ReturnCell(grid, scan, b);
+    blob_cells_.push_back(CellKey(c));
+    if (options_.recede_max_m <= 0 || !small_step || scan.ranges[b] < options_.blob_min_range_m) continue;
+    // The cells this beam crossed free in front of its return, recede_min_m..recede_max_m.
+    const double a = scan.laser_pose.theta + scan.Angle(b), r = scan.ranges[b];
+    const Eigen::Vector2d laser(scan.laser_pose.x, scan.laser_pose.y), dir(std::cos(a), std::sin(a));
+    bool vacated = false;
+    for (double d = options_.recede_min_m; d <= options_.recede_max_m && d < r && !vacated; d += 0.5 * res) {
+      const CellIndex q = grid.WorldToCell(laser + (r - d) * dir);
+      vacated = q != c && grid.OccupiedCount(q) > 0;
+    }
+    if (vacated) receding_cells_.push_back(c);
+  }
+  const auto by_key = [](const CellIndex& u, const CellIndex& v) { return CellKey(u) < CellKey(v); };
+  std::sort(receding_cells_.begin(), receding_cells_.end(), by_key);
+  receding_cells_.erase(std::unique(receding_cells_.begin(), receding_cells_.end()), receding_cells_.end());
   std::sort(blob_cells_.begin(), blob_cells_.end());
   blob_cells_.erase(std::unique(blob_cells_.begin(), blob_cells_.end()), blob_cells_.end());
 }
@@ -268,6 +299,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     grazing_hit_.assign(grid.HitCells().size(), 0);
   }
   blob_cells_.clear();
+  receding_cells_.clear();
   if (scan != nullptr && options_.blob_min_cells > 0) MarkBlobCells(grid, *scan);
   candidates_.clear();
   for (size_t i = 0; i < grid.HitCells().size(); ++i)
@@ -332,6 +364,12 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
       continue;
     }
     out.moving_cells.push_back(c);
+  }
+  // Returns of receding blobs (recede_max_m) that Eq. 3 does not mark, filtered alike.
+  for (const CellIndex& c : receding_cells_) {
+    if (!grid.Occupied(c) || IsMoving(grid, c, n) || near_static(c)) continue;
+    out.moving_cells.push_back(c);
+    ++out.receding;
   }
 
   // Euclidean clustering, single linkage at cluster_distance_m: sort by x so that each
@@ -496,6 +534,8 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
       const bool moving = i < 0 || !options_.gate_needs_step || !StillObject(previous_[i]);
       if (i >= 0 && moving && (!weak_counts || previous_[i].coasted < options_.continue_max_scans)) {
         if (weak_counts) o.coasted = previous_[i].coasted + 1;
+        // (A blob near a previous object needs support like any gated cluster: reporting
+        // it on its own returns cost the loop's and the crowded scenario's precision.)
         if (!supported(o)) {
           ++out.unsupported;
           hidden.push_back(o);

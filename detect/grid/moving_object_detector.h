@@ -157,6 +157,19 @@ struct MovingObjectOptions {
   double blob_link_m = 0.2;       // joins a walker's two legs (0.2 m apart) at range
   double blob_max_width_m = 0.4;  // two legs side by side
   double blob_min_jump_m = 0.3;
+  // Receding blobs (with blobs on, recede_max_m > 0): the return of a blob whose beam, this
+  // scan, crossed free a cell between recede_min_m and recede_max_m in front of it that was
+  // hit in the last J scans is a moving cell though Eq. 3 does not mark it: a walker
+  // receding along the line of sight, whose new cells lay in its own shadow (never seen
+  // free), leaves the cells it stood in free behind it. 0: off.
+  double recede_max_m = 0.0;
+  double recede_min_m = 0.06;
+  // ... only on scans whose laser moved at most recede_max_step_m and turned at most
+  // recede_max_turn_rad since the previous scan: the test compares this scan's free
+  // crossings with the hits of earlier scans, and after a larger step a pose error of a few
+  // centimetres puts a surface's earlier hits in front of its new returns.
+  double recede_max_step_m = 0.05;
+  double recede_max_turn_rad = 0.05;
 
   // Throws std::invalid_argument naming the field and value that are wrong.
   void Validate() const;
@@ -176,6 +189,7 @@ struct MovingDetection {
   int unsupported = 0;          // objects not reported for want of support (min_support_cells)
   int split = 0;                // clusters divided between previous objects (split_min_separation_m)
   int grazing_cells = 0;        // hit cells of the scan left out as grazing (max_incidence_deg)
+  int receding = 0;             // moving cells added as returns of receding blobs (recede_max_m)
   int kept_as_blob = 0;         // clusters under min_cells kept as blobs of the scan (blob_min_cells)
 };
 
@@ -210,7 +224,10 @@ class MovingObjectDetector {
   // Eq. 3 for one cell of the grid as of its latest scan.
   static bool IsMoving(const OccupancyGrid& grid, CellIndex c, int ratio_n);
 
-  void Reset() { previous_.clear(); }
+  void Reset() {
+    previous_.clear();
+    has_last_laser_ = false;
+  }
 
   const MovingObjectOptions& options() const { return options_; }
 
@@ -222,6 +239,9 @@ class MovingObjectDetector {
   void MarkBlobCells(const OccupancyGrid& grid, const LaserScan& scan);
   std::vector<char> grazing_hit_;
   std::vector<int64_t> blob_cells_;
+  std::vector<CellIndex> receding_cells_;  // return cells of receding blobs (recede_max_m)
+  Pose2D last_laser_;  // the previous scan's laser pose (Detect(grid, scan))
+  bool has_last_laser_ = false;
   MovingObjectOptions options_;
   std::vector<int> order_, parent_;
   std::vector<CellIndex> candidates_;

@@ -323,6 +323,48 @@ TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
   EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
 }
 
+// Receding blobs (recede_max_m): a post stands 20 scans at 6 m in one beam of a 1-degree fan
+// that sees 8 m beside it, then recedes along that beam at 2.5 cm a scan. Its new cells lay
+// in its own shadow (never seen free): Eq. 3 marks none of them, so without the option it
+// is never reported; with it, its returns are moving cells once the cells it left lie
+// recede_min_m in front of them (and clear of the static cells where it stood).
+TEST(MovingObjectDetectorTest, ARecedingBlobLeavesFreeCellsBehindIt) {
+  const auto run = [](double recede_max_m) {
+    MovingObjectOptions o;
+    o.recede_max_m = recede_max_m;
+    o.static_neighbour_radius = 1;
+    o.min_support_cells = 0;  // one beam's return is all the post gives
+    MovingObjectDetector detector(o);
+    OccupancyGrid grid(Grid());
+    LaserScan s;
+    s.start_angle = 0;
+    s.angle_increment = M_PI / 180;
+    s.max_range = 30;
+    s.ranges.assign(9, 8.0f);
+    int reported = 0, receding = 0;
+    for (int k = 0; k < 60; ++k) {
+      const double r = k < 20 ? 6.0 : 6.0 + 0.025 * (k - 19);
+      s.ranges[4] = static_cast<float>(r);
+      grid.InsertScan(s);
+      const MovingDetection det = detector.Detect(grid, s);
+      receding += det.receding;
+      const Eigen::Vector2d post = r * Eigen::Vector2d(std::cos(4 * M_PI / 180), std::sin(4 * M_PI / 180));
+      for (const MovingObject& m : det.objects) {
+        EXPECT_LT((m.centroid - post).norm(), 0.05) << "scan " << k;
+        reported += k >= 20;
+      }
+      if (k < 20) EXPECT_EQ(det.receding, 0) << "scan " << k;
+    }
+    return std::pair(reported, receding);
+  };
+  const auto [off_reported, off_receding] = run(0);
+  EXPECT_EQ(off_reported, 0);
+  EXPECT_EQ(off_receding, 0);
+  const auto [on_reported, on_receding] = run(0.3);
+  EXPECT_GE(on_reported, 30);  // of the 40 receding scans
+  EXPECT_GE(on_receding, 30);
+}
+
 // Cells hit only at grazing incidence are no Eq. 3 candidates (max_incidence_deg): hits
 // stepping along the line of sight (a wall grazed) leave no moving object, the same hits
 // across it (a leg's front) do; without the option (and without the line-of-sight shape
