@@ -99,6 +99,7 @@ void MovingObjectOptions::Validate() const {
   if (!(max_incidence_deg >= 0.0 && max_incidence_deg < 90.0))
     Bad("max_incidence_deg", max_incidence_deg, "must lie in [0, 90) degrees");
   if (blob_min_cells < 0) Bad("blob_min_cells", blob_min_cells, "must be >= 0");
+  if (blob_confirm_scans < 1) Bad("blob_confirm_scans", blob_confirm_scans, "must be >= 1");
   if (!(blob_link_m > 0.0) || !std::isfinite(blob_link_m)) Bad("blob_link_m", blob_link_m, "must be > 0");
   if (!(blob_max_width_m >= 0.0) || !std::isfinite(blob_max_width_m))
     Bad("blob_max_width_m", blob_max_width_m, "must be >= 0");
@@ -106,6 +107,8 @@ void MovingObjectOptions::Validate() const {
     Bad("blob_min_jump_m", blob_min_jump_m, "must be >= 0");
   if (!(recede_max_m >= 0.0) || !std::isfinite(recede_max_m)) Bad("recede_max_m", recede_max_m, "must be >= 0");
   if (!(recede_min_m >= 0.0) || !std::isfinite(recede_min_m)) Bad("recede_min_m", recede_min_m, "must be >= 0");
+  if (!(recede_min_range_m >= 0.0) || !std::isfinite(recede_min_range_m))
+    Bad("recede_min_range_m", recede_min_range_m, "must be >= 0");
   if (!(recede_max_step_m >= 0.0) || !std::isfinite(recede_max_step_m))
     Bad("recede_max_step_m", recede_max_step_m, "must be >= 0");
   if (!(recede_max_turn_rad >= 0.0) || !std::isfinite(recede_max_turn_rad))
@@ -254,7 +257,7 @@ void MovingObjectDetector::MarkBlobCells(const OccupancyGrid& grid, const LaserS
     if (!blob[b]) continue;
     const CellIndex c = ReturnCell(grid, scan, b);
     blob_cells_.push_back(CellKey(c));
-    if (options_.recede_max_m <= 0 || !small_step || scan.ranges[b] < options_.blob_min_range_m) continue;
+    if (options_.recede_max_m <= 0 || !small_step || scan.ranges[b] < options_.recede_min_range_m) continue;
     // The cells this beam crossed free in front of its return, recede_min_m..recede_max_m.
     const double a = scan.laser_pose.theta + scan.Angle(b), r = scan.ranges[b];
     const Eigen::Vector2d laser(scan.laser_pose.x, scan.laser_pose.y), dir(std::cos(a), std::sin(a));
@@ -270,6 +273,15 @@ void MovingObjectDetector::MarkBlobCells(const OccupancyGrid& grid, const LaserS
   receding_cells_.erase(std::unique(receding_cells_.begin(), receding_cells_.end()), receding_cells_.end());
   std::sort(blob_cells_.begin(), blob_cells_.end());
   blob_cells_.erase(std::unique(blob_cells_.begin(), blob_cells_.end()), blob_cells_.end());
+}
+
+int MovingObjectDetector::ChainBlob(const Eigen::Vector2d& centroid, double gate2,
+                                    std::vector<std::pair<Eigen::Vector2d, int>>* next) const {
+  int scans = 1;
+  for (const auto& [c, n] : blob_chains_)
+    if ((c - centroid).squaredNorm() <= gate2) scans = std::max(scans, n + 1);
+  next->emplace_back(centroid, scans);
+  return scans;
 }
 
 MovingObjectDetector::MovingObjectDetector(const MovingObjectOptions& options)
@@ -520,6 +532,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
       if (!std::binary_search(blob_cells_.begin(), blob_cells_.end(), CellKey(cells[i])) ||
           near_static_within(cells[i], blob_r))
         on_blobs[cell_object[i]] = 0;
+  std::vector<std::pair<Eigen::Vector2d, int>> blob_chains;
   for (size_t j = 0; j < objects.size(); ++j) {
     MovingObject& o = objects[j];
     o.centroid /= o.cells;
@@ -543,7 +556,8 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
         }
         ++out.kept_by_gate;
       } else if (on_blobs[j] && laser != nullptr && o.cells >= options_.blob_min_cells &&
-                 (o.centroid - *laser).norm() >= options_.blob_min_range_m) {
+                 (o.centroid - *laser).norm() >= options_.blob_min_range_m &&
+                 ChainBlob(o.centroid, gate2, &blob_chains) >= options_.blob_confirm_scans) {
         ++out.kept_as_blob;
       } else {
         ++out.dropped_small;
@@ -553,6 +567,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     o.id = static_cast<int>(out.objects.size());
     out.objects.push_back(o);
   }
+  blob_chains_ = std::move(blob_chains);
   if (out.rejected_grazing > 0) {
     // The cells of a grazing surface are not moving cells either.
     std::vector<CellIndex> kept;

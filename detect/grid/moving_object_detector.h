@@ -157,17 +157,21 @@ struct MovingObjectOptions {
   double blob_link_m = 0.2;       // joins a walker's two legs (0.2 m apart) at range
   double blob_max_width_m = 0.4;  // two legs side by side
   double blob_min_jump_m = 0.3;
+  // ... and only once such a cluster has been seen in this many scans in a row, each within
+  // track_gate_m of the one before (1: at once): a walker stays a blob, noise blinks.
+  int blob_confirm_scans = 2;
   // Receding blobs (with blobs on, recede_max_m > 0): the return of a blob whose beam, this
   // scan, crossed free a cell between recede_min_m and recede_max_m in front of it that was
   // hit in the last J scans is a moving cell though Eq. 3 does not mark it: a walker
   // receding along the line of sight, whose new cells lay in its own shadow (never seen
   // free), leaves the cells it stood in free behind it. 0: off.
-  double recede_max_m = 0.0;
+  double recede_max_m = 0.3;
   double recede_min_m = 0.06;
   // ... only on scans whose laser moved at most recede_max_step_m and turned at most
   // recede_max_turn_rad since the previous scan: the test compares this scan's free
   // crossings with the hits of earlier scans, and after a larger step a pose error of a few
   // centimetres puts a surface's earlier hits in front of its new returns.
+  double recede_min_range_m = 6.0;  // and only for returns at least this far (see the .cc)
   double recede_max_step_m = 0.05;
   double recede_max_turn_rad = 0.05;
 
@@ -226,6 +230,7 @@ class MovingObjectDetector {
 
   void Reset() {
     previous_.clear();
+    blob_chains_.clear();
     has_last_laser_ = false;
   }
 
@@ -235,10 +240,15 @@ class MovingObjectDetector {
   MovingDetection DetectImpl(const OccupancyGrid& grid, const Eigen::Vector2d* laser, const LaserScan* scan);
   // Per cell of grid.HitCells(): 1 when every hit of `scan` in it is grazing.
   void MarkGrazingCells(const OccupancyGrid& grid, const LaserScan& scan);
+  // How many scans in a row (this one included) a blob cluster at `centroid` has been seen,
+  // within sqrt(gate2) of the last; appends it to `next` (blob_confirm_scans).
+  int ChainBlob(const Eigen::Vector2d& centroid, double gate2, std::vector<std::pair<Eigen::Vector2d, int>>* next) const;
   // Sorted cells of the latest scan that hold a return of a blob (BlobBeams).
   void MarkBlobCells(const OccupancyGrid& grid, const LaserScan& scan);
   std::vector<char> grazing_hit_;
   std::vector<int64_t> blob_cells_;
+  // Clusters of the previous scan that passed the blob tests, and how many scans in a row.
+  std::vector<std::pair<Eigen::Vector2d, int>> blob_chains_;
   std::vector<CellIndex> receding_cells_;  // return cells of receding blobs (recede_max_m)
   Pose2D last_laser_;  // the previous scan's laser pose (Detect(grid, scan))
   bool has_last_laser_ = false;

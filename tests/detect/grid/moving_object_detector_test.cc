@@ -292,6 +292,7 @@ TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
     MovingObjectOptions o;
     o.min_cells = 10;
     o.blob_min_cells = blob_min_cells;
+    o.blob_confirm_scans = 1;  // reported in its first scan (the default 2: below)
     MovingObjectDetector detector(o);
     OccupancyGrid grid(Grid());
     LaserScan s = SeenThroughFan(grid);
@@ -315,6 +316,20 @@ TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
   EXPECT_TRUE(beside.objects.empty());
   EXPECT_EQ(beside.kept_as_blob, 0);
   EXPECT_EQ(beside.dropped_small, 1);
+  // blob_confirm_scans 2: the blob is reported in the second scan in a row that sees it.
+  MovingObjectOptions o;
+  o.min_cells = 10;
+  ASSERT_EQ(o.blob_confirm_scans, 2);
+  MovingObjectDetector detector(o);
+  OccupancyGrid grid(Grid());
+  LaserScan s = SeenThroughFan(grid);
+  s.ranges[4] = s.ranges[5] = 6.0f;
+  grid.InsertScan(s);
+  EXPECT_TRUE(detector.Detect(grid, s).objects.empty());
+  grid.InsertScan(s);
+  const MovingDetection second = detector.Detect(grid, s);
+  ASSERT_EQ(second.objects.size(), 1u);
+  EXPECT_EQ(second.kept_as_blob, 1);
   MovingObjectOptions bad;
   bad.blob_link_m = 0;
   EXPECT_THROW(MovingObjectDetector{bad}, std::invalid_argument);
