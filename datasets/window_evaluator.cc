@@ -20,7 +20,6 @@ namespace {
 // `colour` built on the image).
 void VerifyLevel(const scoring::WindowScorer& scorer, const hog::WindowColour& colour, double scale,
                  const hog::HogGrid& g, std::vector<float>* scores) {
-  const auto& h = scorer.Hog();
   const float threshold = scorer.DecisionThreshold();
   std::vector<size_t> idx;
   std::vector<cv::Point> cells;
@@ -30,9 +29,7 @@ void VerifyLevel(const scoring::WindowScorer& scorer, const hog::WindowColour& c
     if (!((*scores)[k] >= threshold)) continue;
     const int cx = int(k % size_t(g.windows_x())), cy = int(k / size_t(g.windows_x()));
     cells.emplace_back(cx, cy);
-    windows.emplace_back((g.origin().x + cx * h.cell_size) / scale,
-                         (g.origin().y + cy * h.cell_size) / scale, h.window_width / scale,
-                         h.window_height / scale);
+    windows.push_back(g.WindowInSource(cells.back(), scale));
     accepted.push_back((*scores)[k]);
     idx.push_back(k);
   }

@@ -32,6 +32,11 @@ std::vector<float> HogGrid::WindowDescriptor(int cx, int cy) const {
   return d;
 }
 
+cv::Rect2d HogGrid::WindowInSource(cv::Point cell, double scale) const {
+  return {(origin_.x + cell.x * options_.cell_size) / scale, (origin_.y + cell.y * options_.cell_size) / scale,
+          options_.window_width / scale, options_.window_height / scale};
+}
+
 std::vector<ptrdiff_t> HogGrid::FeatureOffsets() const {
   const int s = options_.block_stride / options_.cell_size;
   std::vector<ptrdiff_t> offsets;

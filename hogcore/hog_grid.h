@@ -45,6 +45,11 @@ class HogGrid {
   void WindowDescriptor(int cx, int cy, float* out) const;
   std::vector<float> WindowDescriptor(int cx, int cy) const;
 
+  // The rectangle, in source-image pixels, of the window with top-left cell `cell`, for a
+  // grid computed on the source resized by `scale` (level pixel = source pixel * scale):
+  // corner (origin + cell * cell_size) / scale, size window / scale.
+  cv::Rect2d WindowInSource(cv::Point cell, double scale) const;
+
   // Offsets, in floats from WindowBase(cx, cy), of each of the DescriptorSize()
   // features: feature f of window (cx, cy) is data()[WindowBase(cx, cy) + offsets[f]].
   // Valid for every grid computed with the same options and the same blocks_x().

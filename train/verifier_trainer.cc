@@ -43,9 +43,7 @@ Accepted AcceptedWindows(const scoring::CascadeWindowScorer& plain,
     for (size_t k = 0; k < scores.size(); ++k) {
       if (!(scores[k] >= plain.DecisionThreshold())) continue;
       const cv::Point cell(int(k % size_t(g.windows_x())), int(k / size_t(g.windows_x())));
-      const cv::Rect2d window((g.origin().x + cell.x * h.cell_size) / s,
-                              (g.origin().y + cell.y * h.cell_size) / s, h.window_width / s,
-                              h.window_height / s);
+      const cv::Rect2d window = g.WindowInSource(cell, s);
       float score = scores[k];
       if (verified) verified->Verify(g, std::span(&cell, 1), colour, std::span(&window, 1), std::span(&score, 1));
       out.scores.push_back(score);
