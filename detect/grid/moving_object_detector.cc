@@ -18,6 +18,20 @@ namespace {
   throw std::invalid_argument(s.str());
 }
 
+// Per beam of `scan`: its return in the laser frame and 1 when it is a hit (else 0 and the
+// origin).
+void ReturnPoints(const LaserScan& scan, std::vector<Eigen::Vector2d>* p, std::vector<char>* hit) {
+  const int nb = static_cast<int>(scan.ranges.size());
+  p->assign(nb, Eigen::Vector2d::Zero());
+  hit->assign(nb, 0);
+  for (int i = 0; i < nb; ++i) {
+    if (scan.Kind(i) != BeamKind::kHit) continue;
+    const double a = scan.Angle(i), r = scan.ranges[i];
+    (*p)[i] = {r * std::cos(a), r * std::sin(a)};
+    (*hit)[i] = 1;
+  }
+}
+
 // Adds the cell centred at p to the object's sum of centres (the centroid once divided by
 // the count), extent and count.
 void AddCell(MovingObject& o, const Eigen::Vector2d& p) {
@@ -128,14 +142,9 @@ std::vector<char> MovingObjectDetector::GrazingBeams(const LaserScan& scan, doub
   if (max_incidence_deg <= 0 || nb < 3) return grazing;
   const double spacing = link * std::abs(scan.angle_increment);  // per metre of range
   const double sin_max = std::sin(max_incidence_deg * std::numbers::pi / 180.0);
-  std::vector<Eigen::Vector2d> p(nb);
-  std::vector<char> hit(nb, 0);
-  for (int i = 0; i < nb; ++i) {
-    if (scan.Kind(i) != BeamKind::kHit) continue;
-    const double a = scan.Angle(i), r = scan.ranges[i];
-    p[i] = {r * std::cos(a), r * std::sin(a)};
-    hit[i] = 1;
-  }
+  std::vector<Eigen::Vector2d> p;
+  std::vector<char> hit;
+  ReturnPoints(scan, &p, &hit);
   // Consecutive hits i, i + 1 on one surface: apart by at most link beam spacings at the
   // nearer range (a depth jump, a leg in front of a wall, is farther).
   std::vector<char> joined(nb, 0);
@@ -211,14 +220,9 @@ std::vector<char> MovingObjectDetector::BlobBeams(const LaserScan& scan, double 
                                                   double min_jump_m) {
   const int nb = static_cast<int>(scan.ranges.size());
   std::vector<char> blob(nb, 0);
-  std::vector<Eigen::Vector2d> p(nb);
-  std::vector<char> hit(nb, 0);
-  for (int i = 0; i < nb; ++i) {
-    if (scan.Kind(i) != BeamKind::kHit) continue;
-    const double a = scan.Angle(i), r = scan.ranges[i];
-    p[i] = {r * std::cos(a), r * std::sin(a)};
-    hit[i] = 1;
-  }
+  std::vector<Eigen::Vector2d> p;
+  std::vector<char> hit;
+  ReturnPoints(scan, &p, &hit);
   // Does beam j (beside a run whose nearest end is at range r) let the run stand out? A
   // beam without a return does; the scan's edges do not (nothing is known beyond them).
   const auto behind = [&](int j, double r) {
