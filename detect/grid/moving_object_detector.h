@@ -50,7 +50,9 @@
 // beams, passing just beside the wall, saw free: moving cells that travel with the robot
 // (csail.log, docs/GRID.md). A person's leg faces the beam (only its edges graze).
 // Blobs (Detect(grid, scan) only, blob_min_cells > 0): small clusters on a few returns that
-// stand out of the scan, far from the laser (see the option).
+// stand out of the scan, far from the laser, seen in two scans in a row (see the option);
+// receding blobs (recede_max_m > 0): a far blob's returns are moving cells when its beams
+// cross free the cells it stood in a moment ago (a walker receding in its own shadow).
 // The SPEC §3 rules without any of this: track_gate_m = 0, continue_gate_m = 0,
 // max_depth_m = 0, min_support_cells = 0, lost_max_scans = 0, max_incidence_deg = 0,
 // blob_min_cells = 0.
@@ -171,7 +173,10 @@ struct MovingObjectOptions {
   // recede_max_turn_rad since the previous scan: the test compares this scan's free
   // crossings with the hits of earlier scans, and after a larger step a pose error of a few
   // centimetres puts a surface's earlier hits in front of its new returns.
-  double recede_min_range_m = 6.0;  // and only for returns at least this far (see the .cc)
+  // And only for returns at least recede_min_range_m away: nearer (from 4 m), on the leg
+  // logs, receding returns made objects near no labelled leg at the edge of the labelled
+  // box (docs/GRID.md, session 15); the far walkers it is for lie beyond 6 m.
+  double recede_min_range_m = 6.0;
   double recede_max_step_m = 0.05;
   double recede_max_turn_rad = 0.05;
 
