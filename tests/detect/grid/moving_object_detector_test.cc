@@ -368,7 +368,9 @@ TEST(MovingObjectDetectorTest, ARecedingBlobLeavesFreeCellsBehindIt) {
         EXPECT_LT((m.centroid - post).norm(), 0.05) << "scan " << k;
         reported += k >= 20;
       }
-      if (k < 20) EXPECT_EQ(det.receding, 0) << "scan " << k;
+      if (k < 20) {
+        EXPECT_EQ(det.receding, 0) << "scan " << k;
+      }
     }
     return std::pair(reported, receding);
   };
