@@ -69,6 +69,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   bool scan_matching = lg::LaserPipelineOptions{}.scan_matching;
   lg::ObjectEvidenceOptions evidence;
   lg::ObjectTrackerOptions tracker;
+  lg::ScanMatcherOptions matcher;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
@@ -154,6 +155,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
       ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]")
       ("track-motion-min-step", lookout::tools::Defaulted(&evidence.track_motion_min_step_m), "--track-motion: hold objects back only on scans after which the laser moved this far since the previous scan, a turn counting as its angle times 1 m [m] (0: every scan)")
+      ("match-min-translation", lookout::tools::Defaulted(&matcher.min_translation_m), "scan matching: match a scan once odometry moved this far since the last matched one [m] (0 with --match-min-rotation 0: every scan, for logs without odometry)")
+      ("match-min-rotation", lookout::tools::Defaulted(&matcher.min_rotation_deg), "scan matching: ... or turned this much [deg]")
+      ("match-window", lookout::tools::Defaulted(&matcher.linear_window_m), "scan matching: search +- this around the prediction [m]")
+      ("match-angular-window", lookout::tools::Defaulted(&matcher.angular_window_deg), "scan matching: ... and +- this [deg]")
       ("track-motion-origin", lookout::tools::Defaulted(&tracker.moving_origin_hit), "--track-motion: measure that distance from the Nth scan that saw the track (1: where it was born) [scans]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
@@ -246,6 +251,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!leg_model_path.empty()) legs.model = std::make_shared<const lg::LegModel>(lg::LoadLegModel(leg_model_path));
   pipeline_options.legs = legs;
   pipeline_options.scan_matching = scan_matching;
+  pipeline_options.matcher = matcher;
   pipeline_options.evidence = evidence;
   pipeline_options.tracker = tracker;
   pipeline_options.track = !objects_path.empty();  // the tracks go into the JSON lines (the objects do not change)
@@ -397,7 +403,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"continue_gate_m", m.continue_gate_m}, {"continue_max_scans", m.continue_max_scans},
                   {"continue_min_free", m.continue_min_free}, {"gate_counts_as_continued", m.gate_counts_as_continued}, {"continue_min_step_m", m.continue_min_step_m}, {"gate_needs_step", m.gate_needs_step}, {"still_min_age", m.still_min_age}, {"predict_velocity", m.predict_velocity}, {"max_step_m", m.max_step_m},
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m}, {"max_incidence_deg", m.max_incidence_deg}, {"incidence_window", m.incidence_window}, {"incidence_link", m.incidence_link}, {"blob_min_cells", m.blob_min_cells}, {"blob_confirm_scans", m.blob_confirm_scans}, {"blob_link_m", m.blob_link_m}, {"blob_max_width_m", m.blob_max_width_m}, {"blob_min_jump_m", m.blob_min_jump_m}, {"blob_min_range_m", m.blob_min_range_m}, {"blob_static_radius_m", m.blob_static_radius_m}, {"recede_max_m", m.recede_max_m}, {"recede_min_m", m.recede_min_m}, {"recede_min_range_m", m.recede_min_range_m}, {"recede_max_step_m", m.recede_max_step_m}, {"recede_max_turn_rad", m.recede_max_turn_rad},
-                  {"scan_matching", scan_matching}, {"track_motion", evidence.require_track_motion},
+                  {"scan_matching", scan_matching}, {"match_min_translation_m", matcher.min_translation_m}, {"match_min_rotation_deg", matcher.min_rotation_deg}, {"match_window_m", matcher.linear_window_m}, {"match_angular_window_deg", matcher.angular_window_deg}, {"track_motion", evidence.require_track_motion},
                   {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps}, {"track_motion_origin", tracker.moving_origin_hit}, {"track_motion_min_step_m", evidence.track_motion_min_step_m},
                   {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
                   {"leg_model", leg_model_path}, {"legs", legs.add_legs}, {"leg_reach_m", legs.reach_m}, {"leg_memory_s", legs.memory_s},

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -101,6 +102,50 @@ TEST(TrackCommandTest, BagWithOdometryGivesTheMovingObjectsOfItsCarmenExport) {
   size_t differ = 0;
   for (size_t k = 0; k < 250; ++k) differ += lines[3][k]["objects"].dump() != lines[0][k]["objects"].dump();
   EXPECT_GT(differ, 25u);
+}
+
+
+// A log without odometry (a sensor carried, a bag without poses): 10 s of the simulated loop
+// scenario with every pose written as the origin. The robot drives, so the grid smears and
+// its walls turn into moving objects; with the matcher's motion filter off
+// (--match-min-translation 0 --match-min-rotation 0) every scan is matched against the map,
+// seeded by the last corrected pose, and the ghosts go.
+TEST(TrackCommandTest, ALogWithoutOdometryIsMatchedScanByScanWhenAsked) {
+  const auto dir = testing::ScratchDir("no_odometry");
+  const auto sim = testing::RunLookout("sim --scenario loop --duration 10 --plain --out '" + dir.string() + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  // ROBOTLASER1 ... n r1..rn n_rem rem... laser_x laser_y laser_theta robot_x robot_y robot_theta ...
+  std::istringstream in(ReadFile(dir / "loop.robotlaser1.log"));
+  std::ofstream out(dir / "still.log");
+  std::string line;
+  int scans = 0;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::vector<std::string> t;
+    for (std::string w; f >> w;) t.push_back(w);
+    if (!t.empty() && t[0] == "ROBOTLASER1") {
+      const size_t n = std::stoul(t[8]), rem = std::stoul(t[9 + n]);
+      for (size_t i = 10 + n + rem; i < 16 + n + rem; ++i) t[i] = "0";
+      ++scans;
+    }
+    for (size_t i = 0; i < t.size(); ++i) out << (i ? " " : "") << t[i];
+    out << "\n";
+  }
+  out.close();
+  ASSERT_EQ(scans, 400);
+  const auto run = [&](const std::string& flags) {
+    const auto json = dir / "track.json";
+    const auto r = testing::RunLookout("track --log '" + (dir / "still.log").string() + "' --json '" + json.string() +
+                                       "' --resolution 0.03 --max-range 15 " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(ReadFile(json));
+  };
+  const auto plain = run("");
+  const auto matched = run("--match-min-translation 0 --match-min-rotation 0");
+  EXPECT_EQ(plain["matched_scans"].get<int>(), 0);
+  EXPECT_GE(matched["matched_scans"].get<int>(), 390);
+  EXPECT_GT(plain["objects_per_scan"].get<double>(), 1.0) << "the smeared walls";
+  EXPECT_LT(matched["objects_per_scan"].get<double>(), 0.5 * plain["objects_per_scan"].get<double>());
 }
 
 }  // namespace
