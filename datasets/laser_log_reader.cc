@@ -40,9 +40,12 @@ class LineParser {
       if (k == "L" || k == "O") r_.format = LaserLogFormat::kCmu;
       else if (k.size() > 1 && std::isupper(static_cast<unsigned char>(k[0])))
         r_.format = LaserLogFormat::kCarmen;
+      else if (tokens_.size() > kBreezyHeader + 1 && std::isdigit(static_cast<unsigned char>(k[0])))
+        r_.format = LaserLogFormat::kBreezySlam;
     }
     bool ok = true;
-    if (r_.format == LaserLogFormat::kCmu && k == "L") ok = Cmu();
+    if (r_.format == LaserLogFormat::kBreezySlam) ok = BreezySlam();
+    else if (r_.format == LaserLogFormat::kCmu && k == "L") ok = Cmu();
     else if (r_.format == LaserLogFormat::kCmu && k == "O") ++r_.odometry;
     else if (k == "FLASER") ok = Flaser();
     else if (k == "ROBOTLASER1") ok = RobotLaser1();
@@ -201,6 +204,56 @@ class LineParser {
     return true;
   }
 
+  // BreezySLAM: time_us, unused, left ticks, right ticks, 20 unused, r1..rn (mm), trailing.
+  static constexpr size_t kBreezyHeader = 24;
+  bool BreezySlam() {
+    if (tokens_.size() < kBreezyHeader + 2)
+      return Fail(&r_.beam_count_mismatch, "BreezySLAM line with " + std::to_string(tokens_.size()) +
+                                               " fields, expected the 24 of its header, the ranges and one more");
+    const int64_t n = static_cast<int64_t>(tokens_.size() - kBreezyHeader - 1);
+    if (breezy_beams_ >= 0 && n != breezy_beams_)
+      return Fail(&r_.beam_count_mismatch, "BreezySLAM line with " + std::to_string(n) + " ranges, the first had " +
+                                               std::to_string(breezy_beams_));
+    double t = 0, left = 0, right = 0;
+    if (!NumOrFail(0, &t, "time") || !NumOrFail(2, &left, "left odometer") || !NumOrFail(3, &right, "right odometer"))
+      return false;
+    if (!std::isfinite(t) || !std::isfinite(left) || !std::isfinite(right))
+      return Fail(&r_.bad_number, "non-finite time or odometer");
+    LaserScan s;
+    const double max_range = options_.breezyslam_max_range_m;
+    if (!Ranges(kBreezyHeader, n, 0.001, [max_range](double v) { return v * 0.001 >= max_range; }, &s)) return false;
+    for (float& r : s.ranges)
+      if (r < 0.02f) r = kNaN, ++r_.invalid_ranges;  // URG error codes 1..19
+    breezy_beams_ = n;
+    // Differential drive from the odometers' increments (the first line sets them).
+    if (breezy_started_) {
+      const double per_tick = 2 * M_PI * options_.breezyslam_wheel_radius_m / options_.breezyslam_ticks_per_turn;
+      const double dl = (left - breezy_left_) * per_tick, dr = (right - breezy_right_) * per_tick;
+      const double d = 0.5 * (dl + dr), dtheta = (dr - dl) / (2 * options_.breezyslam_half_axle_m);
+      const double mid = breezy_pose_.theta + 0.5 * dtheta;
+      breezy_pose_ = {breezy_pose_.x + d * std::cos(mid), breezy_pose_.y + d * std::sin(mid),
+                      std::remainder(breezy_pose_.theta + dtheta, 2 * M_PI)};
+    }
+    breezy_started_ = true;
+    breezy_left_ = left;
+    breezy_right_ = right;
+    ++r_.odometry;
+    const double step = 2 * M_PI / 1024;  // the URG-04LX's angular step
+    s.angle_increment = step;
+    s.start_angle = -0.5 * static_cast<double>(n - 1) * step;
+    s.min_range = 0.0f;
+    s.max_range = static_cast<float>(max_range);
+    s.robot_pose = breezy_pose_;
+    s.laser_pose = breezy_pose_.Compose(options_.mount);
+    s.timestamp = t * 1e-6;
+    Emit(std::move(s));
+    return true;
+  }
+  int64_t breezy_beams_ = -1;
+  bool breezy_started_ = false;
+  double breezy_left_ = 0, breezy_right_ = 0;
+  Pose2D breezy_pose_;
+
   const std::string name_;  // a copy: callers pass path.string(), a temporary
   const LaserLogReadOptions& options_;
   LaserLog* log_;
@@ -253,7 +306,7 @@ LaserLog ParseLaserLog(std::istream& in, const std::string& name, const LaserLog
   LineParser parser(name, options, &log);
   ReadLines(in, name, parser, log.report);
   if (log.report.format == LaserLogFormat::kUnknown)
-    throw std::runtime_error(name + ": no FLASER, ROBOTLASER1 or CMU L/O record found");
+    throw std::runtime_error(name + ": no FLASER, ROBOTLASER1, CMU L/O or BreezySLAM record found");
   return log;
 }
 
@@ -277,7 +330,7 @@ LaserLog ReadLaserLog(const std::filesystem::path& path, const LaserLogReadOptio
     LineParser parser(path.string(), options, &log);
     ReadLines(in, path.string(), parser, log.report);
     if (log.report.format == LaserLogFormat::kUnknown)
-      throw std::runtime_error(path.string() + ": no FLASER, ROBOTLASER1 or CMU L/O record found" +
+      throw std::runtime_error(path.string() + ": no FLASER, ROBOTLASER1, CMU L/O or BreezySLAM record found" +
                                (log.report.truncated ? " (broken gzip stream)" : ""));
     return log;
   }

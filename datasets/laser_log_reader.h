@@ -16,6 +16,14 @@
 //     unless options.apply_mount_to_robotlaser, then robot pose composed with mount.
 //   CMU "L x y theta xl yl thetal r1..r180 ts" (cm, 180 beams at 1 deg from -90 deg):
 //     (xl, yl, thetal) is the laser pose; readings >= 8000 cm are no return.
+//   BreezySLAM / CoreSLAM ".dat" (a line per scan, every token a number: time in
+//     microseconds, an unused field, the left and right wheel odometers in ticks, 20 unused
+//     fields, n ranges in mm, one trailing field): a Hokuyo URG-04LX, the beams
+//     360/1024 deg apart centred on the heading (682 of them: 240 deg), counter-clockwise;
+//     readings under 20 mm are its error codes (invalid) and readings at or beyond
+//     breezyslam_max_range_m are no return. The robot pose is integrated from the
+//     odometers (a differential drive: options.breezyslam_*), starting at the origin;
+//     the laser pose is it composed with options.mount.
 // Bad input never throws past the file's opening: malformed lines, bad numbers,
 // beam-count mismatches and a truncated (gzip) file are counted in the report (with the
 // first problems as "file:line: reason") and the rest of the file is read. Throws
@@ -32,7 +40,7 @@
 
 namespace lookout::datasets {
 
-enum class LaserLogFormat { kUnknown, kCarmen, kCmu, kRosBag };
+enum class LaserLogFormat { kUnknown, kCarmen, kCmu, kRosBag, kBreezySlam };
 
 struct LaserLogReadOptions {
   Pose2D mount;                      // laser pose in the robot frame
@@ -45,6 +53,12 @@ struct LaserLogReadOptions {
   std::string ros_odom_frame = "odom";
   std::string ros_base_frame = "base_link";  // with odometry: its child_frame_id instead
   int max_problems_kept = 20;
+  // BreezySLAM logs: the wheels' geometry (shared/datasets/README.md: 2000 ticks a turn,
+  // wheel radius 77 mm, half axle 165 mm) and the URG-04LX's range.
+  double breezyslam_ticks_per_turn = 2000;
+  double breezyslam_wheel_radius_m = 0.077;
+  double breezyslam_half_axle_m = 0.165;
+  double breezyslam_max_range_m = 5.6;
 };
 
 struct LaserLogReport {

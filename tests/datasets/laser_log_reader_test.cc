@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "datasets/laser_log_writer.h"
@@ -81,6 +83,49 @@ TEST(LaserLogReaderTest, ReadsCmuInCentimetres) {
   EXPECT_NEAR(log.scans[0].angle_increment, M_PI / 180, 1e-12);
 }
 
+// A BreezySLAM line: time (us), an unused field, left and right odometers (ticks), 20
+// unused fields, the ranges (mm), one trailing field.
+std::string BreezyLine(int64_t us, int left, int right, const std::vector<int>& mm) {
+  std::string line = std::to_string(us) + " 7 " + std::to_string(left) + " " + std::to_string(right);
+  for (int i = 0; i < 20; ++i) line += " 0";
+  for (int r : mm) line += " " + std::to_string(r);
+  return line + " 0\n";
+}
+
+// BreezySLAM .dat: millimetres, the URG-04LX's 360/1024-degree beams centred on the heading,
+// its error codes (< 20 mm) invalid, readings at 5.6 m and beyond no return; the pose from
+// the odometers: 2000 ticks on both wheels drive one wheel turn (2 pi 77 mm) straight
+// ahead, then opposite turns of the wheels spin the robot on the spot by d / 165 mm.
+TEST(LaserLogReaderTest, ReadsBreezySlamDatWithItsOdometers) {
+  const std::vector<int> mm = {1500, 7, 0, 6000, 2500};
+  const std::string text = BreezyLine(1000000, 100, 200, mm) + BreezyLine(1100000, 2100, 2200, mm) +
+                           BreezyLine(1200000, 2100 - 500, 2200 + 500, mm) +
+                           BreezyLine(1300000, 0, 0, {1, 2, 3});  // other beam count: skipped
+  const LaserLog log = ParseText(text);
+  EXPECT_EQ(log.report.format, LaserLogFormat::kBreezySlam);
+  ASSERT_EQ(log.scans.size(), 3u);
+  EXPECT_EQ(log.report.beam_count_mismatch, 1);
+  EXPECT_EQ(log.report.skipped, 1);
+  const LaserScan& a = log.scans[0];
+  ASSERT_EQ(a.ranges.size(), 5u);
+  EXPECT_NEAR(a.angle_increment, 2 * M_PI / 1024, 1e-12);
+  EXPECT_NEAR(a.start_angle, -2 * (2 * M_PI / 1024), 1e-12);  // beam 2 of 5 on the heading
+  EXPECT_NEAR(a.ranges[0], 1.5, 1e-6);
+  EXPECT_EQ(a.Kind(1), BeamKind::kInvalid);  // error code 7
+  EXPECT_EQ(a.Kind(2), BeamKind::kInvalid);
+  EXPECT_EQ(a.Kind(3), BeamKind::kNoReturn);
+  EXPECT_NEAR(a.timestamp, 1.0, 1e-9);
+  EXPECT_NEAR(a.robot_pose.x, 0.0, 1e-12);
+  const double turn = 2 * M_PI * 0.077;
+  EXPECT_NEAR(log.scans[1].robot_pose.x, turn, 1e-9);
+  EXPECT_NEAR(log.scans[1].robot_pose.y, 0.0, 1e-9);
+  EXPECT_NEAR(log.scans[1].robot_pose.theta, 0.0, 1e-12);
+  const double d = 500 * turn / 2000;  // each wheel's travel
+  EXPECT_NEAR(log.scans[2].robot_pose.x, turn, 1e-9);
+  EXPECT_NEAR(log.scans[2].robot_pose.theta, d / 0.165, 1e-9);
+  EXPECT_NEAR(log.scans[2].laser_pose.theta, d / 0.165, 1e-9);  // no mount
+}
+
 TEST(LaserLogReaderTest, CountsMalformedLinesAndReadsTheRest) {
   const std::string good = FormatRobotLaser1(ThreeBeams());
   const std::string text = "# comment\n" + good + "\n" +
@@ -142,6 +187,22 @@ TEST(LaserLogReaderTest, ReadsTheSharedLegTrackerExport) {
   EXPECT_EQ(log.report.skipped, 0);
   EXPECT_EQ(log.scans[0].ranges.size(), 768u);
   EXPECT_NEAR(log.scans[0].max_range, 11.0, 1e-6);
+}
+
+TEST(LaserLogReaderTest, ReadsTheSharedBreezySlamLogs) {
+  LOOKOUT_REQUIRE_DATA("laser/breezyslam_exp/exp1.dat");
+  const LaserLog log = ReadLaserLog(testing::DataRoot() / "laser/breezyslam_exp/exp1.dat");
+  EXPECT_EQ(log.report.format, LaserLogFormat::kBreezySlam);
+  ASSERT_EQ(log.scans.size(), 756u);
+  EXPECT_EQ(log.report.skipped, 0);
+  EXPECT_EQ(log.scans[0].ranges.size(), 682u);  // 240 deg
+  // 10 Hz, and the robot drives (tens of metres over the log).
+  EXPECT_NEAR(log.scans[1].timestamp - log.scans[0].timestamp, 0.1, 0.02);
+  double path = 0;
+  for (size_t k = 1; k < log.scans.size(); ++k)
+    path += std::hypot(log.scans[k].robot_pose.x - log.scans[k - 1].robot_pose.x,
+                       log.scans[k].robot_pose.y - log.scans[k - 1].robot_pose.y);
+  EXPECT_GT(path, 10.0);
 }
 
 }  // namespace lookout::datasets
