@@ -1,5 +1,5 @@
-// Readers for 2D laser logs: CARMEN FLASER, CARMEN ROBOTLASER1 (with ODOM records) and
-// the CMU 16-831 format (L/O records, centimetres), and ROS1 bags (sensor_msgs/LaserScan,
+// Readers for 2D laser logs: CARMEN FLASER, CARMEN ROBOTLASER1 (with ODOM records),
+// the CMU 16-831 format (L/O records, centimetres), BreezySLAM .dat, and ROS1 bags (sensor_msgs/LaserScan,
 // datasets/ros_bag_reader.h). The format is detected from the content and gzip files
 // (magic 1f 8b) are decompressed on the fly (Boost.Iostreams).
 //
