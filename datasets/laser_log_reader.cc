@@ -231,8 +231,11 @@ class LineParser {
       const double dl = (left - breezy_left_) * per_tick, dr = (right - breezy_right_) * per_tick;
       const double d = 0.5 * (dl + dr), dtheta = (dr - dl) / (2 * options_.breezyslam_half_axle_m);
       const double mid = breezy_pose_.theta + 0.5 * dtheta;
-      breezy_pose_ = {breezy_pose_.x + d * std::cos(mid), breezy_pose_.y + d * std::sin(mid),
-                      std::remainder(breezy_pose_.theta + dtheta, 2 * M_PI)};
+      const Pose2D next{breezy_pose_.x + d * std::cos(mid), breezy_pose_.y + d * std::sin(mid),
+                        std::remainder(breezy_pose_.theta + dtheta, 2 * M_PI)};
+      if (!std::isfinite(next.x) || !std::isfinite(next.y) || !std::isfinite(next.theta))
+        return Fail(&r_.bad_pose, "odometers give a non-finite pose");
+      breezy_pose_ = next;
     }
     breezy_started_ = true;
     breezy_left_ = left;
