@@ -19,6 +19,10 @@ laser:
   track_gate_m: 0.25              # hysteresis gate of the moving objects [m]
   scan_matching: true             # correct each scan's odometry pose against the map before the grid (false: the poses as given)
   track_motion: true              # report only objects whose track moved consistently (false: every moving cluster)
+  blob_min_cells: 1               # far walkers on a few returns standing out of the scan: smallest such cluster reported [cells] (0: off)
+  recede_max_m: 0.3               # with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)
+  match_min_translation_m: 0.005  # scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]
+  match_min_rotation_deg: 0.25    # scan matching: ... or turned this much [deg]
   leg_model: ""                   # leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)
   legs: true                      # with leg_model: also report leg-like segments near moving people (the stance leg) as objects
 camera:

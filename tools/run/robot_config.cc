@@ -170,6 +170,14 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "correct each scan's odometry pose against the map before the grid (false: the poses as given)"));
   k.push_back(Field("laser", "track_motion", [](auto& c) -> auto& { return c.grid.evidence.require_track_motion; },
                     "report only objects whose track moved consistently (false: every moving cluster)"));
+  k.push_back(Field("laser", "blob_min_cells", [](auto& c) -> auto& { return c.grid.objects.blob_min_cells; },
+                    "far walkers on a few returns standing out of the scan: smallest such cluster reported [cells] (0: off)"));
+  k.push_back(Field("laser", "recede_max_m", [](auto& c) -> auto& { return c.grid.objects.recede_max_m; },
+                    "with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)"));
+  k.push_back(Field("laser", "match_min_translation_m", [](auto& c) -> auto& { return c.grid.matcher.min_translation_m; },
+                    "scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]"));
+  k.push_back(Field("laser", "match_min_rotation_deg", [](auto& c) -> auto& { return c.grid.matcher.min_rotation_deg; },
+                    "scan matching: ... or turned this much [deg]"));
   k.push_back(Field("laser", "leg_model", [](auto& c) -> auto& { return c.leg_model; },
                     "leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)"));
   k.push_back(Field("laser", "legs", [](auto& c) -> auto& { return c.grid.legs.add_legs; },

@@ -124,6 +124,10 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.grid.resolution_m, preset.grid.resolution_m);
   EXPECT_EQ(c.grid.objects.static_neighbour_radius, preset.objects.static_neighbour_radius);
   EXPECT_EQ(c.grid.objects.track_gate_m, preset.objects.track_gate_m);
+  EXPECT_EQ(c.grid.objects.blob_min_cells, grid::MovingObjectOptions{}.blob_min_cells);
+  EXPECT_EQ(c.grid.objects.recede_max_m, grid::MovingObjectOptions{}.recede_max_m);
+  EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
+  EXPECT_EQ(c.grid.matcher.min_rotation_deg, grid::ScanMatcherOptions{}.min_rotation_deg);
   EXPECT_EQ(preset.grid.resolution_m, 0.03);
   EXPECT_EQ(preset.objects.static_neighbour_radius, 1);
   EXPECT_EQ(preset.objects.track_gate_m, 0.25);
