@@ -86,4 +86,10 @@ void WindowColour::Describe(const HogOptions& h, const cv::Rect2d& window, float
     }
 }
 
+void DescribeWindowChannels(const HogGrid& grid, cv::Point cell, const WindowColour& colour,
+                            const cv::Rect2d& window, float* out) {
+  grid.WindowDescriptor(cell.x, cell.y, out);
+  colour.Describe(grid.options(), window, out + grid.options().DescriptorSize());
+}
+
 }  // namespace lookout::hog

@@ -16,6 +16,7 @@
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
+#include "hogcore/hog_grid.h"
 #include "hogcore/hog_options.h"
 
 namespace lookout::hog {
@@ -42,5 +43,11 @@ class WindowColour {
   cv::Mat sum_;  // CV_32SC3 integral (CV_32SC1 for grey), (rows + 1) x (cols + 1)
   bool grey_ = false;
 };
+
+// The verifier's whole descriptor (above) of the window with top-left cell `cell` of `grid`,
+// whose rectangle in the image `colour` was built from is `window`, into
+// out[0 .. WindowChannelsDescriptorSize(grid.options())): the grid's HOG, then the colours.
+void DescribeWindowChannels(const HogGrid& grid, cv::Point cell, const WindowColour& colour,
+                            const cv::Rect2d& window, float* out);
 
 }  // namespace lookout::hog

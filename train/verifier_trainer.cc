@@ -50,8 +50,7 @@ Accepted AcceptedWindows(const scoring::CascadeWindowScorer& plain,
       if (rows) {
         const size_t at = out.rows.size();
         out.rows.resize(at + size_t(dims));
-        g.WindowDescriptor(cell.x, cell.y, out.rows.data() + at);
-        colour.Describe(h, window, out.rows.data() + at + h.DescriptorSize());
+        hog::DescribeWindowChannels(g, cell, colour, window, out.rows.data() + at);
       }
     }
   });
@@ -141,10 +140,9 @@ VerifierTrainResult TrainVerifier(const cascade::WeightedCascade& model,
     const cv::Mat& crop = positives[i];
     const datasets::CropGrid g = datasets::ComputeCropGrid(crop, extractor, {});
     const cv::Point off = datasets::CropWindowOffset(crop.size(), h, {});
-    float* out = pos_rows.data() + i * size_t(dims);
-    g.grid.WindowDescriptor(g.cx, g.cy, out);
-    hog::WindowColour(crop).Describe(h, cv::Rect2d(off.x, off.y, h.window_width, h.window_height),
-                                     out + h.DescriptorSize());
+    hog::DescribeWindowChannels(g.grid, {g.cx, g.cy}, hog::WindowColour(crop),
+                                cv::Rect2d(off.x, off.y, h.window_width, h.window_height),
+                                pos_rows.data() + i * size_t(dims));
   });
   std::vector<const float*> samples;
   for (size_t i = 0; i < positives.size(); ++i) samples.push_back(pos_rows.data() + i * size_t(dims));

@@ -45,11 +45,9 @@ void CascadeWindowScorer::Verify(const hog::HogGrid& grid, std::span<const cv::P
     throw std::invalid_argument("CascadeWindowScorer::Verify: grid HOG options differ from the model's");
   thread_local std::vector<float> d;
   d.resize(size_t(verifier_->descriptor_size()));
-  const int hog_size = evaluator_.hog().DescriptorSize();
   for (size_t i = 0; i < scores.size(); ++i) {
     if (!(scores[i] >= evaluator_.DecisionThreshold())) continue;
-    grid.WindowDescriptor(cells[i].x, cells[i].y, d.data());
-    colour.Describe(evaluator_.hog(), windows[i], d.data() + hog_size);
+    hog::DescribeWindowChannels(grid, cells[i], colour, windows[i], d.data());
     scores[i] = VerifiedScore(scores[i], verifier_->Sum(d.data()));
   }
 }

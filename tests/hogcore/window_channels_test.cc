@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "hogcore/hog_extractor.h"
 #include "tests/hogcore/random_image.h"
 
 namespace lookout::hog {
@@ -22,6 +23,25 @@ std::vector<float> Describe(const cv::Mat& img, cv::Rect2d window) {
   std::vector<float> d(size_t(kColourChannels * 8 * 16));
   WindowColour(img).Describe(h, window, d.data());
   return d;
+}
+
+// The verifier's descriptor of a grid's window: the grid's HOG of the window, then the
+// colours of its rectangle in the image.
+TEST(WindowChannelsTest, DescribeWindowChannelsIsTheGridsHogThenTheColours) {
+  const HogOptions h;
+  const cv::Mat img = test_images::RandomImage(200, 300, CV_8UC3, 11);
+  const HogGrid g = HogExtractor(h).Compute(img);
+  const WindowColour colour(img);
+  const cv::Point cell(3, 2);
+  const cv::Rect2d window = g.WindowInSource(cell, 1.0);
+  std::vector<float> d(size_t(WindowChannelsDescriptorSize(h)));
+  DescribeWindowChannels(g, cell, colour, window, d.data());
+  const std::vector<float> hog = g.WindowDescriptor(cell.x, cell.y);
+  std::vector<float> cells(size_t(kColourChannels * 8 * 16));
+  colour.Describe(h, window, cells.data());
+  ASSERT_EQ(d.size(), hog.size() + cells.size());
+  for (size_t i = 0; i < hog.size(); ++i) ASSERT_EQ(d[i], hog[i]) << i;
+  for (size_t i = 0; i < cells.size(); ++i) ASSERT_EQ(d[hog.size() + i], cells[i]) << i;
 }
 
 TEST(WindowChannelsTest, EachCellIsTheLuvOfItsMeanColour) {
