@@ -22,10 +22,11 @@
 namespace lookout::train {
 namespace {
 
-// What one photograph gives: the scores of the windows the cascade accepts over `pyramid`
-// (final scores when `verified` is given), and, with `rows`, their verifier descriptors.
+// What one photograph gives: the scores of the windows the cascade accepts over `pyramid`,
+// their final scores when `verified` is given, and, with `rows`, their verifier descriptors.
 struct Accepted {
   std::vector<float> scores;
+  std::vector<float> verified;
   std::vector<float> rows;
 };
 
@@ -44,9 +45,12 @@ Accepted AcceptedWindows(const scoring::CascadeWindowScorer& plain,
       if (!(scores[k] >= plain.DecisionThreshold())) continue;
       const cv::Point cell(int(k % size_t(g.windows_x())), int(k / size_t(g.windows_x())));
       const cv::Rect2d window = g.WindowInSource(cell, s);
-      float score = scores[k];
-      if (verified) verified->Verify(g, std::span(&cell, 1), colour, std::span(&window, 1), std::span(&score, 1));
-      out.scores.push_back(score);
+      out.scores.push_back(scores[k]);
+      if (verified) {
+        float score = scores[k];
+        verified->Verify(g, std::span(&cell, 1), colour, std::span(&window, 1), std::span(&score, 1));
+        out.verified.push_back(score);
+      }
       if (rows) {
         const size_t at = out.rows.size();
         out.rows.resize(at + size_t(dims));
@@ -163,8 +167,9 @@ VerifierTrainResult TrainVerifier(const cascade::WeightedCascade& model,
     std::vector<std::vector<float>> before(held.size()), after(held.size());
     tbb::parallel_for(size_t(0), held.size(), [&](size_t k) {
       const cv::Mat& img = negatives[size_t(held[k])];
-      before[k] = AcceptedWindows(plain, nullptr, img, ReportPyramid(1.25), false).scores;
-      after[k] = AcceptedWindows(plain, &verified, img, ReportPyramid(1.25), false).scores;
+      Accepted acc = AcceptedWindows(plain, &verified, img, ReportPyramid(1.25), false);
+      before[k] = std::move(acc.scores);
+      after[k] = std::move(acc.verified);
     });
     std::vector<float> all;
     int64_t reported = 0;
