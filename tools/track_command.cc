@@ -17,6 +17,7 @@
 #include "common/atomic_file.h"
 #include "common/image_file.h"
 #include "common/output_stream.h"
+#include "common/shortest_number.h"
 #include "datasets/laser_ground_truth.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
@@ -70,6 +71,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   lg::ObjectEvidenceOptions evidence;
   lg::ObjectTrackerOptions tracker;
   lg::ScanMatcherOptions matcher;
+  std::vector<std::string> self_box_texts;
+  bool estimate_self_mask = false;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   po::options_description opts("options");
   opts.add_options()
@@ -89,6 +92,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
       ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
+      ("self-box", po::value(&self_box_texts)->composing(), "x0,y0,x1,y1: the robot's own body in the laser frame (x ahead, y left); returns inside are dropped before the grid (repeat for more boxes) [m]")
+      ("estimate-self-mask", po::bool_switch(&estimate_self_mask), "find the boxes of the robot's body from this log (cells of the laser frame hit in most scans while the sensor moved) and print them as --self-box flags")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
       ("origin", po::value(&origin_text), "x0,y0: grid corner [m] (default: the first laser pose minus half the size)")
       ("width", lookout::tools::Defaulted(&g.width_m), "grid width [m]")
@@ -203,6 +208,12 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     read.mount = {v[0], v[1], v[2] * std::numbers::pi / 180};
   }
   if (render_every < 1) throw lookout::tools::UsageError("--render-every must be >= 1");
+  lg::SelfFilterOptions self_filter;
+  try {
+    for (const auto& t : self_box_texts) self_filter.boxes.push_back(lg::ParseLaserBox(t, "--self-box"));
+  } catch (const std::invalid_argument& e) {
+    throw lookout::tools::UsageError(e.what());
+  }
   lg::GridRenderOptions ro;
   ro.width_m = ro.height_m = render_size;
   ro.metres_per_pixel = render_mpp;
@@ -254,9 +265,11 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   pipeline_options.matcher = matcher;
   pipeline_options.evidence = evidence;
   pipeline_options.tracker = tracker;
+  pipeline_options.self_filter = self_filter;
   pipeline_options.track = !objects_path.empty();  // the tracks go into the JSON lines (the objects do not change)
   lg::LaserPipeline pipeline(pipeline_options);
   ds::TrackScorer scorer(score);
+  lg::SelfMaskEstimator self_mask;
   lookout::LineWriter objects;
   if (!objects_path.empty()) objects = lookout::LineWriter(objects_path);
   // The report lines go to stderr when stdout carries JSON.
@@ -268,7 +281,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (!render_dir.empty()) std::filesystem::create_directories(render_dir);
 
   double busy_s = 0.0;
-  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0, legs_added = 0;
+  int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0, legs_added = 0,
+          self_filtered = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -282,6 +296,14 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     held_back += pipeline.held_back();
     total_objects += static_cast<int64_t>(det.objects.size());
     legs_added += pipeline.legs_added();
+    self_filtered += pipeline.self_filtered();
+    if (estimate_self_mask) {
+      // The raw ranges (the body is what is sought) at the corrected pose: on a log without
+      // odometry only the matcher tells whether the sensor moved.
+      lookout::LaserScan at = scan;
+      at.laser_pose = pipeline.laser_pose();
+      self_mask.Add(at);
+    }
     // The objects are in the map frame (odometry corrected by the scan matcher); the static
     // map and a ground truth in the log's odometry frame map through the correction.
     const lookout::Pose2D correction = pipeline.correction();
@@ -297,7 +319,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
                              {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"grazing_cells", det.grazing_cells}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()},
-                             {"legs_added", pipeline.legs_added()}};
+                             {"legs_added", pipeline.legs_added()}, {"self_filtered", pipeline.self_filtered()}};
       if (scan_matching)
         line["match"] = {{"moved", pipeline.match().moved}, {"matched", pipeline.match().matched},
                          {"points", pipeline.match().points}, {"score", pipeline.match().score}};
@@ -365,8 +387,22 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   if (evidence.require_track_motion) report << ", " << held_back / n << " objects/scan held back (track not moving)";
   if (merged) report << ", " << merged / n << " merged/scan";
   if (frames) report << ", " << frames << " frames rendered";
+  if (!self_filter.boxes.empty()) report << ", " << self_filtered / n << " returns/scan on the robot's body (--self-box)";
   report << "\n";
   nlohmann::json j;
+  if (estimate_self_mask) {
+    const auto boxes = self_mask.Boxes();
+    auto& jb = j["self_mask"] = {{"moving_scans", self_mask.moving_scans()}, {"boxes", nlohmann::json::array()}};
+    report << "self mask from " << self_mask.moving_scans() << " scans taken while the sensor moved: ";
+    if (self_mask.moving_scans() == 0) report << "none (the sensor never moved: the body cannot be told from the world)";
+    else if (boxes.empty()) report << "no body cells found";
+    for (const auto& b : boxes) {
+      report << "--self-box " << lookout::ShortestText(b.x_min) << "," << lookout::ShortestText(b.y_min) << ","
+             << lookout::ShortestText(b.x_max) << "," << lookout::ShortestText(b.y_max) << " ";
+      jb["boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
+    }
+    report << "\n";
+  }
   if (gt) {
     const auto s = scorer.Result();
     report << "precision " << s.precision << " recall " << s.recall << " f1 " << s.f1
@@ -394,6 +430,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["merged_objects_per_scan"] = merged / n;
   j["static_false_objects_per_scan"] = static_false / n;
   j["legs_added_per_scan"] = legs_added / n;
+  j["self_filtered_returns_per_scan"] = self_filtered / n;
   j["skipped_lines"] = log.report.skipped;
   j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},
                   {"candidates", candidates}, {"neighbour_radius", m.static_neighbour_radius}, {"static_min_probability", m.static_min_probability}, {"static_max_free", m.static_max_free},
@@ -410,6 +447,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"leg_same_object_m", legs.same_object_m}, {"leg_min_free_fraction", legs.min_free_fraction},
                   {"leg_track_gate_m", legs.track_gate_m}, {"leg_track_max_s", legs.track_max_s},
                   {"leg_chain_score_offset", legs.chain_score_offset}, {"leg_structure_min_fraction", legs.structure_min_fraction}, {"leg_structure_memory_s", legs.structure_memory_s}, {"leg_min_travel_m", legs.min_travel_m}};
+  j["options"]["self_boxes"] = nlohmann::json::array();
+  for (const auto& b : self_filter.boxes) j["options"]["self_boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");

@@ -35,6 +35,7 @@ void LaserPipelineOptions::Validate() const {
   objects.Validate();
   tracker.Validate();
   legs.Validate();
+  self_filter.Validate();
   if (scan_matching) matcher.Validate();
   evidence.Validate();
 }
@@ -43,13 +44,15 @@ LaserPipeline::LaserPipeline(const LaserPipelineOptions& options)
     : options_(options), grid_(options.grid), detector_(options.objects), tracker_(options.tracker) {
   options_.legs.Validate();
   options_.evidence.Validate();
+  options_.self_filter.Validate();
   if (options_.scan_matching) matcher_.emplace(options_.matcher, options_.grid);
 }
 
 const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
   scan_ = scan;  // reuses the ranges' storage
+  self_filtered_ = ApplySelfFilter(options_.self_filter, &scan_);  // before the matcher uses the body
   if (matcher_) {
-    match_ = matcher_->Correct(scan);
+    match_ = matcher_->Correct(scan_);
     scan_.laser_pose = match_.laser_pose;
     scan_.robot_pose = match_.robot_pose;
   }

@@ -1,4 +1,5 @@
-// The laser side in one object (SPEC §2-4): each scan's pose is corrected by the scan
+// The laser side in one object (SPEC §2-4): the robot's own body is dropped from each scan
+// (self_filter.h; when boxes are given), each scan's pose is corrected by the scan
 // matcher (scan_matcher.h; when scan_matching), the scan is inserted into the occupancy grid,
 // the moving objects are extracted from the laser's position (the line-of-sight shape test
 // needs it), fragments are merged and, when tracking or require_track_motion is on, their
@@ -26,6 +27,7 @@
 #include "detect/grid/object_tracker.h"
 #include "detect/grid/occupancy_grid.h"
 #include "detect/grid/scan_matcher.h"
+#include "detect/grid/self_filter.h"
 
 namespace lookout::grid {
 
@@ -87,6 +89,9 @@ struct LaserPipelineOptions {
   bool scan_matching = true;
   ScanMatcherOptions matcher;
   ObjectEvidenceOptions evidence;
+  // Returns of the robot's own body (laser-frame boxes) become invalid readings before the
+  // matcher, the grid and the detector see the scan. Empty: off.
+  SelfFilterOptions self_filter;
 
   // Throws std::invalid_argument naming the field (the components' Validate()).
   void Validate() const;
@@ -123,6 +128,8 @@ class LaserPipeline {
   // Objects of the latest scan merged into others / held back for want of consistent motion.
   int merged() const { return merged_; }
   int held_back() const { return held_back_; }
+  // Returns of the latest scan inside the self filter's boxes (made invalid readings).
+  int self_filtered() const { return self_filtered_; }
 
   const OccupancyGrid& grid() const { return grid_; }
   const LaserPipelineOptions& options() const { return options_; }
@@ -137,7 +144,7 @@ class LaserPipeline {
   ScanMatchResult match_;
   ScanInsertStats insert_stats_;
   std::vector<Track> no_tracks_;
-  int merged_ = 0, held_back_ = 0;
+  int merged_ = 0, held_back_ = 0, self_filtered_ = 0;
   Pose2D previous_laser_;  // the previous scan's corrected laser pose (track_motion_min_step_m)
   bool has_previous_ = false;
   MovingDetection detection_;

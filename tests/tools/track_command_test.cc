@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -146,6 +147,81 @@ TEST(TrackCommandTest, ALogWithoutOdometryIsMatchedScanByScanWhenAsked) {
   EXPECT_GE(matched["matched_scans"].get<int>(), 390);
   EXPECT_GT(plain["objects_per_scan"].get<double>(), 1.0) << "the smeared walls";
   EXPECT_LT(matched["objects_per_scan"].get<double>(), 0.5 * plain["objects_per_scan"].get<double>());
+}
+
+// A robot's own body at the edge of its laser's field (returns 0.5 m away at 115-134
+// degrees, as negative_2.bag's left laser sees its robot) moves with the sensor.
+// `--estimate-self-mask` finds a box around it from the log of the robot driving, and
+// `--self-box` with that box drops those returns before the grid: no object is left within
+// 1 m of the laser, and the moving objects are about those of the log without the body.
+TEST(TrackCommandTest, TheRobotsOwnBodyIsFoundAndDroppedBySelfBoxes) {
+  const auto dir = testing::ScratchDir("self_box");
+  const auto sim = testing::RunLookout("sim --scenario loop --duration 10 --plain --out '" + dir.string() + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  // ROBOTLASER1 type start_angle fov resolution max_range accuracy remission_mode n r1..rn ...
+  std::istringstream in(ReadFile(dir / "loop.robotlaser1.log"));
+  std::ofstream out(dir / "body.log");
+  std::string line;
+  int body_beams = 0;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::vector<std::string> t;
+    for (std::string w; f >> w;) t.push_back(w);
+    if (!t.empty() && t[0] == "ROBOTLASER1") {
+      const double start = std::stod(t[2]), res = std::stod(t[4]);
+      const size_t n = std::stoul(t[8]);
+      for (size_t i = 0; i < n; ++i) {
+        const double deg = (start + res * static_cast<double>(i)) * 180 / M_PI;
+        if (deg >= 115 && deg <= 134) t[9 + i] = "0.5", ++body_beams;
+      }
+    }
+    for (size_t i = 0; i < t.size(); ++i) out << (i ? " " : "") << t[i];
+    out << "\n";
+  }
+  out.close();
+  ASSERT_GT(body_beams, 400 * 15);
+  const auto run = [&](const std::string& log, const std::string& flags) {
+    const auto json = dir / "track.json";
+    const auto lines = dir / "track.jsonl";
+    const auto r = testing::RunLookout("track --log '" + (dir / log).string() + "' --json '" + json.string() +
+                                       "' --jsonl '" + lines.string() + "' --resolution 0.03 --max-range 15 " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    int near = 0;  // objects within 1 m of the laser
+    for (const auto& l : Lines(lines))
+      for (const auto& o : l["objects"])
+        near += std::hypot(o["x"].get<double>() - l["laser"][0].get<double>(),
+                           o["y"].get<double>() - l["laser"][1].get<double>()) < 1.0;
+    auto j = nlohmann::json::parse(ReadFile(json));
+    j["near"] = near;
+    return std::pair{j, r.output};
+  };
+  const auto [clean, clean_out] = run("loop.robotlaser1.log", "");
+  const auto [body, body_out] = run("body.log", "--estimate-self-mask");
+  ASSERT_TRUE(body.contains("self_mask")) << body_out;
+  EXPECT_GT(body["self_mask"]["moving_scans"].get<int>(), 150);  // a 2 cm step each
+  const auto& boxes = body["self_mask"]["boxes"];
+  ASSERT_EQ(boxes.size(), 1u) << boxes.dump();
+  const auto b = boxes[0].get<std::vector<double>>();
+  for (double deg : {115.0, 125.0, 134.0}) {  // the body's ends and middle lie in the box
+    const double x = 0.5 * std::cos(deg * M_PI / 180), y = 0.5 * std::sin(deg * M_PI / 180);
+    EXPECT_TRUE(x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]) << deg << " deg: " << boxes.dump();
+  }
+  EXPECT_LT(b[2] - b[0], 0.4);
+  EXPECT_LT(b[3] - b[1], 0.4);
+  char flag[128];
+  std::snprintf(flag, sizeof flag, "--self-box %g,%g,%g,%g", b[0], b[1], b[2], b[3]);
+  EXPECT_NE(body_out.find(flag), std::string::npos) << body_out;
+  const auto [filtered, filtered_out] = run("body.log", flag);
+  EXPECT_GE(filtered["self_filtered_returns_per_scan"].get<double>(), body_beams / 400.0) << filtered_out;
+  EXPECT_EQ(filtered["options"]["self_boxes"].size(), 1u);
+  EXPECT_EQ(filtered["near"].get<int>(), 0) << filtered_out;
+  EXPECT_EQ(clean["near"].get<int>(), 0);
+  EXPECT_NEAR(filtered["objects_per_scan"].get<double>(), clean["objects_per_scan"].get<double>(), 0.15) << filtered_out;
+  EXPECT_EQ(clean["self_filtered_returns_per_scan"].get<double>(), 0.0);
+  // A bad box names the flag.
+  const auto bad = testing::RunLookout("track --log '" + (dir / "body.log").string() + "' --self-box 0,0,1");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("--self-box: '0,0,1' is not x0,y0,x1,y1"), std::string::npos) << bad.output;
 }
 
 }  // namespace

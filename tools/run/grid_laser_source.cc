@@ -71,6 +71,7 @@ grid::LaserPipelineOptions PipelineOptions(const GridLaserSourceOptions& options
   p.evidence = options.evidence;
   p.tracker = options.tracker;
   p.legs = options.legs;
+  p.self_filter = options.self_filter;
   return p;
 }
 

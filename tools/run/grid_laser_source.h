@@ -63,6 +63,8 @@ struct GridLaserSourceOptions {
   // objects' person_score (LaserFrame::person_scores) and, with legs.add_legs, the leg
   // rules' objects too (grid::PersonLegOptions). No model: person_scores stays empty.
   grid::PersonLegOptions legs;
+  // The robot's own body in the laser frame (laser.self_boxes): its returns are dropped.
+  grid::SelfFilterOptions self_filter;
   double view_width_m = 20;       // render window around the robot
   double view_metres_per_pixel = 0.04;
 };

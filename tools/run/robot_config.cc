@@ -178,6 +178,29 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]"));
   k.push_back(Field("laser", "match_min_rotation_deg", [](auto& c) -> auto& { return c.grid.matcher.min_rotation_deg; },
                     "scan matching: ... or turned this much [deg]"));
+  k.push_back({"laser", "self_boxes",
+               "the robot's own body in the laser frame, [[x0, y0, x1, y1], ...] (x ahead, y left): returns inside are dropped (lookout track --estimate-self-mask finds them) [m]",
+               [](RobotConfig& c, const YAML::Node& n) {
+                 if (!n.IsSequence()) throw std::invalid_argument("must be a list of [x0, y0, x1, y1]");
+                 std::vector<grid::LaserBox> boxes;
+                 for (size_t i = 0; i < n.size(); ++i) {
+                   const YAML::Node& b = n[i];
+                   if (!b.IsSequence() || b.size() != 4)
+                     throw std::invalid_argument("laser.self_boxes[" + std::to_string(i) + "] must be [x0, y0, x1, y1]");
+                   boxes.push_back({b[0].as<double>(), b[1].as<double>(), b[2].as<double>(), b[3].as<double>()});
+                 }
+                 grid::SelfFilterOptions o;
+                 o.boxes = boxes;
+                 o.Validate();
+                 c.grid.self_filter = o;
+               },
+               [](const RobotConfig& c) {
+                 std::string out = "[";
+                 for (const auto& b : c.grid.self_filter.boxes)
+                   out += std::string(out.size() > 1 ? ", " : "") + "[" + ShortestText(b.x_min) + ", " + ShortestText(b.y_min) +
+                          ", " + ShortestText(b.x_max) + ", " + ShortestText(b.y_max) + "]";
+                 return out + "]";
+               }});
   k.push_back(Field("laser", "leg_model", [](auto& c) -> auto& { return c.leg_model; },
                     "leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)"));
   k.push_back(Field("laser", "legs", [](auto& c) -> auto& { return c.grid.legs.add_legs; },

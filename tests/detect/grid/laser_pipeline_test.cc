@@ -120,6 +120,37 @@ TEST(LaserPipelineTest, ValidateNamesTheComponentsField) {
   EXPECT_THROW(LaserPipeline{o}, std::invalid_argument);
 }
 
+// The self filter runs first: the returns inside its laser-frame boxes never reach the
+// matcher or the grid (they are invalid readings there), the others are as without it.
+TEST(LaserPipelineTest, SelfBoxesDropTheirReturnsBeforeTheGrid) {
+  const auto scans = StaticScenario(1.0);
+  LaserPipelineOptions boxed = Options();
+  boxed.self_filter.boxes = {{-100, 0, 100, 100}};  // everything on the laser's left
+  LaserPipeline plain(Options()), filtered(boxed);
+  int64_t dropped = 0;
+  for (const auto& s : scans) {
+    plain.Process(s.scan);
+    filtered.Process(s.scan);
+    int left = 0;
+    for (size_t i = 0; i < s.scan.ranges.size(); ++i)
+      left += s.scan.Kind(i) == BeamKind::kHit && std::sin(s.scan.Angle(i)) >= 0;
+    EXPECT_EQ(filtered.self_filtered(), left);
+    EXPECT_EQ(plain.self_filtered(), 0);
+    EXPECT_EQ(filtered.insert_stats().hits, plain.insert_stats().hits - left);
+    EXPECT_EQ(filtered.insert_stats().invalid, plain.insert_stats().invalid + left);
+    dropped += left;
+  }
+  EXPECT_GT(dropped, 0);
+  boxed.self_filter.boxes = {{1, 0, 0, 1}};
+  try {
+    boxed.Validate();
+    FAIL() << "an empty box passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("SelfFilterOptions.boxes[0].x_max"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LaserPipeline{boxed}, std::invalid_argument);
+}
+
 // With the shipped leg classifier: the detector's objects are the same, each with the score
 // of the segment on it; the leg rules only append objects, marked from_legs. (The simulated
 // legs, ideal discs seen by 1081 beams, score below the threshold: the model knows the

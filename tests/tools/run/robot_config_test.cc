@@ -128,6 +128,7 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.objects.recede_max_m, grid::MovingObjectOptions{}.recede_max_m);
   EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
   EXPECT_EQ(c.grid.matcher.min_rotation_deg, grid::ScanMatcherOptions{}.min_rotation_deg);
+  EXPECT_TRUE(c.grid.self_filter.boxes.empty());  // no body known: nothing dropped
   EXPECT_EQ(preset.grid.resolution_m, 0.03);
   EXPECT_EQ(preset.objects.static_neighbour_radius, 1);
   EXPECT_EQ(preset.objects.track_gate_m, 0.25);
@@ -142,7 +143,8 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
 
 TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   RobotConfig c = ParseRobotConfig(
-      "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05}\n"
+      "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05,\n"
+      "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]]}\n"
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
       "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false,\n"
@@ -154,6 +156,11 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_EQ(DumpRobotConfig(back), dump);
   EXPECT_EQ(back.log, "a b.log");
   EXPECT_EQ(back.log_read.mount.theta, c.log_read.mount.theta);
+  ASSERT_EQ(back.grid.self_filter.boxes.size(), 2u);
+  EXPECT_EQ(back.grid.self_filter.boxes[0].x_min, -0.6);
+  EXPECT_EQ(back.grid.self_filter.boxes[0].y_max, 0.6);
+  EXPECT_EQ(back.grid.self_filter.boxes[1].x_max, 0.0);
+  EXPECT_NE(dump.find("  self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]]"), std::string::npos) << dump;
   EXPECT_EQ(back.camera.fov_rad, c.camera.fov_rad);
   EXPECT_EQ(back.runtime.memory.hold_s, 3);
   EXPECT_FALSE(back.runtime.leave_for_next);
@@ -207,6 +214,13 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(ErrorOf("laser: {source: hokuyo, device: /dev/null, timeout_ms: 0}\n").find("laser.timeout_ms"),
             std::string::npos);
   EXPECT_NE(ErrorOf("laser: [1, 2\n").find("robot.yml"), std::string::npos);
+  // The body boxes: four numbers each, min below max.
+  const std::string boxes = ErrorOf("laser:\n  self_boxes: [[0, 0, 1]]\n");
+  EXPECT_NE(boxes.find("robot.yml:2"), std::string::npos) << boxes;
+  EXPECT_NE(boxes.find("laser.self_boxes[0] must be [x0, y0, x1, y1]"), std::string::npos) << boxes;
+  const std::string order = ErrorOf("laser: {self_boxes: [[0, 0.5, 1, 0.2]]}\n");
+  EXPECT_NE(order.find("boxes[0].y_max = 0.2: must be > y_min"), std::string::npos) << order;
+  EXPECT_NE(ErrorOf("laser: {self_boxes: 3}\n").find("laser.self_boxes"), std::string::npos);
   // The scenario names are the simulator's own (datasets::ParseScenarioKind).
   const std::string scenario = ErrorOf("laser: {scenario: corridor}\n");
   EXPECT_NE(scenario.find("laser.scenario = corridor"), std::string::npos) << scenario;
