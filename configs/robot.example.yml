@@ -23,6 +23,7 @@ laser:
   recede_max_m: 0.3               # with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)
   match_min_translation_m: 0.005  # scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]
   match_min_rotation_deg: 0.25    # scan matching: ... or turned this much [deg]
+  match_predict_motion: false     # scan matching: seed each search with the last matches' motion odometry did not explain (true for a laser without odometry, with match_min_translation_m 0 and match_min_rotation_deg 0)
   self_boxes: []                  # the robot's own body in the laser frame, [[x0, y0, x1, y1], ...] (x ahead, y left): returns inside are dropped (lookout track --estimate-self-mask finds them) [m]
   leg_model: ""                   # leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)
   legs: true                      # with leg_model: also report leg-like segments near moving people (the stance leg) as objects

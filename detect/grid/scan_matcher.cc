@@ -212,13 +212,21 @@ Pose2D ScanMatcher::Refine(const Pose2D& start) const {
 ScanMatchResult ScanMatcher::Correct(const LaserScan& scan) {
   ScanMatchResult r;
   const Pose2D& odom = scan.laser_pose;
+  ++scans_;
   r.laser_pose = correction_.Compose(odom);
   r.robot_pose = correction_.Compose(scan.robot_pose);
+  const Pose2D unpredicted = r.laser_pose;  // the seed without the unexplained motion
+  if (has_unexplained_) {
+    const double f = static_cast<double>(scans_ - last_match_scan_) / static_cast<double>(match_gap_);
+    r.laser_pose = r.laser_pose.Compose({unexplained_.x * f, unexplained_.y * f, unexplained_.theta * f});
+    r.robot_pose = r.laser_pose.Compose(odom.Inverse().Compose(scan.robot_pose));
+  }
   if (!started_) {
     CollectPoints(scan);
     Insert(r.laser_pose);
     started_ = true;
     last_matched_odom_ = odom;
+    last_match_scan_ = scans_;
     return r;
   }
   const Pose2D delta = last_matched_odom_.Inverse().Compose(odom);
@@ -242,6 +250,12 @@ ScanMatchResult ScanMatcher::Correct(const LaserScan& scan) {
   correction_ = found.Compose(odom.Inverse());
   correction_.theta = Pose2D::NormalizeAngle(correction_.theta);
   last_matched_odom_ = odom;
+  if (options_.predict_unexplained_motion) {
+    unexplained_ = unpredicted.Inverse().Compose(found);
+    match_gap_ = std::max(1L, scans_ - last_match_scan_);
+    has_unexplained_ = true;
+  }
+  last_match_scan_ = scans_;
   Insert(found);
   r.matched = true;
   r.laser_pose = found;

@@ -178,6 +178,8 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]"));
   k.push_back(Field("laser", "match_min_rotation_deg", [](auto& c) -> auto& { return c.grid.matcher.min_rotation_deg; },
                     "scan matching: ... or turned this much [deg]"));
+  k.push_back(Field("laser", "match_predict_motion", [](auto& c) -> auto& { return c.grid.matcher.predict_unexplained_motion; },
+                    "scan matching: seed each search with the last matches' motion odometry did not explain (true for a laser without odometry, with match_min_translation_m 0 and match_min_rotation_deg 0)"));
   k.push_back({"laser", "self_boxes",
                "the robot's own body in the laser frame, [[x0, y0, x1, y1], ...] (x ahead, y left): returns inside are dropped (lookout track --estimate-self-mask finds them) [m]",
                [](RobotConfig& c, const YAML::Node& n) {

@@ -129,6 +129,7 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
   EXPECT_EQ(c.grid.matcher.min_rotation_deg, grid::ScanMatcherOptions{}.min_rotation_deg);
   EXPECT_TRUE(c.grid.self_filter.boxes.empty());  // no body known: nothing dropped
+  EXPECT_FALSE(c.grid.matcher.predict_unexplained_motion);
   EXPECT_EQ(preset.grid.resolution_m, 0.03);
   EXPECT_EQ(preset.objects.static_neighbour_radius, 1);
   EXPECT_EQ(preset.objects.track_gate_m, 0.25);
@@ -144,7 +145,7 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
 TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   RobotConfig c = ParseRobotConfig(
       "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05,\n"
-      "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]]}\n"
+      "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]], match_predict_motion: true}\n"
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
       "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false,\n"
@@ -156,6 +157,7 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_EQ(DumpRobotConfig(back), dump);
   EXPECT_EQ(back.log, "a b.log");
   EXPECT_EQ(back.log_read.mount.theta, c.log_read.mount.theta);
+  EXPECT_TRUE(back.grid.matcher.predict_unexplained_motion);
   ASSERT_EQ(back.grid.self_filter.boxes.size(), 2u);
   EXPECT_EQ(back.grid.self_filter.boxes[0].x_min, -0.6);
   EXPECT_EQ(back.grid.self_filter.boxes[0].y_max, 0.6);
