@@ -93,7 +93,6 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
       ("self-box", po::value(&self_box_texts)->composing(), "x0,y0,x1,y1: the robot's own body in the laser frame (x ahead, y left); returns inside are dropped before the grid (repeat for more boxes) [m]")
-      ("estimate-self-mask", po::bool_switch(&estimate_self_mask), "find the boxes of the robot's body from this log (cells of the laser frame hit in most scans while the sensor moved) and print them as --self-box flags")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
       ("origin", po::value(&origin_text), "x0,y0: grid corner [m] (default: the first laser pose minus half the size)")
       ("width", lookout::tools::Defaulted(&g.width_m), "grid width [m]")
@@ -164,13 +163,14 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("match-min-rotation", lookout::tools::Defaulted(&matcher.min_rotation_deg), "scan matching: ... or turned this much [deg]")
       ("match-window", lookout::tools::Defaulted(&matcher.linear_window_m), "scan matching: search +- this around the prediction [m]")
       ("match-angular-window", lookout::tools::Defaulted(&matcher.angular_window_deg), "scan matching: ... and +- this [deg]")
-      ("match-predict-motion", po::bool_switch(&matcher.predict_unexplained_motion), "scan matching: seed each search with the last matched scans' motion that odometry did not explain (constant velocity; for logs without odometry)")
       ("track-motion-origin", lookout::tools::Defaulted(&tracker.moving_origin_hit), "--track-motion: measure that distance from the Nth scan that saw the track (1: where it was born) [scans]");
   lookout::tools::AddSwitch(opts, "gate-needs-step", "hysteresis gate keeps only objects moving by --continue-min-step per scan", &m.gate_needs_step);
   lookout::tools::AddSwitch(opts, "gate-counts", "continuation: clusters kept by the hysteresis gate count towards --continue-max-scans", &m.gate_counts_as_continued);
   lookout::tools::AddSwitch(opts, "leg-detector-chains", "--legs: a person-like object of the detector starts a reported chain", &legs.detector_chains);
   lookout::tools::AddSwitch(opts, "legs", "with --leg-model: report leg-like segments near moving people as moving objects (the stance leg)", &legs.add_legs);
   lookout::tools::AddSwitch(opts, "scan-matching", "correct each scan's odometry pose against the map before the grid (scan matcher)", &scan_matching);
+  lookout::tools::AddSwitch(opts, "estimate-self-mask", "find the boxes of the robot's body from this log (cells of the laser frame hit in most scans while the sensor moved) and print them as --self-box flags", &estimate_self_mask);
+  lookout::tools::AddSwitch(opts, "match-predict-motion", "scan matching: seed each search with the last matched scans' motion that odometry did not explain (constant velocity; for logs without odometry)", &matcher.predict_unexplained_motion);
   lookout::tools::AddSwitch(opts, "track-motion", "report only objects whose track moved consistently (distance and speed since it was born)", &evidence.require_track_motion);
   lookout::tools::AddSwitch(opts, "predict", "constant-velocity prediction for the gates", &m.predict_velocity);
   // The old --mount took radians for theta; the dialect's angles are degrees.
