@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -61,6 +62,25 @@ void ExpectSameObjects(const std::vector<nlohmann::json>& a, const std::vector<n
       EXPECT_NEAR(oa[i]["x"].get<double>(), ob[i]["x"].get<double>(), 1e-6) << what << " scan " << k;
       EXPECT_NEAR(oa[i]["y"].get<double>(), ob[i]["y"].get<double>(), 1e-6) << what << " scan " << k;
     }
+  }
+}
+
+// Copies a ROBOTLASER1 log line by line, each ROBOTLASER1 line's fields passed through
+// `edit` first (ROBOTLASER1 type start_angle fov resolution max_range accuracy
+// remission_mode n r1..rn n_rem rem... laser_x laser_y laser_theta robot_x robot_y
+// robot_theta ...).
+void RewriteScans(const std::filesystem::path& from, const std::filesystem::path& to,
+                  const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(ReadFile(from));
+  std::ofstream out(to);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::vector<std::string> t;
+    for (std::string w; f >> w;) t.push_back(w);
+    if (!t.empty() && t[0] == "ROBOTLASER1") edit(t);
+    for (size_t i = 0; i < t.size(); ++i) out << (i ? " " : "") << t[i];
+    out << "\n";
   }
 }
 
@@ -115,24 +135,12 @@ TEST(TrackCommandTest, ALogWithoutOdometryIsMatchedScanByScanWhenAsked) {
   const auto dir = testing::ScratchDir("no_odometry");
   const auto sim = testing::RunLookout("sim --scenario loop --duration 10 --plain --out '" + dir.string() + "'");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  // ROBOTLASER1 ... n r1..rn n_rem rem... laser_x laser_y laser_theta robot_x robot_y robot_theta ...
-  std::istringstream in(ReadFile(dir / "loop.robotlaser1.log"));
-  std::ofstream out(dir / "still.log");
-  std::string line;
   int scans = 0;
-  while (std::getline(in, line)) {
-    std::istringstream f(line);
-    std::vector<std::string> t;
-    for (std::string w; f >> w;) t.push_back(w);
-    if (!t.empty() && t[0] == "ROBOTLASER1") {
-      const size_t n = std::stoul(t[8]), rem = std::stoul(t[9 + n]);
-      for (size_t i = 10 + n + rem; i < 16 + n + rem; ++i) t[i] = "0";
-      ++scans;
-    }
-    for (size_t i = 0; i < t.size(); ++i) out << (i ? " " : "") << t[i];
-    out << "\n";
-  }
-  out.close();
+  RewriteScans(dir / "loop.robotlaser1.log", dir / "still.log", [&](std::vector<std::string>& t) {
+    const size_t n = std::stoul(t[8]), rem = std::stoul(t[9 + n]);
+    for (size_t i = 10 + n + rem; i < 16 + n + rem; ++i) t[i] = "0";  // the six pose fields
+    ++scans;
+  });
   ASSERT_EQ(scans, 400);
   const auto run = [&](const std::string& flags) {
     const auto json = dir / "track.json";
@@ -158,27 +166,15 @@ TEST(TrackCommandTest, TheRobotsOwnBodyIsFoundAndDroppedBySelfBoxes) {
   const auto dir = testing::ScratchDir("self_box");
   const auto sim = testing::RunLookout("sim --scenario loop --duration 10 --plain --out '" + dir.string() + "'");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  // ROBOTLASER1 type start_angle fov resolution max_range accuracy remission_mode n r1..rn ...
-  std::istringstream in(ReadFile(dir / "loop.robotlaser1.log"));
-  std::ofstream out(dir / "body.log");
-  std::string line;
   int body_beams = 0;
-  while (std::getline(in, line)) {
-    std::istringstream f(line);
-    std::vector<std::string> t;
-    for (std::string w; f >> w;) t.push_back(w);
-    if (!t.empty() && t[0] == "ROBOTLASER1") {
-      const double start = std::stod(t[2]), res = std::stod(t[4]);
-      const size_t n = std::stoul(t[8]);
-      for (size_t i = 0; i < n; ++i) {
-        const double deg = (start + res * static_cast<double>(i)) * 180 / M_PI;
-        if (deg >= 115 && deg <= 134) t[9 + i] = "0.5", ++body_beams;
-      }
+  RewriteScans(dir / "loop.robotlaser1.log", dir / "body.log", [&](std::vector<std::string>& t) {
+    const double start = std::stod(t[2]), res = std::stod(t[4]);
+    const size_t n = std::stoul(t[8]);
+    for (size_t i = 0; i < n; ++i) {
+      const double deg = (start + res * static_cast<double>(i)) * 180 / M_PI;
+      if (deg >= 115 && deg <= 134) t[9 + i] = "0.5", ++body_beams;
     }
-    for (size_t i = 0; i < t.size(); ++i) out << (i ? " " : "") << t[i];
-    out << "\n";
-  }
-  out.close();
+  });
   ASSERT_GT(body_beams, 400 * 15);
   const auto run = [&](const std::string& log, const std::string& flags) {
     const auto json = dir / "track.json";
