@@ -212,15 +212,8 @@ Pose2D ScanMatcher::Refine(const Pose2D& start) const {
 ScanMatchResult ScanMatcher::Correct(const LaserScan& scan) {
   ScanMatchResult r;
   const Pose2D& odom = scan.laser_pose;
-  ++scans_;
   r.laser_pose = correction_.Compose(odom);
   r.robot_pose = correction_.Compose(scan.robot_pose);
-  const Pose2D unpredicted = r.laser_pose;  // the seed without the unexplained motion
-  if (has_unexplained_) {
-    const double f = static_cast<double>(scans_ - last_match_scan_) / static_cast<double>(match_gap_);
-    r.laser_pose = r.laser_pose.Compose({unexplained_.x * f, unexplained_.y * f, unexplained_.theta * f});
-    r.robot_pose = r.laser_pose.Compose(odom.Inverse().Compose(scan.robot_pose));
-  }
   if (!started_) {
     CollectPoints(scan);
     Insert(r.laser_pose);
@@ -234,6 +227,15 @@ ScanMatchResult ScanMatcher::Correct(const LaserScan& scan) {
       std::abs(delta.theta) < options_.min_rotation_deg * kDeg)
     return r;
   r.moved = true;
+  // Only the scans the motion filter lets through are predicted and counted: a robot whose
+  // odometry stands still is not driven on by the last unexplained motion.
+  ++scans_;
+  const Pose2D unpredicted = r.laser_pose;
+  if (has_unexplained_) {
+    const double f = static_cast<double>(scans_ - last_match_scan_) / static_cast<double>(match_gap_);
+    r.laser_pose = r.laser_pose.Compose({unexplained_.x * f, unexplained_.y * f, unexplained_.theta * f});
+    r.robot_pose = r.laser_pose.Compose(odom.Inverse().Compose(scan.robot_pose));
+  }
   CollectPoints(scan);
   r.points = static_cast<int>(points_.size());
   if (r.points < options_.min_points) return r;

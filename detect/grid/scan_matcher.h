@@ -63,7 +63,7 @@ struct ScanMatcherOptions {
   double min_rotation_deg = 0.25;
   // Constant velocity of the motion odometry did not explain: the seed of each search is
   // moved on by the correction's change between the last two matched scans (in the laser
-  // frame, per scan since). For logs without odometry (every pose the origin), where the
+  // frame, per scan the motion filter let through since). For logs without odometry (every pose the origin), where the
   // whole motion is "unexplained" and the search window would otherwise have to hold a
   // scan's whole turn; off by default, since with odometry the correction is drift.
   bool predict_unexplained_motion = false;
@@ -120,7 +120,8 @@ class ScanMatcher {
   Pose2D last_matched_odom_;
   bool started_ = false;
   // predict_unexplained_motion: the last matched scan's unexplained motion (corrected pose
-  // against the prediction without it, laser frame) over the scans it took.
+  // against the prediction without it, laser frame) over the scans it took; scans_ counts
+  // the scans the motion filter let through.
   Pose2D unexplained_;
   bool has_unexplained_ = false;
   long scans_ = 0, last_match_scan_ = 0, match_gap_ = 1;

@@ -3,7 +3,7 @@
 // those cells occupied at a new place every scan and Eq. 3 calls them moving; the camera
 // would be pointed at the robot itself (docs/GRID.md, "Self filter": negative_2.bag).
 //
-// SelfFilter drops them before anything else sees the scan (the scan matcher, the grid,
+// ApplySelfFilter drops them before anything else sees the scan (the scan matcher, the grid,
 // the detector, the leg classifier): every return that lies inside one of the boxes, given
 // in the laser frame (x ahead, y to the left, metres), becomes an invalid reading (NaN), so
 // that its beam casts no ray at all. That is what it says of the world: nothing, the body
@@ -36,7 +36,7 @@ struct LaserBox {  // laser frame [m]; x_min < x_max, y_min < y_max
 
 struct SelfFilterOptions {
   std::vector<LaserBox> boxes;  // empty: off
-  // Throws std::invalid_argument naming the field (boxes[i].x_min ...) and value.
+  // Throws std::invalid_argument naming the field (SelfFilterOptions.boxes[i].x_max ...) and value.
   void Validate() const;
 };
 

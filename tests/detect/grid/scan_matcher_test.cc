@@ -135,6 +135,31 @@ TEST(ScanMatcherTest, ConstantVelocityCarriesALogWithoutOdometry) {
   EXPECT_GT(worst_plain, 1.0) << "the plain seed kept up: the test shows nothing";
 }
 
+// With odometry and the motion filter on, the prediction only moves scans the filter lets
+// through: once odometry stands still, the corrected pose stands still too, however many
+// scans come (the last unexplained motion does not drive the robot on).
+TEST(ScanMatcherTest, ThePredictionDoesNotDriveAStoppedRobotOn) {
+  datasets::SimulatorOptions so;
+  so.scenario = datasets::ScenarioKind::kLoop;
+  so.laser.rate_hz = 10;
+  so.duration_s = 5;
+  const auto scans = datasets::Simulate(so);
+  ScanMatcherOptions o;
+  o.predict_unexplained_motion = true;
+  ScanMatcher matcher(o, Extent());
+  int matched = 0;
+  for (const auto& s : scans) matched += matcher.Correct(s.scan).matched;
+  EXPECT_GT(matched, static_cast<int>(scans.size()) / 2);
+  const Pose2D parked = matcher.correction().Compose(scans.back().scan.laser_pose);
+  for (int k = 0; k < 30; ++k) {
+    const ScanMatchResult r = matcher.Correct(scans.back().scan);
+    EXPECT_FALSE(r.moved);
+    EXPECT_EQ(r.laser_pose.x, parked.x);
+    EXPECT_EQ(r.laser_pose.y, parked.y);
+    EXPECT_EQ(r.laser_pose.theta, parked.theta);
+  }
+}
+
 // A static sensor (the static scenario: the robot parked, walkers about) is never matched:
 // every pose is exactly the odometry's and the correction stays the identity.
 TEST(ScanMatcherTest, StaticSensorStaysAtIdentity) {
