@@ -152,10 +152,13 @@ struct MovingObjectOptions {
   // end of one, is no blob. Nearer than blob_min_range_m a walker is hit by enough beams
   // for min_cells moving cells (a 0.12 m leg at 4 m spans 7 beams of 0.25 deg), and the
   // small clusters there were clutter (csail.log); the static radius keeps out the flicker
-  // of thin structure (the leg logs). 0: off.
+  // of thin structure (the leg logs). 0.03 m counts a 3 cm cell's four neighbours; 0.06 m
+  // (session 15) also counted the diagonal ones and the next ring, and crowded seeds 6 and 8
+  // fell under 0.95 recall with it, while the leg logs, csail.log and robotdata1.log read
+  // the same at 0.03 (docs/GRID.md, session 16). 0: off.
   int blob_min_cells = 1;
   double blob_min_range_m = 4.0;
-  double blob_static_radius_m = 0.06;
+  double blob_static_radius_m = 0.03;
   double blob_link_m = 0.2;       // joins a walker's two legs (0.2 m apart) at range
   double blob_max_width_m = 0.4;  // two legs side by side
   double blob_min_jump_m = 0.3;
