@@ -360,6 +360,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
       const lookout::Pose2D& robot = pipeline.robot_pose();
       ro.center = {robot.x, robot.y};
+      ro.outlines = lg::LaserBoxOutlines(self_filter.boxes, laser);
       const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, robot, ro);
       if (!render_dir.empty()) {
         char name[64];
@@ -397,12 +398,16 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     report << "self mask from " << self_mask.moving_scans() << " scans taken while the sensor moved: ";
     if (self_mask.moving_scans() == 0) report << "none (the sensor never moved: the body cannot be told from the world)";
     else if (boxes.empty()) report << "no body cells found";
+    std::string yaml;
     for (const auto& b : boxes) {
-      report << "--self-box " << lookout::ShortestText(b.x_min) << "," << lookout::ShortestText(b.y_min) << ","
-             << lookout::ShortestText(b.x_max) << "," << lookout::ShortestText(b.y_max) << " ";
+      const std::string x0 = lookout::ShortestText(b.x_min), y0 = lookout::ShortestText(b.y_min),
+                        x1 = lookout::ShortestText(b.x_max), y1 = lookout::ShortestText(b.y_max);
+      report << "--self-box " << x0 << "," << y0 << "," << x1 << "," << y1 << " ";
+      yaml += (yaml.empty() ? "[" : ", ") + ("[" + x0 + ", " + y0 + ", " + x1 + ", " + y1 + "]");
       jb["boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
     }
     report << "\n";
+    if (!yaml.empty()) report << "  (lookout run / the ROS node: laser.self_boxes: " << yaml << "])\n";
   }
   if (gt) {
     const auto s = scorer.Result();

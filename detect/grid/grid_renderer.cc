@@ -86,7 +86,20 @@ cv::Mat RenderGrid(const OccupancyGrid& grid, const MovingDetection& detection,
   cv::circle(img, to_px(rp), rr, cv::Scalar(255, 80, 0), cv::FILLED);
   const Eigen::Vector2d head = rp + 0.6 * Eigen::Vector2d(std::cos(robot.theta), std::sin(robot.theta));
   cv::line(img, to_px(rp), to_px(head), cv::Scalar(255, 80, 0), 2);
+  for (const auto& polygon : options.outlines) {
+    std::vector<cv::Point> px;
+    for (const Eigen::Vector2d& p : polygon) px.push_back(to_px(p));
+    cv::polylines(img, px, true, cv::Scalar(255, 255, 0), 1);
+  }
   return img;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> LaserBoxOutlines(const std::vector<LaserBox>& boxes, const Pose2D& laser) {
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  for (const LaserBox& b : boxes)
+    out.push_back({laser.ToParent({b.x_min, b.y_min}), laser.ToParent({b.x_max, b.y_min}),
+                   laser.ToParent({b.x_max, b.y_max}), laser.ToParent({b.x_min, b.y_max})});
+  return out;
 }
 
 }  // namespace lookout::grid

@@ -1,15 +1,18 @@
 // Draws the grid like the paper's Fig. 8: unknown (grey), free (white), occupied (black),
 // moving cells (red), moving objects (green boxes with their id), the robot pose (blue,
-// with heading) and the nearest target (a yellow ring joined to the robot).
+// with heading), the nearest target (a yellow ring joined to the robot) and the outlines
+// of options.outlines (cyan: the self filter's boxes).
 // Pure function of its inputs; thread-safe.
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include <optional>
+#include <vector>
 
 #include "detect/grid/moving_object_detector.h"
 #include "detect/grid/occupancy_grid.h"
+#include "detect/grid/self_filter.h"
 
 namespace lookout::grid {
 
@@ -18,9 +21,15 @@ struct GridRenderOptions {
   double width_m = 20.0;
   double height_m = 20.0;
   double metres_per_pixel = 0.04;
+  // Closed polygons (global frame) drawn in cyan over the rest: the self filter's boxes
+  // at the scan's laser pose (LaserBoxOutlines), so that a user sees what is masked.
+  std::vector<std::vector<Eigen::Vector2d>> outlines;
 
   void Validate() const;  // throws std::invalid_argument naming the field
 };
+
+// The corners of each laser-frame box at `laser` (global frame), for options.outlines.
+std::vector<std::vector<Eigen::Vector2d>> LaserBoxOutlines(const std::vector<LaserBox>& boxes, const Pose2D& laser);
 
 // Index into detection.objects of the object nearest to `robot` (Euclidean), if any.
 std::optional<int> NearestObject(const MovingDetection& detection, const Pose2D& robot);

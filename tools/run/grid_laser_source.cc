@@ -107,6 +107,7 @@ cv::Mat GridLaserSource::RenderView(const Pose2D& robot,
   r.center = {robot.x, robot.y};
   r.width_m = r.height_m = options_.view_width_m;
   r.metres_per_pixel = options_.view_metres_per_pixel;
+  r.outlines = grid::LaserBoxOutlines(options_.self_filter.boxes, pipeline_.laser_pose());
   cv::Mat img = grid::RenderGrid(pipeline_.grid(), pipeline_.detection(), robot, r);
   if (target) {
     // The tracked target (magenta cross), on top of the grid renderer's nearest object.

@@ -1,0 +1,51 @@
+#include "detect/grid/grid_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace lookout::grid {
+namespace {
+
+int CountColour(const cv::Mat& img, const cv::Vec3b& colour) {
+  int n = 0;
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c) n += img.at<cv::Vec3b>(r, c) == colour;
+  return n;
+}
+
+// The self filter's boxes are drawn where they lie at the laser's pose: a box 1 m ahead of
+// a laser turned 90 degrees left is 1 m "up" (global +y) in the image, in cyan; without
+// outlines there is no cyan at all.
+TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
+  OccupancyGridOptions g;
+  g.width_m = g.height_m = 10;
+  g.origin_x_m = g.origin_y_m = -5;
+  g.resolution_m = 0.05;
+  const OccupancyGrid grid(g);
+  const Pose2D laser{0, 0, std::numbers::pi / 2};
+  GridRenderOptions o;
+  o.width_m = o.height_m = 4;
+  o.metres_per_pixel = 0.02;  // 200 x 200, the laser in the middle
+  const cv::Vec3b cyan(255, 255, 0);
+  EXPECT_EQ(CountColour(RenderGrid(grid, MovingDetection{}, laser, o), cyan), 0);
+  o.outlines = LaserBoxOutlines({{0.9, -0.1, 1.1, 0.1}}, laser);
+  ASSERT_EQ(o.outlines.size(), 1u);
+  EXPECT_NEAR(o.outlines[0][0].x(), 0.1, 1e-12);  // (0.9, -0.1) turned left: (0.1, 0.9)
+  EXPECT_NEAR(o.outlines[0][0].y(), 0.9, 1e-12);
+  const cv::Mat img = RenderGrid(grid, MovingDetection{}, laser, o);
+  EXPECT_GT(CountColour(img, cyan), 30);  // four sides of 10 px
+  int rmin = img.rows, rmax = -1, cmin = img.cols, cmax = -1;
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c)
+      if (img.at<cv::Vec3b>(r, c) == cyan) rmin = std::min(rmin, r), rmax = std::max(rmax, r), cmin = std::min(cmin, c), cmax = std::max(cmax, c);
+  // Global y 0.9..1.1 is rows 45..55 (row 0 at y = 2), x -0.1..0.1 columns 95..105.
+  EXPECT_NEAR(rmin, 45, 1);
+  EXPECT_NEAR(rmax, 55, 1);
+  EXPECT_NEAR(cmin, 95, 1);
+  EXPECT_NEAR(cmax, 105, 1);
+}
+
+}  // namespace
+}  // namespace lookout::grid
