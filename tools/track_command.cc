@@ -17,7 +17,6 @@
 #include "common/atomic_file.h"
 #include "common/image_file.h"
 #include "common/output_stream.h"
-#include "common/shortest_number.h"
 #include "datasets/laser_ground_truth.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
@@ -398,16 +397,12 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     report << "self mask from " << self_mask.moving_scans() << " scans taken while the sensor moved: ";
     if (self_mask.moving_scans() == 0) report << "none (the sensor never moved: the body cannot be told from the world)";
     else if (boxes.empty()) report << "no body cells found";
-    std::string yaml;
     for (const auto& b : boxes) {
-      const std::string x0 = lookout::ShortestText(b.x_min), y0 = lookout::ShortestText(b.y_min),
-                        x1 = lookout::ShortestText(b.x_max), y1 = lookout::ShortestText(b.y_max);
-      report << "--self-box " << x0 << "," << y0 << "," << x1 << "," << y1 << " ";
-      yaml += (yaml.empty() ? "[" : ", ") + ("[" + x0 + ", " + y0 + ", " + x1 + ", " + y1 + "]");
+      report << "--self-box " << lg::LaserBoxText(b) << " ";
       jb["boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
     }
     report << "\n";
-    if (!yaml.empty()) report << "  (lookout run / the ROS node: laser.self_boxes: " << yaml << "])\n";
+    if (!boxes.empty()) report << "  (lookout run / the ROS node: laser.self_boxes: " << lg::LaserBoxesFlow(boxes) << ")\n";
   }
   if (gt) {
     const auto s = scorer.Result();

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/shortest_number.h"
+
 namespace lookout::grid {
 namespace {
 
@@ -73,6 +75,25 @@ LaserBox ParseLaserBox(const std::string& text, const std::string& what) {
     throw std::invalid_argument(what + ": '" + text + "': " + e.what());
   }
   return o.boxes[0];
+}
+
+std::string LaserBoxText(const LaserBox& b) {
+  return ShortestText(b.x_min) + "," + ShortestText(b.y_min) + "," + ShortestText(b.x_max) + "," + ShortestText(b.y_max);
+}
+
+std::string LaserBoxesFlow(const std::vector<LaserBox>& boxes) {
+  std::string out = "[";
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const LaserBox& b = boxes[i];
+    const double v[4] = {b.x_min, b.y_min, b.x_max, b.y_max};
+    out += i ? ", [" : "[";
+    for (int k = 0; k < 4; ++k) {
+      if (k) out += ", ";
+      out += ShortestText(v[k]);
+    }
+    out += "]";
+  }
+  return out + "]";
 }
 
 void SelfMaskEstimateOptions::Validate() const {

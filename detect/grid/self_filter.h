@@ -46,6 +46,10 @@ int ApplySelfFilter(const SelfFilterOptions& options, LaserScan* scan);
 // "x0,y0,x1,y1" (the command line's and the YAML's form); throws std::invalid_argument
 // naming `what` when it is not four numbers with x0 < x1 and y0 < y1.
 LaserBox ParseLaserBox(const std::string& text, const std::string& what);
+// The two written forms, shortest round-trip numbers: "x0,y0,x1,y1" (the flag's, what
+// ParseLaserBox reads) and "[[x0, y0, x1, y1], ...]" (laser.self_boxes' YAML flow; "[]").
+std::string LaserBoxText(const LaserBox& box);
+std::string LaserBoxesFlow(const std::vector<LaserBox>& boxes);
 
 struct SelfMaskEstimateOptions {
   double cell_m = 0.05;        // laser-frame histogram cell

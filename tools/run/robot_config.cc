@@ -196,13 +196,7 @@ std::vector<RobotConfigKey> MakeKeys() {
                  o.Validate();
                  c.grid.self_filter = o;
                },
-               [](const RobotConfig& c) {
-                 std::string out = "[";
-                 for (const auto& b : c.grid.self_filter.boxes)
-                   out += std::string(out.size() > 1 ? ", " : "") + "[" + ShortestText(b.x_min) + ", " + ShortestText(b.y_min) +
-                          ", " + ShortestText(b.x_max) + ", " + ShortestText(b.y_max) + "]";
-                 return out + "]";
-               }});
+               [](const RobotConfig& c) { return grid::LaserBoxesFlow(c.grid.self_filter.boxes); }});
   k.push_back(Field("laser", "leg_model", [](auto& c) -> auto& { return c.leg_model; },
                     "leg classifier (.lkleg, e.g. models/legs_v1.lkleg): each object's person_score (empty: off)"));
   k.push_back(Field("laser", "legs", [](auto& c) -> auto& { return c.grid.legs.add_legs; },

@@ -62,6 +62,13 @@ TEST(SelfFilterTest, BoxesParseAndValidateNamingTheField) {
   EXPECT_EQ(b.y_min, 0.45);
   EXPECT_EQ(b.x_max, -0.4);
   EXPECT_EQ(b.y_max, 0.6);
+  // Written back in both forms, read back as the same box.
+  EXPECT_EQ(LaserBoxText(b), "-0.6,0.45,-0.4,0.6");
+  const LaserBox back = ParseLaserBox(LaserBoxText(b), "--self-box");
+  EXPECT_EQ(back.x_min, b.x_min);
+  EXPECT_EQ(back.y_max, b.y_max);
+  EXPECT_EQ(LaserBoxesFlow({b, {0, -0.15, 0.1, 0}}), "[[-0.6, 0.45, -0.4, 0.6], [0, -0.15, 0.1, 0]]");
+  EXPECT_EQ(LaserBoxesFlow({}), "[]");
   const auto error = [](const std::string& text) {
     try {
       ParseLaserBox(text, "--self-box");
