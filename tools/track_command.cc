@@ -297,13 +297,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     total_objects += static_cast<int64_t>(det.objects.size());
     legs_added += pipeline.legs_added();
     self_filtered += pipeline.self_filtered();
-    if (estimate_self_mask) {
-      // The raw ranges (the body is what is sought) at the corrected pose: on a log without
-      // odometry only the matcher tells whether the sensor moved.
-      lookout::LaserScan at = scan;
-      at.laser_pose = pipeline.laser_pose();
-      self_mask.Add(at);
-    }
+    // The raw ranges (the body is what is sought) at the corrected pose: on a log without
+    // odometry only the matcher tells whether the sensor moved.
+    if (estimate_self_mask) self_mask.Add(scan, pipeline.laser_pose());
     // The objects are in the map frame (odometry corrected by the scan matcher); the static
     // map and a ground truth in the log's odometry frame map through the correction.
     const lookout::Pose2D correction = pipeline.correction();

@@ -110,10 +110,10 @@ SelfMaskEstimator::SelfMaskEstimator(const SelfMaskEstimateOptions& options) : o
   options_.Validate();
 }
 
-void SelfMaskEstimator::Add(const LaserScan& scan) {
+void SelfMaskEstimator::Add(const LaserScan& scan, const Pose2D& laser_pose) {
   // Against the last counted scan, not the previous one: a 40 Hz laser on a walking-pace
   // robot steps about a centimetre a scan, and a slow drift must add up too.
-  const Pose2D& p = scan.laser_pose;
+  const Pose2D& p = laser_pose;
   const bool moved = has_previous_ && (std::hypot(p.x - previous_.x, p.y - previous_.y) >= options_.min_step_m ||
                                        std::abs(Pose2D::NormalizeAngle(p.theta - previous_.theta)) >= options_.min_turn_rad);
   if (!has_previous_ || moved) previous_ = p, has_previous_ = true;

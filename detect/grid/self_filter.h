@@ -64,8 +64,9 @@ struct SelfMaskEstimateOptions {
 class SelfMaskEstimator {
  public:
   explicit SelfMaskEstimator(const SelfMaskEstimateOptions& options = {});
-  // One scan, its laser_pose the best estimate there is (the scan matcher's, where it ran).
-  void Add(const LaserScan& scan);
+  // One scan's ranges, seen from `laser_pose`: the best estimate there is (the scan
+  // matcher's where it ran; the scan's own pose may be odometry, or nothing at all).
+  void Add(const LaserScan& scan, const Pose2D& laser_pose);
   // The boxes around the connected groups of body cells (empty when no scan moved).
   std::vector<LaserBox> Boxes() const;
   int moving_scans() const { return moving_scans_; }

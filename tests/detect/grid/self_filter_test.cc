@@ -130,13 +130,14 @@ TEST(SelfFilterTest, TheEstimatorFindsTheBodyThatMovesWithTheSensor) {
     return s;
   };
   SelfMaskEstimator still;
-  for (int k = 0; k < 50; ++k) still.Add(scan_at({1.0, -1.0, 0.3}));
+  const auto add = [&](SelfMaskEstimator& e, const Pose2D& pose) { e.Add(scan_at(pose), pose); };
+  for (int k = 0; k < 50; ++k) add(still, {1.0, -1.0, 0.3});
   EXPECT_EQ(still.moving_scans(), 0);
   EXPECT_TRUE(still.Boxes().empty());
 
   SelfMaskEstimator moving;
-  for (int k = 0; k < 20; ++k) moving.Add(scan_at({0, 0, 0}));
-  for (int k = 1; k <= 200; ++k) moving.Add(scan_at({3.0 * std::sin(k * 0.03), 2.0 * std::sin(k * 0.02), k * 0.02}));
+  for (int k = 0; k < 20; ++k) add(moving, {0, 0, 0});
+  for (int k = 1; k <= 200; ++k) add(moving, {3.0 * std::sin(k * 0.03), 2.0 * std::sin(k * 0.02), k * 0.02});
   EXPECT_EQ(moving.moving_scans(), 200);
   const auto boxes = moving.Boxes();
   ASSERT_EQ(boxes.size(), 1u);
