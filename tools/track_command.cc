@@ -282,7 +282,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
 
   double busy_s = 0.0;
   int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0, legs_added = 0,
-          self_filtered = 0;
+          self_filtered = 0, person_like = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -307,6 +307,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     std::vector<Eigen::Vector2d> centroids;
     for (const auto& o : det.objects) {
       centroids.push_back(o.centroid);
+      // NaN (no segment on the object) compares false: not counted as person-like.
+      if (legs.model && o.person_score >= legs.model->decision_threshold) ++person_like;
       if (static_map.NearStatic(correction.ToLocal(o.centroid), static_radius)) ++static_false;
     }
     if (objects.is_open()) {
@@ -378,7 +380,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   report << processed << " scans, " << rate << " scans/s (grid + moving objects, one thread), "
             << total_objects / n << " objects/scan, " << static_false / n
             << " objects/scan on static structure";
-  if (legs.model) report << ", " << legs_added / n << " leg objects/scan added";
+  if (legs.model)
+    report << ", " << person_like / n << " person-like objects/scan (leg model), " << legs_added / n
+           << " leg objects/scan added";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
   if (scan_matching) report << ", " << matched << " scans matched";
   if (evidence.require_track_motion) report << ", " << held_back / n << " objects/scan held back (track not moving)";
@@ -427,6 +431,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["merged_objects_per_scan"] = merged / n;
   j["static_false_objects_per_scan"] = static_false / n;
   j["legs_added_per_scan"] = legs_added / n;
+  // With --leg-model: the objects whose person_score reaches the model's decision threshold.
+  // On an unlabelled log this tells a person walking among the objects from ghosts on walls.
+  if (legs.model) j["person_like_objects_per_scan"] = person_like / n;
   j["self_filtered_returns_per_scan"] = self_filtered / n;
   j["skipped_lines"] = log.report.skipped;
   j["options"] = {{"resolution_m", g.resolution_m}, {"history_scans", g.history_scans}, {"ratio_n", m.ratio_n},

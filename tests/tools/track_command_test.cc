@@ -220,5 +220,45 @@ TEST(TrackCommandTest, TheRobotsOwnBodyIsFoundAndDroppedBySelfBoxes) {
   EXPECT_NE(bad.output.find("--self-box: '0,0,1' is not x0,y0,x1,y1"), std::string::npos) << bad.output;
 }
 
+// With --leg-model, track counts the moving objects whose person score (the leg
+// classifier's best segment on them) reaches the model's decision threshold. The model was
+// trained on other logs and another laser (leg_tracker's bags). robotdata1.log, where a person
+// walks ahead of the robot through most of the log (docs/GRID.md), reads most of its objects
+// person-like; csail.log, a building where almost nothing moves, few: its objects are ghosts.
+TEST(TrackCommandTest, PersonLikeObjectsTellAWalkerFromGhosts) {
+  LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata1.log");
+  LOOKOUT_REQUIRE_DATA("laser/freiburg_robotmapping_csail/csail.log");
+  const auto dir = testing::ScratchDir("person_like");
+  const std::string model = (std::filesystem::path(LOOKOUT_SOURCE_DIR) / "models" / "legs_v1.lkleg").string();
+  const auto run = [&](const std::string& log, const std::string& flags) {
+    const auto json = dir / "track.json";
+    const auto lines = dir / "track.jsonl";
+    const auto r = testing::RunLookout("track --log '" + (testing::DataRoot() / "laser" / log).string() +
+                                       "' --json '" + json.string() + "' --jsonl '" + lines.string() +
+                                       "' --max-range 15 --resolution 0.03 --neighbour-radius 1 --track-gate 0.25 " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    int person_like = 0, scans = 0;
+    for (const auto& l : Lines(lines)) {
+      ++scans;
+      for (const auto& o : l["objects"]) person_like += o["person_score"].is_number() && o["person_score"].get<double>() >= 0.0;
+    }
+    auto j = nlohmann::json::parse(ReadFile(json));
+    j["counted"] = scans ? static_cast<double>(person_like) / scans : -1.0;
+    return j;
+  };
+  const auto walker = run("cmu_wean_hall/robotdata1.log", "--leg-model '" + model + "' --no-legs");
+  const auto ghosts = run("freiburg_robotmapping_csail/csail.log", "--leg-model '" + model + "' --no-legs");
+  ASSERT_TRUE(walker.contains("person_like_objects_per_scan")) << walker.dump();
+  // legs_v1's decision threshold is 0: the figure is the objects the per-scan lines score >= 0.
+  EXPECT_DOUBLE_EQ(walker["person_like_objects_per_scan"].get<double>(), walker["counted"].get<double>());
+  EXPECT_DOUBLE_EQ(ghosts["person_like_objects_per_scan"].get<double>(), ghosts["counted"].get<double>());
+  EXPECT_GE(walker["person_like_objects_per_scan"].get<double>(), 0.5);
+  EXPECT_GE(walker["person_like_objects_per_scan"].get<double>(), 0.5 * walker["objects_per_scan"].get<double>());
+  EXPECT_LE(ghosts["person_like_objects_per_scan"].get<double>(), 0.1);
+  EXPECT_LE(ghosts["person_like_objects_per_scan"].get<double>(), 0.3 * ghosts["objects_per_scan"].get<double>());
+  // Without a model there is no such figure (not a zero that reads as "no person").
+  EXPECT_FALSE(run("freiburg_robotmapping_csail/csail.log", "").contains("person_like_objects_per_scan"));
+}
+
 }  // namespace
 }  // namespace lookout
