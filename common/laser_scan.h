@@ -13,6 +13,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "common/pose2d.h"
 
 namespace lookout {
@@ -30,6 +32,14 @@ struct LaserScan {
   Pose2D robot_pose;             // global frame
 
   double Angle(size_t i) const { return start_angle + angle_increment * static_cast<double>(i); }
+
+  // Beam i's return in the laser frame: ranges[i] along Angle(i). Meaningful for a kHit
+  // beam. (The grid and the detector's ReturnCell compute the global point from the global
+  // bearing instead, clamped ranges included: occupancy_grid.cc.)
+  Eigen::Vector2d Point(size_t i) const {
+    const double a = Angle(i), r = ranges[i];
+    return {r * std::cos(a), r * std::sin(a)};
+  }
 
   BeamKind Kind(size_t i) const {
     const float r = ranges[i];

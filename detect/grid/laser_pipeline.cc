@@ -120,8 +120,7 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
     hit.reserve(scan.ranges.size());
     for (size_t b = 0; b < scan.ranges.size(); ++b) {
       if (scan.Kind(b) != BeamKind::kHit) continue;
-      const double a = scan.Angle(b), r = scan.ranges[b];
-      const auto [bx, by] = bin_of(scan.laser_pose.ToParent({r * std::cos(a), r * std::sin(a)}));
+      const auto [bx, by] = bin_of(scan.laser_pose.ToParent(scan.Point(b)));
       hit.push_back(key(bx, by));
     }
     std::sort(hit.begin(), hit.end());

@@ -146,8 +146,7 @@ std::vector<LaserSegment> SegmentScan(const LaserScan& scan, const LegSegmentOpt
   const double jump2 = options.jump_distance_m * options.jump_distance_m;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     if (scan.Kind(i) != BeamKind::kHit) continue;
-    const double a = scan.Angle(i), r = scan.ranges[i];
-    const Eigen::Vector2d q(r * std::cos(a), r * std::sin(a));
+    const Eigen::Vector2d q = scan.Point(i);
     if (runs.empty() || (q - runs.back().points.back()).squaredNorm() > jump2)
       runs.push_back({static_cast<int>(i), static_cast<int>(i), {}});
     runs.back().points.push_back(q);

@@ -26,8 +26,7 @@ void ReturnPoints(const LaserScan& scan, std::vector<Eigen::Vector2d>* p, std::v
   hit->assign(nb, 0);
   for (int i = 0; i < nb; ++i) {
     if (scan.Kind(i) != BeamKind::kHit) continue;
-    const double a = scan.Angle(i), r = scan.ranges[i];
-    (*p)[i] = {r * std::cos(a), r * std::sin(a)};
+    (*p)[i] = scan.Point(i);
     (*hit)[i] = 1;
   }
 }

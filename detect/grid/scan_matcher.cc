@@ -72,8 +72,7 @@ void ScanMatcher::CollectPoints(const LaserScan& scan) {
     if (scan.Kind(i) != BeamKind::kHit) continue;
     const double r = scan.ranges[i];
     if (r < options_.min_range_m || r > options_.max_range_m) continue;
-    const double a = scan.Angle(i);
-    const Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+    const Eigen::Vector2d p = scan.Point(i);
     if ((p - last).squaredNorm() < s2) continue;
     points_.push_back(p);
     last = p;

@@ -46,8 +46,8 @@ int ApplySelfFilter(const SelfFilterOptions& options, LaserScan* scan) {
   int marked = 0;
   for (size_t i = 0; i < scan->ranges.size(); ++i) {
     if (scan->Kind(i) != BeamKind::kHit) continue;
-    const double r = scan->ranges[i], a = scan->Angle(i);
-    const double x = r * std::cos(a), y = r * std::sin(a);
+    const Eigen::Vector2d p = scan->Point(i);
+    const double x = p.x(), y = p.y();
     for (const LaserBox& b : options.boxes) {
       if (!b.Contains(x, y)) continue;
       scan->ranges[i] = std::numeric_limits<float>::quiet_NaN();
@@ -123,9 +123,9 @@ void SelfMaskEstimator::Add(const LaserScan& scan, const Pose2D& laser_pose) {
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     if (scan.Kind(i) != BeamKind::kHit || scan.ranges[i] > options_.max_range_m) continue;
-    const double r = scan.ranges[i], a = scan.Angle(i);
-    seen.insert({static_cast<int>(std::floor(r * std::cos(a) / options_.cell_m)),
-                 static_cast<int>(std::floor(r * std::sin(a) / options_.cell_m))});
+    const Eigen::Vector2d p = scan.Point(i);
+    seen.insert({static_cast<int>(std::floor(p.x() / options_.cell_m)),
+                 static_cast<int>(std::floor(p.y() / options_.cell_m))});
   }
   for (const auto& c : seen) ++hits_[c];
 }

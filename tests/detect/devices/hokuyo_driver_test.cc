@@ -303,7 +303,9 @@ TEST(HokuyoDriverTest, RecoversFromEachScheduledFaultKind) {
     clock.JumpTo(1000);  // the fault begins
     int failed = 0;
     for (int n = 0; n < 6; ++n) failed += !laser.ReadScan(&scan);
-    if (kind != FaultKind::kGarbage) EXPECT_GT(failed, 0);  // noise before a scan may miss it
+    if (kind != FaultKind::kGarbage) {
+      EXPECT_GT(failed, 0);  // noise before a scan may miss it
+    }
     clock.JumpTo(2000);  // and ends
     bool ok = false;
     for (int attempt = 0; attempt < 40 && !ok; ++attempt) {

@@ -128,7 +128,7 @@ TEST(ScanMatcherTest, ConstantVelocityCarriesALogWithoutOdometry) {
   };
   double worst_predicted = 0, worst_plain = 0;
   const Pose2D predicted = run(true, &worst_predicted);
-  const Pose2D plain = run(false, &worst_plain);
+  run(false, &worst_plain);  // only its worst error on the way matters: it is lost
   EXPECT_LT(std::hypot(predicted.x, predicted.y), 0.10);
   EXPECT_LT(std::abs(predicted.theta), 2.0 * kDeg);
   EXPECT_LT(worst_predicted, 0.2);
