@@ -358,6 +358,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       const lookout::Pose2D& robot = pipeline.robot_pose();
       ro.center = {robot.x, robot.y};
       ro.outlines = lg::LaserBoxOutlines(self_filter.boxes, laser);
+      if (legs.model) ro.person_min_score = legs.model->decision_threshold;
       const cv::Mat img = lg::RenderGrid(pipeline.grid(), det, robot, ro);
       if (!render_dir.empty()) {
         char name[64];

@@ -71,9 +71,11 @@ cv::Mat RenderGrid(const OccupancyGrid& grid, const MovingDetection& detection,
   for (const MovingObject& o : detection.objects) {
     const cv::Point a = to_px(o.min - Eigen::Vector2d(0.1, 0.1));
     const cv::Point b = to_px(o.max + Eigen::Vector2d(0.1, 0.1));
-    cv::rectangle(img, a, b, cv::Scalar(0, 170, 0), 1);
+    // NaN on either side compares false: unscored objects and no threshold stay green.
+    const bool person = o.person_score >= options.person_min_score;
+    cv::rectangle(img, a, b, person ? cv::Scalar(255, 0, 255) : cv::Scalar(0, 170, 0), person ? 2 : 1);
     cv::putText(img, std::to_string(o.id), cv::Point(b.x + 2, b.y), cv::FONT_HERSHEY_SIMPLEX,
-                0.35, cv::Scalar(0, 120, 0), 1);
+                0.35, person ? cv::Scalar(160, 0, 160) : cv::Scalar(0, 120, 0), 1);
   }
   const Eigen::Vector2d rp(robot.x, robot.y);
   if (const auto n = NearestObject(detection, robot)) {

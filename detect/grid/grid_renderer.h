@@ -1,12 +1,14 @@
 // Draws the grid like the paper's Fig. 8: unknown (grey), free (white), occupied (black),
-// moving cells (red), moving objects (green boxes with their id), the robot pose (blue,
-// with heading), the nearest target (a yellow ring joined to the robot) and the outlines
-// of options.outlines (cyan: the self filter's boxes).
+// moving cells (red), moving objects (green boxes with their id; magenta, twice as thick,
+// when person-like: options.person_min_score), the robot pose (blue, with heading), the
+// nearest target (a yellow ring joined to the robot) and the outlines of options.outlines
+// (cyan: the self filter's boxes).
 // Pure function of its inputs; thread-safe.
 #pragma once
 
 #include <opencv2/core.hpp>
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -24,6 +26,10 @@ struct GridRenderOptions {
   // Closed polygons (global frame) drawn in cyan over the rest: the self filter's boxes
   // at the scan's laser pose (LaserBoxOutlines), so that a user sees what is masked.
   std::vector<std::vector<Eigen::Vector2d>> outlines;
+  // Objects whose MovingObject::person_score is >= this are drawn person-like (magenta):
+  // the leg model's decision threshold when one ran (LegModel::decision_threshold). NaN:
+  // every object green, as without a model (a NaN score never passes either).
+  float person_min_score = std::numeric_limits<float>::quiet_NaN();
 
   void Validate() const;  // throws std::invalid_argument naming the field
 };

@@ -108,6 +108,7 @@ cv::Mat GridLaserSource::RenderView(const Pose2D& robot,
   r.width_m = r.height_m = options_.view_width_m;
   r.metres_per_pixel = options_.view_metres_per_pixel;
   r.outlines = grid::LaserBoxOutlines(options_.self_filter.boxes, pipeline_.laser_pose());
+  if (options_.legs.model) r.person_min_score = options_.legs.model->decision_threshold;
   cv::Mat img = grid::RenderGrid(pipeline_.grid(), pipeline_.detection(), robot, r);
   if (target) {
     // The tracked target (magenta cross), on top of the grid renderer's nearest object.

@@ -47,5 +47,52 @@ TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
   EXPECT_NEAR(cmax, 105, 1);
 }
 
+// With a person threshold, an object whose person score reaches it is drawn in magenta and
+// the others (below it, or unscored) in green; without one every object is green.
+TEST(GridRendererTest, PersonLikeObjectsAreDrawnApart) {
+  OccupancyGridOptions g;
+  g.width_m = g.height_m = 10;
+  g.origin_x_m = g.origin_y_m = -5;
+  g.resolution_m = 0.05;
+  const OccupancyGrid grid(g);
+  MovingDetection det;
+  const auto object = [](double x, float score) {
+    MovingObject o;
+    o.centroid = {x, 1.0};
+    o.min = {x - 0.1, 0.9};
+    o.max = {x + 0.1, 1.1};
+    o.person_score = score;
+    return o;
+  };
+  det.objects = {object(-1.0, 0.8f), object(0.0, -0.5f), object(1.0, std::numeric_limits<float>::quiet_NaN())};
+  GridRenderOptions o;
+  o.width_m = o.height_m = 4;
+  o.metres_per_pixel = 0.02;
+  const cv::Vec3b magenta(255, 0, 255), green(0, 170, 0);
+  // The columns of an image's colour: the person-like box is the left one (x -1.2..-0.8).
+  const auto columns = [&](const cv::Mat& img, const cv::Vec3b& colour) {
+    int cmin = img.cols, cmax = -1;
+    for (int r = 0; r < img.rows; ++r)
+      for (int c = 0; c < img.cols; ++c)
+        if (img.at<cv::Vec3b>(r, c) == colour) cmin = std::min(cmin, c), cmax = std::max(cmax, c);
+    return std::pair{cmin, cmax};
+  };
+  const Pose2D robot{0, -1.5, 0};
+  const cv::Mat plain = RenderGrid(grid, det, robot, o);
+  EXPECT_EQ(CountColour(plain, magenta), 0);
+  const auto [gmin, gmax] = columns(plain, green);  // x -1.2 .. 1.2 (0.1 m pads): all three green
+  EXPECT_NEAR(gmin, 40, 2);
+  EXPECT_NEAR(gmax, 160, 2);
+  o.person_min_score = 0.0f;
+  const cv::Mat scored = RenderGrid(grid, det, robot, o);
+  EXPECT_GT(CountColour(scored, magenta), 60);  // a 20 px box, 2 px thick
+  const auto [mmin, mmax] = columns(scored, magenta);
+  EXPECT_NEAR(mmin, 40, 2);  // a 2 px line reaches a pixel further out
+  EXPECT_NEAR(mmax, 60, 2);
+  const auto [smin, smax] = columns(scored, green);  // the other two stay green
+  EXPECT_NEAR(smin, 90, 2);
+  EXPECT_NEAR(smax, 160, 2);
+}
+
 }  // namespace
 }  // namespace lookout::grid
