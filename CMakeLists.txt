@@ -16,6 +16,12 @@ option(LOOKOUT_NATIVE "Compile for the build machine's CPU (-march=native; the b
 option(LOOKOUT_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
+# GCC 12 (Debian 12's compiler) reports -Wrestrict inside libstdc++'s char_traits.h for
+# `"literal" + std::string` once inlined: a false positive with impossible sizes (GCC bug
+# 105329). Only there is it turned off; clang and later GCC keep the warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 # No silent fusing of a*b+c into FMA: results must not depend on where the compiler
 # chose to contract (the fast HOG path is tested against the scalar reference to 1e-5,
 # and models must be reproducible on other machines).

@@ -13,7 +13,7 @@ struct Detection {
   int stages_passed = 0; // cascades: stages the window passed; other scorers: 0
   // The detection window itself, in the input image (may cross its edge when the detector
   // pads; `box` is clipped, this is not). Last, so that {box, score} initialisers stay valid.
-  cv::Rect2d window;
+  cv::Rect2d window{};
 };
 
 // Intersection over union; 0 when either box is empty.

@@ -186,6 +186,11 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
     const bool mirrored = options_.mirror_average;
     if (mirrored) pyramid.ComputeMirroredLevel(int(i), &scratch.mirror, &scratch.mirror_image);
     const double sx = double(image.cols) / size.width, sy = double(image.rows) / size.height;
+    // Window (cx, cy) of this level in the image, each axis by its own level ratio (the
+    // level's rounded size; HogGrid::WindowInSource divides by the nominal scale instead).
+    const auto window_of = [&](int cx, int cy) {
+      return cv::Rect2d(cx * h.cell_size * sx, cy * h.cell_size * sy, h.window_width * sx, h.window_height * sy);
+    };
     LevelResult& out = results[i];
     out.detections.clear();
     out.stats = {};
@@ -193,8 +198,7 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
     const double t1 = timed ? ThreadSeconds() : 0.0;
     auto emit = [&](int cx, int cy, float score, int stages_passed) {
       Detection d;
-      d.window = cv::Rect2d(cx * h.cell_size * sx, cy * h.cell_size * sy, h.window_width * sx,
-                            h.window_height * sy);
+      d.window = window_of(cx, cy);
       if (person_box) {
         // The window's centre in the original image, the person's box about it.
         const double bh = h.window_height * options_.box_height_fraction / s;
@@ -254,8 +258,7 @@ std::vector<Detection> PedestrianDetector::DetectUnpadded(const cv::Mat& image,
             if (!res[j].accepted) continue;
             if (score_floor_ && scorer_->MaxVerifiedScore(res[j].score) < min_score_) continue;
             vc.push_back(cells[j]);
-            vw.emplace_back(cells[j].x * h.cell_size * sx, cells[j].y * h.cell_size * sy,
-                            h.window_width * sx, h.window_height * sy);
+            vw.push_back(window_of(cells[j].x, cells[j].y));
             vs.push_back(res[j].score);
             vi.push_back(j);
           }

@@ -148,7 +148,9 @@ TEST(LookoutNodeTest, PublishesMovingObjectsAndPanCommandsDuringABagReplay) {
         if (std::hypot(p.position.x() - x, p.position.y() - y) < 1.0) return true;
       return false;
     };
-    if (topic != "target_is_person") EXPECT_LE(stamp, t_end + 1e-6) << line.substr(0, 200);
+    if (topic != "target_is_person") {
+      EXPECT_LE(stamp, t_end + 1e-6) << line.substr(0, 200);
+    }
     if (topic == "tracks") {
       ++tracks_msgs;
       for (const auto& p : j["poses"]) {

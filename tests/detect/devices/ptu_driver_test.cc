@@ -200,7 +200,9 @@ TEST(PtuDriverTest, AHandshakeCutShortByItsCycleGoesOnInTheNextCycle) {
     pan = ptu.ReadPan();
     ptu.EndCycle();
     ++cycles;
-    if (!pan && cycles < 7) EXPECT_FALSE(ptu.connected()) << cycles;  // handshaking
+    if (!pan && cycles < 7) {
+      EXPECT_FALSE(ptu.connected()) << cycles;  // handshaking
+    }
   }
   ASSERT_TRUE(pan) << "no answer in " << cycles << " cycles";
   EXPECT_NEAR(*pan, ptu.StepsToRadians(100), 1e-9);
@@ -263,7 +265,9 @@ TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {
     int failed = 0;
     for (int n = 0; n < 4; ++n) failed += !ptu.ReadPan();
     // Noise before a reply may leave it readable (the parser looks for '*' or '!').
-    if (kind != FaultKind::kGarbage) EXPECT_GT(failed, 0);
+    if (kind != FaultKind::kGarbage) {
+      EXPECT_GT(failed, 0);
+    }
     clock.JumpTo(2000);  // and ends
     std::optional<double> pan;
     for (int attempt = 0; attempt < 40 && !pan; ++attempt) {
@@ -274,8 +278,9 @@ TEST(PtuDriverTest, RecoversFromEachScheduledFaultKind) {
     EXPECT_NEAR(*pan, ptu.StepsToRadians(300), 1e-9);
     EXPECT_TRUE(ptu.CommandPan(ptu.StepsToRadians(-100)));
     EXPECT_EQ(emu.pan_target_steps(), -100);
-    if (kind == FaultKind::kDisconnect || kind == FaultKind::kSilence || kind == FaultKind::kPartial)
+    if (kind == FaultKind::kDisconnect || kind == FaultKind::kSilence || kind == FaultKind::kPartial) {
       EXPECT_GE(ptu.reconnects(), 1);
+    }
     EXPECT_EQ(emu.faults_injected()[static_cast<size_t>(kind)], 1);
   }
 }

@@ -40,8 +40,9 @@ TEST(BresenhamTest, EveryOctantIsEightConnectedAndCloseToTheLine) {
       for (size_t i = 1; i < cells.size(); ++i) {
         EXPECT_LE(std::abs(cells[i].first - cells[i - 1].first), 1);
         EXPECT_LE(std::abs(cells[i].second - cells[i - 1].second), 1);
-        if (len > 0)  // distance of the cell centre from the ideal line
+        if (len > 0) {  // distance of the cell centre from the ideal line
           EXPECT_LE(std::abs(ex * cells[i].second - ey * cells[i].first) / len, 0.5 + 1e-9);
+        }
       }
     }
 }

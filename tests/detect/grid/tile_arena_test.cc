@@ -20,7 +20,9 @@ TEST(TileArenaTest, BlocksAreZeroedDistinctStableAndChunksHugePageAligned) {
     b[0] = static_cast<uint8_t>(i + 1);
     b[kBytes - 1] = static_cast<uint8_t>(i + 2);
     starts.insert(reinterpret_cast<uintptr_t>(b));
-    if (i % 256 == 0) EXPECT_EQ(reinterpret_cast<uintptr_t>(b) % TileArena::kHugePage, 0u);
+    if (i % 256 == 0) {
+      EXPECT_EQ(reinterpret_cast<uintptr_t>(b) % TileArena::kHugePage, 0u);
+    }
   }
   EXPECT_EQ(starts.size(), 600u);
   EXPECT_EQ(arena.blocks(), 600u);

@@ -126,7 +126,9 @@ TEST(PanPlannerTest, LeavesTheTargetForAFirmSwitchOnlyWhenItComesBeforeTheMidpoi
   c.next_in_s = planner.options().latency_s + t_mid + 0.1;  // later: keep the target in view
   PanDecision d = planner.Plan(cam, {}, target, 0, 0, 0, kUnit, 2.0, c);
   EXPECT_FALSE(d.left_for_next);
-  if (d.command) EXPECT_TRUE(cam.View({}, target.position, *d.command).in_view);
+  if (d.command) {
+    EXPECT_TRUE(cam.View({}, target.position, *d.command).in_view);
+  }
   c.next_in_s = planner.options().latency_s + t_mid - 0.05;  // sooner: go
   d = planner.Plan(cam, {}, target, 0, 0, 0, kUnit, 2.0, c);
   EXPECT_TRUE(d.left_for_next);

@@ -329,8 +329,11 @@ TEST(RobotRuntimeTest, PersonChoicePicksTheLegsWhereNearestPicksTheWall) {
       std::count_if(person.targets.begin(), person.targets.end(), [](int id) { return id >= 0; }));
   EXPECT_GT(with_target, 300);
   EXPECT_EQ(person.summary.person_like_target_cycles, with_target);
-  for (size_t i = 0; i < person.targets.size(); ++i)
-    if (person.targets[i] >= 0) EXPECT_FLOAT_EQ(person.target_scores[i], 1.5f) << i;
+  for (size_t i = 0; i < person.targets.size(); ++i) {
+    if (person.targets[i] >= 0) {
+      EXPECT_FLOAT_EQ(person.target_scores[i], 1.5f) << i;
+    }
+  }
 }
 
 TEST(RobotRuntimeTest, PersonChoiceFallsBackToTheNearestWhenNoScorePasses) {

@@ -53,8 +53,9 @@ TEST(SimulatedCameraTest, PersonLookedAtIsAtTheCentreWithItsPinholeHeight) {
   ASSERT_NE(seen, nullptr) << "the person looked at is not in the frame";
   const double depth = (target.position - Eigen::Vector2d(robot.x, robot.y)).norm();
   EXPECT_NEAR(seen->box.x + seen->box.width / 2.0, o.width / 2.0, 2.0);
-  if (seen->unoccluded)
+  if (seen->unoccluded) {
     EXPECT_NEAR(seen->box.height, camera.focal_px() * o.person_height_m / depth, 2.0);
+  }
 
   ASSERT_TRUE(camera.Grab(t, robot, pointing::WrapAngle(PanToward(robot, target.position) + M_PI), &f));
   for (const auto& p : f.people) EXPECT_NE(p.id, target.id) << "seen behind the camera";
