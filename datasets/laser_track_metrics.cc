@@ -14,6 +14,9 @@ void TrackScoreOptions::Validate() const {
     throw std::invalid_argument("TrackScoreOptions.match_radius_m = " + std::to_string(match_radius_m) +
                                 ": must be > 0");
   if (!(max_range_m >= 0)) throw std::invalid_argument("TrackScoreOptions.max_range_m must be >= 0");
+  if (!(group_truths_m >= 0) || !std::isfinite(group_truths_m))
+    throw std::invalid_argument("TrackScoreOptions.group_truths_m = " + std::to_string(group_truths_m) +
+                                ": must be >= 0 (0: off)");
   if (roi && !((*roi)[0] < (*roi)[2] && (*roi)[1] < (*roi)[3]))
     throw std::invalid_argument("TrackScoreOptions.roi: need x0 < x1 and y0 < y1");
 }
@@ -28,8 +31,39 @@ bool TrackScorer::Inside(const Eigen::Vector2d& laser, const Eigen::Vector2d& p)
   return options_.max_range_m <= 0 || (p - laser).norm() <= options_.max_range_m;
 }
 
-int TrackScorer::AddScan(const Eigen::Vector2d& laser, const std::vector<Eigen::Vector2d>& truths_in,
+namespace {
+
+// Single-linkage groups of the points closer than `distance` (a scan's few labels: the
+// quadratic pass is enough), each as its mean.
+std::vector<Eigen::Vector2d> GroupMeans(const std::vector<Eigen::Vector2d>& points, double distance) {
+  std::vector<int> group(points.size());
+  for (size_t i = 0; i < points.size(); ++i) group[i] = static_cast<int>(i);
+  const auto root = [&](int i) {
+    while (group[i] != i) i = group[i] = group[group[i]];
+    return i;
+  };
+  for (size_t i = 0; i < points.size(); ++i)
+    for (size_t j = i + 1; j < points.size(); ++j)
+      if ((points[i] - points[j]).norm() < distance) group[root(static_cast<int>(i))] = root(static_cast<int>(j));
+  std::vector<Eigen::Vector2d> sum(points.size(), Eigen::Vector2d::Zero());
+  std::vector<int> count(points.size(), 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int r = root(static_cast<int>(i));
+    sum[r] += points[i];
+    ++count[r];
+  }
+  std::vector<Eigen::Vector2d> means;
+  for (size_t i = 0; i < points.size(); ++i)
+    if (count[i]) means.push_back(sum[i] / count[i]);
+  return means;
+}
+
+}  // namespace
+
+int TrackScorer::AddScan(const Eigen::Vector2d& laser, const std::vector<Eigen::Vector2d>& truths_given,
                          const std::vector<Eigen::Vector2d>& detections_in) {
+  const std::vector<Eigen::Vector2d> truths_in =
+      options_.group_truths_m > 0 ? GroupMeans(truths_given, options_.group_truths_m) : truths_given;
   std::vector<Eigen::Vector2d> truths, dets;
   for (const auto& p : truths_in)
     if (Inside(laser, p)) truths.push_back(p);

@@ -5,7 +5,11 @@
 // is a position error), unmatched detections false positives, unmatched truths false
 // negatives. With an ROI (global frame) or a max range (from the laser), detections and
 // truths outside are ignored. precision = tp / (tp + fp), recall = tp / (tp + fn), f1 their
-// harmonic mean; each is NaN when its denominator is 0. Not thread-safe (accumulates).
+// harmonic mean; each is NaN when its denominator is 0. With group_truths_m, a scan's truths
+// are first joined into groups (single linkage: closer than that to one of the group) and
+// each group is one truth at its mean: labelled legs scored as people, so that a person
+// reported as two leg objects is one true positive and one false positive. The ROI and the
+// range apply to the group's mean. Not thread-safe (accumulates).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +24,7 @@ struct TrackScoreOptions {
   double match_radius_m = 0.5;
   std::optional<Eigen::Vector4d> roi;  // x0, y0, x1, y1 (global frame), x0 < x1, y0 < y1
   double max_range_m = 0.0;            // 0: no limit
+  double group_truths_m = 0.0;         // > 0: truths this close are one (legs into people); 0: off
 
   void Validate() const;  // throws std::invalid_argument naming the field
 };

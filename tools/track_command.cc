@@ -90,6 +90,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("match-radius", lookout::tools::Defaulted(&score.match_radius_m), "match radius [m]")
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
       ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
+      ("gt-group", lookout::tools::Defaulted(&score.group_truths_m), "score people, not legs: ground-truth points of a scan closer than this are one, at their mean [m] (0: off)")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
       ("self-box", po::value(&self_box_texts)->composing(), "x0,y0,x1,y1: the robot's own body in the laser frame (x ahead, y left); returns inside are dropped before the grid (repeat for more boxes) [m]")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
@@ -456,6 +457,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   for (const auto& b : self_filter.boxes) j["options"]["self_boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
+  if (score.group_truths_m > 0) j["gt_group_m"] = score.group_truths_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");
   return 0;
 }

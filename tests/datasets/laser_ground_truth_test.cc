@@ -80,4 +80,34 @@ TEST(LaserTrackMetricsTest, RoiAndRangeExcludeBothSides) {
   EXPECT_EQ(s.Result().true_positives, 1);
 }
 
+// Grouped truths: two legs 0.3 m apart are one person at their mean, a third leg 1 m away
+// another. A leg object on each of the first two legs is then one match and one false
+// positive; the person's mean is within the radius of both, and the nearer takes it.
+TEST(LaserTrackMetricsTest, GroupedTruthsScoreLegsAsPeople) {
+  const std::vector<Eigen::Vector2d> legs{{2.0, 0.0}, {2.3, 0.0}, {3.3, 0.0}};
+  const std::vector<Eigen::Vector2d> objects{{2.0, 0.0}, {2.28, 0.0}};
+  TrackScoreOptions o;
+  o.match_radius_m = 0.5;
+  TrackScorer as_legs(o);
+  as_legs.AddScan({0, 0}, legs, objects);
+  EXPECT_EQ(as_legs.Result().true_positives, 2);
+  EXPECT_EQ(as_legs.Result().false_negatives, 1);
+  EXPECT_EQ(as_legs.Result().false_positives, 0);
+  o.group_truths_m = 0.6;
+  TrackScorer as_people(o);
+  as_people.AddScan({0, 0}, legs, objects);
+  const TrackScore r = as_people.Result();
+  EXPECT_EQ(r.true_positives, 1);
+  EXPECT_EQ(r.false_positives, 1);
+  EXPECT_EQ(r.false_negatives, 1);  // the lone leg at 3.3 m: a second person
+  EXPECT_NEAR(r.median_position_error_m, 0.13, 1e-12);  // (2.28, 0) to the mean (2.15, 0)
+  // Single linkage: a chain of points each 0.5 m from the next is one group.
+  TrackScorer chain(o);
+  chain.AddScan({0, 0}, {{0, 1}, {0.5, 1}, {1.0, 1}}, {{0.5, 1}});
+  EXPECT_EQ(chain.Result().true_positives, 1);
+  EXPECT_EQ(chain.Result().false_negatives, 0);
+  o.group_truths_m = -1;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 }  // namespace lookout::datasets
