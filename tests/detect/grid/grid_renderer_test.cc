@@ -15,15 +15,20 @@ int CountColour(const cv::Mat& img, const cv::Vec3b& colour) {
   return n;
 }
 
-// The self filter's boxes are drawn where they lie at the laser's pose: a box 1 m ahead of
-// a laser turned 90 degrees left is 1 m "up" (global +y) in the image, in cyan; without
-// outlines there is no cyan at all.
-TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
+// A 10 m grid about the origin, 5 cm cells, nothing inserted (all unknown).
+OccupancyGridOptions EmptyGridOptions() {
   OccupancyGridOptions g;
   g.width_m = g.height_m = 10;
   g.origin_x_m = g.origin_y_m = -5;
   g.resolution_m = 0.05;
-  const OccupancyGrid grid(g);
+  return g;
+}
+
+// The self filter's boxes are drawn where they lie at the laser's pose: a box 1 m ahead of
+// a laser turned 90 degrees left is 1 m "up" (global +y) in the image, in cyan; without
+// outlines there is no cyan at all.
+TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
+  const OccupancyGrid grid(EmptyGridOptions());
   const Pose2D laser{0, 0, std::numbers::pi / 2};
   GridRenderOptions o;
   o.width_m = o.height_m = 4;
@@ -50,11 +55,7 @@ TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
 // With a person threshold, an object whose person score reaches it is drawn in magenta and
 // the others (below it, or unscored) in green; without one every object is green.
 TEST(GridRendererTest, PersonLikeObjectsAreDrawnApart) {
-  OccupancyGridOptions g;
-  g.width_m = g.height_m = 10;
-  g.origin_x_m = g.origin_y_m = -5;
-  g.resolution_m = 0.05;
-  const OccupancyGrid grid(g);
+  const OccupancyGrid grid(EmptyGridOptions());
   MovingDetection det;
   const auto object = [](double x, float score) {
     MovingObject o;
