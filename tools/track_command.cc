@@ -383,8 +383,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
             << total_objects / n << " objects/scan, " << static_false / n
             << " objects/scan on static structure";
   if (legs.model)
-    report << ", " << person_like / n << " person-like objects/scan (leg model), " << legs_added / n
-           << " leg objects/scan added";
+    report << ", " << legs_added / n << " leg objects/scan added, " << person_like / n
+           << " person-like objects/scan (leg model)";
   if (skipped_pose) report << ", " << skipped_pose << " scans skipped (laser outside the grid)";
   if (scan_matching) report << ", " << matched << " scans matched";
   if (evidence.require_track_motion) report << ", " << held_back / n << " objects/scan held back (track not moving)";
