@@ -5,4 +5,6 @@ lookout_module(NAME cascade DIR ${CMAKE_CURRENT_SOURCE_DIR}
 lookout_module(NAME scoring DIR ${CMAKE_CURRENT_SOURCE_DIR}/scoring
   DEPS lookout::cascade lookout::hogcore lookout::common ${OpenCV_LIBS})
 # The AVX-512 copy of the batch kernel: see hogcore/CMakeLists.txt.
-set_source_files_properties(cascade_evaluator.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(cascade_evaluator.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

@@ -158,7 +158,7 @@ TEST(RunCommandTest, DashWritesTheJsonLinesToStdout) {
   std::string line;
   long lines = 0;
   while (std::getline(in, line)) {
-    ASSERT_NO_THROW(nlohmann::json::parse(line)) << line;
+    ASSERT_TRUE(nlohmann::json::accept(line)) << line;
     ++lines;
   }
   EXPECT_EQ(lines, 40);  // 1 s at 40 Hz, nothing else on stdout

@@ -100,12 +100,13 @@ class SoakClock : public devices::DeviceClock {
   // Bytes on their way (device_clock.h), per link and direction: emulator `link` queued n
   // bytes for its terminal (negative: dropped n unsent) / its driver took n from the line;
   // the driver wrote n to the device / the emulator read n (its replies queued); the
-  // driver dropped what was pending. And the emulator's next scan (+inf: none).
+  // driver dropped what was pending. And the emulator's next scan (+inf: none). The "On"
+  // names keep these apart from DeviceClock's own per-clock hooks, which they would hide.
   void Sending(int link, std::ptrdiff_t n) { Add(&transit_[static_cast<size_t>(link)].to_driver, n); }
-  void Received(int link, size_t n) const { Take(&transit_[static_cast<size_t>(link)].to_driver, n); }
-  void Sent(int link, size_t n) const { Add(&transit_[static_cast<size_t>(link)].to_device, static_cast<std::ptrdiff_t>(n)); }
+  void ReceivedOn(int link, size_t n) const { Take(&transit_[static_cast<size_t>(link)].to_driver, n); }
+  void SentOn(int link, size_t n) const { Add(&transit_[static_cast<size_t>(link)].to_device, static_cast<std::ptrdiff_t>(n)); }
   void Consumed(int link, size_t n) { Take(&transit_[static_cast<size_t>(link)].to_device, n); }
-  void Discarded(int link) const {
+  void DiscardedOn(int link) const {
     std::lock_guard lock(mu_);
     // Open flushes both directions, DiscardInput the input; bytes an emulator has yet to
     // read are not waited for either way (at worst a timeout that is not held back).
@@ -124,7 +125,7 @@ class SoakClock : public devices::DeviceClock {
     AdvanceLocked();
     retry_wait_ = waiting;
   }
-  void Waiting(int link, bool waiting) const {
+  void WaitingOn(int link, bool waiting) const {
     std::lock_guard lock(mu_);
     AdvanceLocked();
     wait_link_ = waiting ? link : -1;
@@ -240,10 +241,10 @@ class LinkClock : public devices::DeviceClock {
   LinkClock(std::shared_ptr<SoakClock> clock, int link) : clock_(std::move(clock)), link_(link) {}
   Clock::time_point Now() const override { return clock_->Now(); }
   Clock::duration RealFor(Clock::duration d) const override { return clock_->RealFor(d); }
-  void Waiting(bool waiting) const override { clock_->Waiting(link_, waiting); }
-  void Sent(size_t bytes) const override { clock_->Sent(link_, bytes); }
-  void Received(size_t bytes) const override { clock_->Received(link_, bytes); }
-  void Discarded() const override { clock_->Discarded(link_); }
+  void Waiting(bool waiting) const override { clock_->WaitingOn(link_, waiting); }
+  void Sent(size_t bytes) const override { clock_->SentOn(link_, bytes); }
+  void Received(size_t bytes) const override { clock_->ReceivedOn(link_, bytes); }
+  void Discarded() const override { clock_->DiscardedOn(link_); }
 
  private:
   std::shared_ptr<SoakClock> clock_;
@@ -472,7 +473,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   he.clock = [clock] { return clock->SecondsFor(0); };
   he.sending = [clock](std::ptrdiff_t n) { clock->Sending(SoakClock::kLaserLink, n); };
   he.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kLaserLink, n); };
-  he.unplugged = [clock] { clock->Discarded(SoakClock::kLaserLink); };
+  he.unplugged = [clock] { clock->DiscardedOn(SoakClock::kLaserLink); };
   he.next_event = [clock](double t) { clock->NextEvent(SoakClock::kLaserLink, t); };
   he.faults = schedule;
   he.poll_interval_s = poll_s;
@@ -489,7 +490,7 @@ SoakReport RunSoak(const SoakOptions& o, const ProgressCallback& progress) {
   pe.clock = [clock] { return clock->SecondsFor(1); };
   pe.sending = [clock](std::ptrdiff_t n) { clock->Sending(SoakClock::kPtuLink, n); };
   pe.consumed = [clock](size_t n) { clock->Consumed(SoakClock::kPtuLink, n); };
-  pe.unplugged = [clock] { clock->Discarded(SoakClock::kPtuLink); };
+  pe.unplugged = [clock] { clock->DiscardedOn(SoakClock::kPtuLink); };
   pe.faults = schedule;
   pe.poll_interval_s = poll_s;
   devices::HokuyoEmulator laser_unit(he);
