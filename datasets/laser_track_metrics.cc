@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+
+#include "common/disjoint_sets.h"
 
 namespace lookout::datasets {
 
@@ -36,24 +39,21 @@ namespace {
 // Single-linkage groups of the points closer than `distance` (a scan's few labels: the
 // quadratic pass is enough), each as its mean.
 std::vector<Eigen::Vector2d> GroupMeans(const std::vector<Eigen::Vector2d>& points, double distance) {
-  std::vector<int> group(points.size());
-  for (size_t i = 0; i < points.size(); ++i) group[i] = static_cast<int>(i);
-  const auto root = [&](int i) {
-    while (group[i] != i) i = group[i] = group[group[i]];
-    return i;
-  };
-  for (size_t i = 0; i < points.size(); ++i)
-    for (size_t j = i + 1; j < points.size(); ++j)
-      if ((points[i] - points[j]).norm() < distance) group[root(static_cast<int>(i))] = root(static_cast<int>(j));
-  std::vector<Eigen::Vector2d> sum(points.size(), Eigen::Vector2d::Zero());
-  std::vector<int> count(points.size(), 0);
-  for (size_t i = 0; i < points.size(); ++i) {
-    const int r = root(static_cast<int>(i));
+  const int n = static_cast<int>(points.size());
+  std::vector<int> group(n);
+  std::iota(group.begin(), group.end(), 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if ((points[i] - points[j]).norm() < distance) group[FindRoot(group, i)] = FindRoot(group, j);
+  std::vector<Eigen::Vector2d> sum(n, Eigen::Vector2d::Zero());
+  std::vector<int> count(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const int r = FindRoot(group, i);
     sum[r] += points[i];
     ++count[r];
   }
   std::vector<Eigen::Vector2d> means;
-  for (size_t i = 0; i < points.size(); ++i)
+  for (int i = 0; i < n; ++i)
     if (count[i]) means.push_back(sum[i] / count[i]);
   return means;
 }

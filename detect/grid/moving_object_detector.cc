@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/disjoint_sets.h"
+
 namespace lookout::grid {
 namespace {
 
@@ -39,11 +41,6 @@ void AddCell(MovingObject& o, const Eigen::Vector2d& p) {
   o.min = o.min.cwiseMin(p);
   o.max = o.max.cwiseMax(p);
   ++o.cells;
-}
-
-int Find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
 }
 
 // The extent of a set of cells as seen from the laser: along the line of sight (range) and
@@ -406,7 +403,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
       if (dx > d_cells) break;
       const double dy = q.y - p.y;
       if (dx * dx + dy * dy <= d2) {
-        const int ra = Find(parent_, order_[a]), rb = Find(parent_, order_[b]);
+        const int ra = FindRoot(parent_, order_[a]), rb = FindRoot(parent_, order_[b]);
         if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
       }
     }
@@ -417,7 +414,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
   std::vector<SightExtent> sight;  // per object, with a laser position
   const bool shape_test = laser != nullptr && options_.max_depth_m > 0;
   for (int i = 0; i < m; ++i) {
-    const int root = Find(parent_, i);
+    const int root = FindRoot(parent_, i);
     if (slot[root] < 0) {
       slot[root] = static_cast<int>(objects.size());
       objects.emplace_back();
@@ -434,7 +431,7 @@ MovingDetection MovingObjectDetector::DetectImpl(const OccupancyGrid& grid, cons
     predicted.push_back(options_.predict_velocity ? Eigen::Vector2d(q.centroid + q.velocity) : q.centroid);
   // Which object each moving cell belongs to (clusters, then their parts after a split).
   std::vector<int> cell_object(m);
-  for (int i = 0; i < m; ++i) cell_object[i] = slot[Find(parent_, i)];
+  for (int i = 0; i < m; ++i) cell_object[i] = slot[FindRoot(parent_, i)];
   // Split: two walkers passing each other within cluster_distance_m make one cluster; when
   // the predictions of two moving objects of the previous scan that were apart lie in it,
   // each cell goes to the nearest prediction (the objects' sums, not yet their means).
