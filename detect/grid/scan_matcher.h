@@ -63,9 +63,10 @@ struct ScanMatcherOptions {
   double min_rotation_deg = 0.25;
   // Constant velocity of the motion odometry did not explain: the seed of each search is
   // moved on by the correction's change between the last two matched scans (in the laser
-  // frame, per scan the motion filter let through since). For logs without odometry (every pose the origin), where the
-  // whole motion is "unexplained" and the search window would otherwise have to hold a
-  // scan's whole turn; off by default, since with odometry the correction is drift.
+  // frame, per scan the motion filter let through since). For logs without odometry
+  // (every pose the origin), where the whole motion is "unexplained" and the search window
+  // would otherwise have to hold a scan's whole turn; off by default, since with odometry
+  // the correction is drift.
   bool predict_unexplained_motion = false;
   // Cost of leaving the seed, Cartographer's translation / rotation delta cost: the score
   // of a candidate is multiplied by exp(-(w_t |dt|^2 + w_r dtheta^2)) (dt in m, dtheta in rad);

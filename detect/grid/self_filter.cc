@@ -23,6 +23,13 @@ void Positive(const std::string& field, double v) {
   if (!(v > 0) || !std::isfinite(v)) Bad(field, v, "must be > 0 and finite");
 }
 
+// x_min, y_min, x_max, y_max as shortest round-trip numbers, `separator` between them.
+std::string JoinedCorners(const LaserBox& b, const char* separator) {
+  std::string out = ShortestText(b.x_min);
+  for (double v : {b.y_min, b.x_max, b.y_max}) out.append(separator).append(ShortestText(v));
+  return out;
+}
+
 }  // namespace
 
 void SelfFilterOptions::Validate() const {
@@ -77,22 +84,11 @@ LaserBox ParseLaserBox(const std::string& text, const std::string& what) {
   return o.boxes[0];
 }
 
-std::string LaserBoxText(const LaserBox& b) {
-  return ShortestText(b.x_min) + "," + ShortestText(b.y_min) + "," + ShortestText(b.x_max) + "," + ShortestText(b.y_max);
-}
+std::string LaserBoxText(const LaserBox& b) { return JoinedCorners(b, ","); }
 
 std::string LaserBoxesFlow(const std::vector<LaserBox>& boxes) {
   std::string out = "[";
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    const LaserBox& b = boxes[i];
-    const double v[4] = {b.x_min, b.y_min, b.x_max, b.y_max};
-    out += i ? ", [" : "[";
-    for (int k = 0; k < 4; ++k) {
-      if (k) out += ", ";
-      out += ShortestText(v[k]);
-    }
-    out += "]";
-  }
+  for (size_t i = 0; i < boxes.size(); ++i) out.append(i ? ", [" : "[").append(JoinedCorners(boxes[i], ", ")).append("]");
   return out + "]";
 }
 

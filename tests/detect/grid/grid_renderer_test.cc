@@ -15,6 +15,20 @@ int CountColour(const cv::Mat& img, const cv::Vec3b& colour) {
   return n;
 }
 
+// The rows and columns that hold `colour`: its pixels' bounding box (rows / cols at
+// rmin > rmax when there are none).
+struct ColourExtent {
+  int rmin, rmax, cmin, cmax;
+};
+ColourExtent ExtentOf(const cv::Mat& img, const cv::Vec3b& colour) {
+  ColourExtent e{img.rows, -1, img.cols, -1};
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c)
+      if (img.at<cv::Vec3b>(r, c) == colour)
+        e = {std::min(e.rmin, r), std::max(e.rmax, r), std::min(e.cmin, c), std::max(e.cmax, c)};
+  return e;
+}
+
 // A 10 m grid about the origin, 5 cm cells, nothing inserted (all unknown).
 OccupancyGridOptions EmptyGridOptions() {
   OccupancyGridOptions g;
@@ -41,15 +55,12 @@ TEST(GridRendererTest, DrawsTheSelfBoxesAtTheLaserPose) {
   EXPECT_NEAR(o.outlines[0][0].y(), 0.9, 1e-12);
   const cv::Mat img = RenderGrid(grid, MovingDetection{}, laser, o);
   EXPECT_GT(CountColour(img, cyan), 30);  // four sides of 10 px
-  int rmin = img.rows, rmax = -1, cmin = img.cols, cmax = -1;
-  for (int r = 0; r < img.rows; ++r)
-    for (int c = 0; c < img.cols; ++c)
-      if (img.at<cv::Vec3b>(r, c) == cyan) rmin = std::min(rmin, r), rmax = std::max(rmax, r), cmin = std::min(cmin, c), cmax = std::max(cmax, c);
+  const ColourExtent e = ExtentOf(img, cyan);
   // Global y 0.9..1.1 is rows 45..55 (row 0 at y = 2), x -0.1..0.1 columns 95..105.
-  EXPECT_NEAR(rmin, 45, 1);
-  EXPECT_NEAR(rmax, 55, 1);
-  EXPECT_NEAR(cmin, 95, 1);
-  EXPECT_NEAR(cmax, 105, 1);
+  EXPECT_NEAR(e.rmin, 45, 1);
+  EXPECT_NEAR(e.rmax, 55, 1);
+  EXPECT_NEAR(e.cmin, 95, 1);
+  EXPECT_NEAR(e.cmax, 105, 1);
 }
 
 // With a person threshold, an object whose person score reaches it is drawn in magenta and
@@ -70,29 +81,21 @@ TEST(GridRendererTest, PersonLikeObjectsAreDrawnApart) {
   o.width_m = o.height_m = 4;
   o.metres_per_pixel = 0.02;
   const cv::Vec3b magenta(255, 0, 255), green(0, 170, 0);
-  // The columns of an image's colour: the person-like box is the left one (x -1.2..-0.8).
-  const auto columns = [&](const cv::Mat& img, const cv::Vec3b& colour) {
-    int cmin = img.cols, cmax = -1;
-    for (int r = 0; r < img.rows; ++r)
-      for (int c = 0; c < img.cols; ++c)
-        if (img.at<cv::Vec3b>(r, c) == colour) cmin = std::min(cmin, c), cmax = std::max(cmax, c);
-    return std::pair{cmin, cmax};
-  };
   const Pose2D robot{0, -1.5, 0};
   const cv::Mat plain = RenderGrid(grid, det, robot, o);
   EXPECT_EQ(CountColour(plain, magenta), 0);
-  const auto [gmin, gmax] = columns(plain, green);  // x -1.2 .. 1.2 (0.1 m pads): all three green
-  EXPECT_NEAR(gmin, 40, 2);
-  EXPECT_NEAR(gmax, 160, 2);
+  const ColourExtent all = ExtentOf(plain, green);  // x -1.2 .. 1.2 (0.1 m pads): all three green
+  EXPECT_NEAR(all.cmin, 40, 2);
+  EXPECT_NEAR(all.cmax, 160, 2);
   o.person_min_score = 0.0f;
   const cv::Mat scored = RenderGrid(grid, det, robot, o);
   EXPECT_GT(CountColour(scored, magenta), 60);  // a 20 px box, 2 px thick
-  const auto [mmin, mmax] = columns(scored, magenta);
-  EXPECT_NEAR(mmin, 40, 2);  // a 2 px line reaches a pixel further out
-  EXPECT_NEAR(mmax, 60, 2);
-  const auto [smin, smax] = columns(scored, green);  // the other two stay green
-  EXPECT_NEAR(smin, 90, 2);
-  EXPECT_NEAR(smax, 160, 2);
+  const ColourExtent person = ExtentOf(scored, magenta);  // the left box, x -1.2 .. -0.8
+  EXPECT_NEAR(person.cmin, 40, 2);  // a 2 px line reaches a pixel further out
+  EXPECT_NEAR(person.cmax, 60, 2);
+  const ColourExtent rest = ExtentOf(scored, green);  // the other two stay green
+  EXPECT_NEAR(rest.cmin, 90, 2);
+  EXPECT_NEAR(rest.cmax, 160, 2);
 }
 
 }  // namespace
