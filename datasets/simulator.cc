@@ -48,6 +48,16 @@ Simulator::Simulator(const SimulatorOptions& options)
   last_true_ = odom_ = scenario_.RobotPoseAt(0.0);
 }
 
+double RayDiscDistance(const V& origin, const V& dir, const V& centre, double radius) {
+  const V w = origin - centre;
+  const double b = w.dot(dir);
+  const double c = w.squaredNorm() - radius * radius;
+  const double disc = b * b - c;
+  if (disc < 0) return std::numeric_limits<double>::infinity();
+  const double t = -b - std::sqrt(disc);
+  return t > 0 ? t : std::numeric_limits<double>::infinity();
+}
+
 double Simulator::CastRay(const V& o, const V& d, const std::vector<PersonState>& people,
                           int* person) const {
   double best = std::numeric_limits<double>::infinity();
@@ -64,13 +74,8 @@ double Simulator::CastRay(const V& o, const V& d, const std::vector<PersonState>
   }
   for (size_t i = 0; i < people.size(); ++i)
     for (const V& leg : people[i].legs) {
-      const V w = o - leg;
-      const double bq = w.dot(d);
-      const double c = w.squaredNorm() - people[i].leg_radius * people[i].leg_radius;
-      const double disc = bq * bq - c;
-      if (disc < 0) continue;
-      const double t = -bq - std::sqrt(disc);
-      if (t > 0 && t < best) {
+      const double t = RayDiscDistance(o, d, leg, people[i].leg_radius);
+      if (t < best) {
         best = t;
         *person = static_cast<int>(i);
       }

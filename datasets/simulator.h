@@ -80,6 +80,12 @@ class Simulator {
   Pose2D last_true_, odom_;
 };
 
+// Distance along the ray origin + t * dir (dir of unit length) to where it enters the disc,
+// t > 0; +infinity when it misses (or starts inside). The leg model of the simulator and
+// of walker_injector.h.
+double RayDiscDistance(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                       const Eigen::Vector2d& centre, double radius);
+
 // Runs a whole simulation; scans in order.
 std::vector<SimulatedScan> Simulate(const SimulatorOptions& options);
 
