@@ -174,6 +174,10 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "far walkers on a few returns standing out of the scan: smallest such cluster reported [cells] (0: off)"));
   k.push_back(Field("laser", "recede_max_m", [](auto& c) -> auto& { return c.grid.objects.recede_max_m; },
                     "with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)"));
+  k.push_back(Field("laser", "merge_distance_m", [](auto& c) -> auto& { return c.grid.evidence.merge_distance_m; },
+                    "objects whose extents are this close are one (a person's two legs: 0.4 with merge_max_extent_m 0.5, docs/GRID.md \"Walkers added to real logs\") [m] (0: off)"));
+  k.push_back(Field("laser", "merge_max_extent_m", [](auto& c) -> auto& { return c.grid.evidence.merge_max_extent_m; },
+                    "... when the merged object is at most this long [m]"));
   k.push_back(Field("laser", "match_min_translation_m", [](auto& c) -> auto& { return c.grid.matcher.min_translation_m; },
                     "scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]"));
   k.push_back(Field("laser", "match_min_rotation_deg", [](auto& c) -> auto& { return c.grid.matcher.min_rotation_deg; },
@@ -404,6 +408,10 @@ void RobotConfig::Validate() const {
   if (grid.objects.static_neighbour_radius < 0)
     bad("laser.neighbour_radius", std::to_string(grid.objects.static_neighbour_radius));
   if (!(grid.objects.track_gate_m >= 0)) bad("laser.track_gate_m", num(grid.objects.track_gate_m));
+  if (!(grid.evidence.merge_distance_m >= 0 && std::isfinite(grid.evidence.merge_distance_m)))
+    bad("laser.merge_distance_m", num(grid.evidence.merge_distance_m) + " (must be >= 0)");
+  if (!(grid.evidence.merge_max_extent_m > 0 && std::isfinite(grid.evidence.merge_max_extent_m)))
+    bad("laser.merge_max_extent_m", num(grid.evidence.merge_max_extent_m) + " (must be > 0)");
   if (camera_source != "simulated" && camera_source != "video" && camera_source != "index" &&
       camera_source != "none")
     bad("camera.source", camera_source);

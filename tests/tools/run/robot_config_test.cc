@@ -126,6 +126,8 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.objects.track_gate_m, preset.objects.track_gate_m);
   EXPECT_EQ(c.grid.objects.blob_min_cells, grid::MovingObjectOptions{}.blob_min_cells);
   EXPECT_EQ(c.grid.objects.recede_max_m, grid::MovingObjectOptions{}.recede_max_m);
+  EXPECT_EQ(c.grid.evidence.merge_distance_m, 0.0);  // legs stay apart unless asked (docs/GRID.md)
+  EXPECT_EQ(c.grid.evidence.merge_max_extent_m, grid::ObjectEvidenceOptions{}.merge_max_extent_m);
   EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
   EXPECT_EQ(c.grid.matcher.min_rotation_deg, grid::ScanMatcherOptions{}.min_rotation_deg);
   EXPECT_TRUE(c.grid.self_filter.boxes.empty());  // no body known: nothing dropped
@@ -145,7 +147,8 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
 TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   RobotConfig c = ParseRobotConfig(
       "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05,\n"
-      "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]], match_predict_motion: true}\n"
+      "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]], match_predict_motion: true,\n"
+      "        merge_distance_m: 0.4, merge_max_extent_m: 0.5}\n"
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
       "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false,\n"
@@ -158,6 +161,8 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_EQ(back.log, "a b.log");
   EXPECT_EQ(back.log_read.mount.theta, c.log_read.mount.theta);
   EXPECT_TRUE(back.grid.matcher.predict_unexplained_motion);
+  EXPECT_EQ(back.grid.evidence.merge_distance_m, 0.4);
+  EXPECT_EQ(back.grid.evidence.merge_max_extent_m, 0.5);
   ASSERT_EQ(back.grid.self_filter.boxes.size(), 2u);
   EXPECT_EQ(back.grid.self_filter.boxes[0].x_min, -0.6);
   EXPECT_EQ(back.grid.self_filter.boxes[0].y_max, 0.6);
@@ -212,6 +217,8 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(ErrorOf("camera: {width: wide}\n").find("camera.width"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: log}\n").find("laser.log"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: hokuyo}\n").find("laser.device"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {merge_distance_m: -0.1}\n").find("laser.merge_distance_m = -0.1"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {merge_max_extent_m: 0}\n").find("laser.merge_max_extent_m = 0"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: lidar}\n").find("expected simulator, log or hokuyo"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: hokuyo, device: /dev/null, timeout_ms: 0}\n").find("laser.timeout_ms"),
             std::string::npos);
