@@ -156,6 +156,11 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("leg-min-free", lookout::tools::Defaulted(&legs.min_free_fraction), "--legs: fraction of a segment's returns in cells observed free in the last J scans (0: no test)")
       ("merge-distance", lookout::tools::Defaulted(&evidence.merge_distance_m), "merge objects whose extents are this close into one [m] (0: off)")
       ("merge-max-extent", lookout::tools::Defaulted(&evidence.merge_max_extent_m), "... when the merged object is at most this long [m]")
+      ("coast-report", lookout::tools::Defaulted(&evidence.coast_report_s), "a moving track no object took is reported this long after its last measurement while returns lie on its prediction in cells seen free in the last J scans [s] (0: off)")
+      ("coast-radius", lookout::tools::Defaulted(&evidence.coast_radius_m), "--coast-report: returns this close to the prediction [m]")
+      ("coast-min-returns", lookout::tools::Defaulted(&evidence.coast_min_returns), "--coast-report: ... at least this many (returns) [beams]")
+      ("coast-fresh-fraction", lookout::tools::Defaulted(&evidence.coast_min_fresh_fraction), "--coast-report: ... and this share of all the returns that close")
+      ("coast-clear", lookout::tools::Defaulted(&evidence.coast_clear_m), "--coast-report: no reported object this close to them [m]")
       ("track-motion-displacement", lookout::tools::Defaulted(&tracker.moving_min_displacement_m), "--track-motion: a track must have moved this far from where it was born [m]")
       ("track-motion-speed", lookout::tools::Defaulted(&tracker.moving_min_speed_mps), "--track-motion: ... at this net speed at least [m/s]")
       ("track-motion-min-step", lookout::tools::Defaulted(&evidence.track_motion_min_step_m), "--track-motion: hold objects back only on scans after which the laser moved this far since the previous scan, a turn counting as its angle times 1 m [m] (0: every scan)")
@@ -283,7 +288,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
 
   double busy_s = 0.0;
   int64_t total_objects = 0, static_false = 0, skipped_pose = 0, frames = 0, matched = 0, merged = 0, held_back = 0, legs_added = 0,
-          self_filtered = 0, person_like = 0;
+          self_filtered = 0, person_like = 0, coast_reported = 0;
   size_t processed = 0;
   for (size_t k = 0; k < log.scans.size() && !lookout::tools::Interrupted(); ++k, ++processed) {
     const auto& scan = log.scans[k];
@@ -295,6 +300,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     matched += pipeline.match().matched;
     merged += pipeline.merged();
     held_back += pipeline.held_back();
+    coast_reported += pipeline.coasted();
     total_objects += static_cast<int64_t>(det.objects.size());
     legs_added += pipeline.legs_added();
     self_filtered += pipeline.self_filtered();
@@ -317,7 +323,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                              {"laser", {laser.x, laser.y, laser.theta}},
                              {"eq3_moving", det.eq3_moving}, {"relabelled_static", det.relabelled_static},
                              {"kept_by_gate", det.kept_by_gate}, {"continued", det.continued},
-                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"grazing_cells", det.grazing_cells}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()},
+                             {"rejected_grazing", det.rejected_grazing}, {"lost", det.lost}, {"unsupported", det.unsupported}, {"split", det.split}, {"grazing_cells", det.grazing_cells}, {"merged", pipeline.merged()}, {"held_back", pipeline.held_back()}, {"coast_reported", pipeline.coasted()},
                              {"legs_added", pipeline.legs_added()}, {"self_filtered", pipeline.self_filtered()}};
       if (scan_matching)
         line["match"] = {{"moved", pipeline.match().moved}, {"matched", pipeline.match().matched},
@@ -433,6 +439,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   j["merged_objects_per_scan"] = merged / n;
   j["static_false_objects_per_scan"] = static_false / n;
   j["legs_added_per_scan"] = legs_added / n;
+  j["coast_reported_objects_per_scan"] = coast_reported / n;
   // With --leg-model: the objects whose person_score reaches the model's decision threshold.
   // On an unlabelled log this tells a person walking among the objects from ghosts on walls.
   if (legs.model) j["person_like_objects_per_scan"] = person_like / n;
@@ -448,7 +455,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
                   {"max_depth_m", m.max_depth_m}, {"depth_ratio", m.depth_ratio}, {"lost_max_scans", m.lost_max_scans}, {"min_support_cells", m.min_support_cells}, {"lost_gate_growth_m", m.lost_gate_growth_m}, {"split_min_separation_m", m.split_min_separation_m}, {"max_incidence_deg", m.max_incidence_deg}, {"incidence_window", m.incidence_window}, {"incidence_link", m.incidence_link}, {"blob_min_cells", m.blob_min_cells}, {"blob_confirm_scans", m.blob_confirm_scans}, {"blob_link_m", m.blob_link_m}, {"blob_max_width_m", m.blob_max_width_m}, {"blob_min_jump_m", m.blob_min_jump_m}, {"blob_min_range_m", m.blob_min_range_m}, {"blob_static_radius_m", m.blob_static_radius_m}, {"recede_max_m", m.recede_max_m}, {"recede_min_m", m.recede_min_m}, {"recede_min_range_m", m.recede_min_range_m}, {"recede_max_step_m", m.recede_max_step_m}, {"recede_max_turn_rad", m.recede_max_turn_rad},
                   {"scan_matching", scan_matching}, {"match_min_translation_m", matcher.min_translation_m}, {"match_min_rotation_deg", matcher.min_rotation_deg}, {"match_window_m", matcher.linear_window_m}, {"match_angular_window_deg", matcher.angular_window_deg}, {"match_predict_motion", matcher.predict_unexplained_motion}, {"track_motion", evidence.require_track_motion},
                   {"track_motion_displacement_m", tracker.moving_min_displacement_m}, {"track_motion_speed_mps", tracker.moving_min_speed_mps}, {"track_motion_origin", tracker.moving_origin_hit}, {"track_motion_min_step_m", evidence.track_motion_min_step_m},
-                  {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
+                  {"merge_distance_m", evidence.merge_distance_m}, {"merge_max_extent_m", evidence.merge_max_extent_m}, {"coast_report_s", evidence.coast_report_s}, {"p_occ", g.p_occ}, {"p_free", g.p_free}, {"p_min", g.p_min}, {"p_max", g.p_max},
                   {"leg_model", leg_model_path}, {"legs", legs.add_legs}, {"leg_reach_m", legs.reach_m}, {"leg_memory_s", legs.memory_s},
                   {"leg_same_object_m", legs.same_object_m}, {"leg_min_free_fraction", legs.min_free_fraction},
                   {"leg_track_gate_m", legs.track_gate_m}, {"leg_track_max_s", legs.track_max_s},

@@ -67,6 +67,9 @@ const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
   held_back_ = e.require_track_motion && step >= e.track_motion_min_step_m
                    ? KeepMovingTracks(detection_, tracker_.tracks(), options_.grid.resolution_m, grid_)
                    : 0;
+  coasted_ = options_.track || e.require_track_motion
+                 ? ReportCoastingTracks(detection_, tracker_.tracks(), scan_, grid_, e, options_.tracker.accel_noise)
+                 : 0;
   return detection_;
 }
 

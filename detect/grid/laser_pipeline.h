@@ -128,6 +128,8 @@ class LaserPipeline {
   // Objects of the latest scan merged into others / held back for want of consistent motion.
   int merged() const { return merged_; }
   int held_back() const { return held_back_; }
+  // Objects of the latest scan reported on a moving track's coast (ReportCoastingTracks).
+  int coasted() const { return coasted_; }
   // Returns of the latest scan inside the self filter's boxes (made invalid readings).
   int self_filtered() const { return self_filtered_; }
 
@@ -144,7 +146,7 @@ class LaserPipeline {
   ScanMatchResult match_;
   ScanInsertStats insert_stats_;
   std::vector<Track> no_tracks_;
-  int merged_ = 0, held_back_ = 0, self_filtered_ = 0;
+  int merged_ = 0, held_back_ = 0, self_filtered_ = 0, coasted_ = 0;
   Pose2D previous_laser_;  // the previous scan's corrected laser pose (track_motion_min_step_m)
   bool has_previous_ = false;
   MovingDetection detection_;

@@ -1,6 +1,7 @@
 #include "detect/grid/object_evidence.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -19,6 +20,12 @@ void ObjectEvidenceOptions::Validate() const {
     bad("merge_max_extent_m", merge_max_extent_m, "must be > 0");
   if (!(track_motion_min_step_m >= 0) || !std::isfinite(track_motion_min_step_m))
     bad("track_motion_min_step_m", track_motion_min_step_m, "must be >= 0");
+  if (!(coast_report_s >= 0) || !std::isfinite(coast_report_s)) bad("coast_report_s", coast_report_s, "must be >= 0");
+  if (!(coast_radius_m > 0) || !std::isfinite(coast_radius_m)) bad("coast_radius_m", coast_radius_m, "must be > 0");
+  if (coast_min_returns < 1) bad("coast_min_returns", coast_min_returns, "must be >= 1");
+  if (!(coast_min_fresh_fraction >= 0 && coast_min_fresh_fraction <= 1))
+    bad("coast_min_fresh_fraction", coast_min_fresh_fraction, "must lie in [0, 1]");
+  if (!(coast_clear_m >= 0) || !std::isfinite(coast_clear_m)) bad("coast_clear_m", coast_clear_m, "must be >= 0");
 }
 
 double SensorStep(const Pose2D& from, const Pose2D& to) {
@@ -87,6 +94,70 @@ int KeepMovingTracks(MovingDetection& detection, const std::vector<Track>& track
   detection.moving_cells = std::move(cells);
   detection.objects = std::move(kept);
   return held;
+}
+
+int ReportCoastingTracks(MovingDetection& detection, const std::vector<Track>& tracks, const LaserScan& scan,
+                         const OccupancyGrid& grid, const ObjectEvidenceOptions& o, double accel_noise) {
+  if (o.coast_report_s <= 0) return 0;
+  const double t = scan.timestamp;
+  const double r2 = o.coast_radius_m * o.coast_radius_m;
+  const auto box_distance = [](const Eigen::Vector2d& p, const MovingObject& b) {
+    return (b.min - p).cwiseMax(p - b.max).cwiseMax(Eigen::Vector2d::Zero()).norm();
+  };
+  // The scan's returns, global frame, and whether each lies in a cell seen free within the
+  // last J scans.
+  std::vector<Eigen::Vector2d> fresh;
+  std::vector<CellIndex> fresh_cells;
+  std::vector<char> is_fresh;
+  bool fresh_ready = false;  // gathered on the first track that asks
+  int added = 0;
+  for (const Track& track : tracks) {
+    if (!track.confirmed || !track.moving || track.measured || t - track.last_measurement > o.coast_report_s) continue;
+    if (!fresh_ready) {
+      fresh_ready = true;
+      for (size_t b = 0; b < scan.ranges.size(); ++b) {
+        if (scan.Kind(b) != BeamKind::kHit) continue;
+        const Eigen::Vector2d g = scan.laser_pose.ToParent(scan.Point(b));
+        const CellIndex c = grid.WorldToCell(g);
+        fresh.push_back(g);
+        fresh_cells.push_back(c);
+        is_fresh.push_back(grid.Contains(c) && grid.FreeCountExceeds(c, 0));
+      }
+    }
+    const Eigen::Vector2d at = ObjectTracker::Predict(track, t, accel_noise).position;
+    MovingObject obj;
+    obj.min = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    obj.max = -obj.min;
+    std::vector<CellIndex> cells;
+    int near = 0;
+    for (size_t i = 0; i < fresh.size(); ++i) {
+      if ((fresh[i] - at).squaredNorm() > r2) continue;
+      ++near;
+      if (!is_fresh[i]) continue;
+      obj.centroid += fresh[i];
+      obj.min = obj.min.cwiseMin(fresh[i]);
+      obj.max = obj.max.cwiseMax(fresh[i]);
+      cells.push_back(fresh_cells[i]);
+    }
+    if (static_cast<int>(cells.size()) < o.coast_min_returns ||
+        static_cast<double>(cells.size()) < o.coast_min_fresh_fraction * near)
+      continue;
+    obj.centroid /= static_cast<double>(cells.size());
+    if (std::any_of(detection.objects.begin(), detection.objects.end(),
+                    [&](const MovingObject& b) { return box_distance(obj.centroid, b) < o.coast_clear_m; }))
+      continue;
+    std::sort(cells.begin(), cells.end(), [](const CellIndex& a, const CellIndex& b) {
+      return a.y != b.y ? a.y < b.y : a.x < b.x;
+    });
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    obj.cells = static_cast<int>(cells.size());
+    obj.coasted = 1;
+    obj.id = static_cast<int>(detection.objects.size());
+    detection.objects.push_back(obj);
+    detection.moving_cells.insert(detection.moving_cells.end(), cells.begin(), cells.end());
+    ++added;
+  }
+  return added;
 }
 
 }  // namespace lookout::grid

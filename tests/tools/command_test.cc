@@ -59,7 +59,7 @@ bool IsQuantity(const std::string& name) {
   // Ratios and counts that share a word with a quantity.
   static const std::set<std::string> kDimensionless = {
       "scale-step", "neg-scale-step", "depth-ratio", "min-hit-rate", "target-hit-rate",
-      "static-min-occupied", "tree-depth"};
+      "static-min-occupied", "tree-depth", "coast-fresh-fraction"};
   if (kDimensionless.count(name)) return false;
   for (const auto& w : kWords)
     if (Contains(name, w)) return true;

@@ -178,6 +178,10 @@ std::vector<RobotConfigKey> MakeKeys() {
                     "objects whose extents are this close are one (a person's two legs: 0.4 with merge_max_extent_m 0.5, docs/GRID.md \"Walkers added to real logs\") [m] (0: off)"));
   k.push_back(Field("laser", "merge_max_extent_m", [](auto& c) -> auto& { return c.grid.evidence.merge_max_extent_m; },
                     "... when the merged object is at most this long [m]"));
+  k.push_back(Field("laser", "coast_report_s", [](auto& c) -> auto& { return c.grid.evidence.coast_report_s; },
+                    "a moving track no object took is still reported this long after its last measurement while the scan has returns on its prediction in cells seen free moments ago [s] (0: off)"));
+  k.push_back(Field("laser", "coast_min_returns", [](auto& c) -> auto& { return c.grid.evidence.coast_min_returns; },
+                    "... at least this many returns [beams]"));
   k.push_back(Field("laser", "match_min_translation_m", [](auto& c) -> auto& { return c.grid.matcher.min_translation_m; },
                     "scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]"));
   k.push_back(Field("laser", "match_min_rotation_deg", [](auto& c) -> auto& { return c.grid.matcher.min_rotation_deg; },
@@ -412,6 +416,10 @@ void RobotConfig::Validate() const {
     bad("laser.merge_distance_m", num(grid.evidence.merge_distance_m) + " (must be >= 0)");
   if (!(grid.evidence.merge_max_extent_m > 0 && std::isfinite(grid.evidence.merge_max_extent_m)))
     bad("laser.merge_max_extent_m", num(grid.evidence.merge_max_extent_m) + " (must be > 0)");
+  if (!(grid.evidence.coast_report_s >= 0 && std::isfinite(grid.evidence.coast_report_s)))
+    bad("laser.coast_report_s", num(grid.evidence.coast_report_s) + " (must be >= 0)");
+  if (grid.evidence.coast_min_returns < 1)
+    bad("laser.coast_min_returns", std::to_string(grid.evidence.coast_min_returns) + " (must be >= 1)");
   if (camera_source != "simulated" && camera_source != "video" && camera_source != "index" &&
       camera_source != "none")
     bad("camera.source", camera_source);

@@ -128,6 +128,8 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.objects.recede_max_m, grid::MovingObjectOptions{}.recede_max_m);
   EXPECT_EQ(c.grid.evidence.merge_distance_m, 0.0);  // legs stay apart unless asked (docs/GRID.md)
   EXPECT_EQ(c.grid.evidence.merge_max_extent_m, grid::ObjectEvidenceOptions{}.merge_max_extent_m);
+  EXPECT_EQ(c.grid.evidence.coast_report_s, grid::ObjectEvidenceOptions{}.coast_report_s);
+  EXPECT_EQ(c.grid.evidence.coast_min_returns, grid::ObjectEvidenceOptions{}.coast_min_returns);
   EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
   EXPECT_EQ(c.grid.matcher.min_rotation_deg, grid::ScanMatcherOptions{}.min_rotation_deg);
   EXPECT_TRUE(c.grid.self_filter.boxes.empty());  // no body known: nothing dropped
@@ -148,7 +150,7 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   RobotConfig c = ParseRobotConfig(
       "laser: {source: log, log: 'a b.log', mount: [0.1, -0.2, 33.5], rate_hz: 10, resolution_m: 0.05,\n"
       "        self_boxes: [[-0.6, 0.45, -0.4, 0.6], [-0.15, -0.15, 0, 0]], match_predict_motion: true,\n"
-      "        merge_distance_m: 0.4, merge_max_extent_m: 0.5}\n"
+      "        merge_distance_m: 0.4, merge_max_extent_m: 0.5, coast_report_s: 0}\n"
       "camera: {source: video, video: v.avi, fov_deg: 72.5}\n"
       "detector: {peer: dt-svm}\n"
       "pointing: {rule: predictive, walker_memory_s: 3, leave_for_next: false, roi_detection: false,\n"
@@ -163,6 +165,7 @@ TEST(RobotConfigTest, DumpReadsBackAsTheSameConfig) {
   EXPECT_TRUE(back.grid.matcher.predict_unexplained_motion);
   EXPECT_EQ(back.grid.evidence.merge_distance_m, 0.4);
   EXPECT_EQ(back.grid.evidence.merge_max_extent_m, 0.5);
+  EXPECT_EQ(back.grid.evidence.coast_report_s, 0.0);
   ASSERT_EQ(back.grid.self_filter.boxes.size(), 2u);
   EXPECT_EQ(back.grid.self_filter.boxes[0].x_min, -0.6);
   EXPECT_EQ(back.grid.self_filter.boxes[0].y_max, 0.6);
@@ -219,6 +222,8 @@ TEST(RobotConfigTest, BadValuesNameTheField) {
   EXPECT_NE(ErrorOf("laser: {source: hokuyo}\n").find("laser.device"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {merge_distance_m: -0.1}\n").find("laser.merge_distance_m = -0.1"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {merge_max_extent_m: 0}\n").find("laser.merge_max_extent_m = 0"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {coast_report_s: -1}\n").find("laser.coast_report_s = -1"), std::string::npos);
+  EXPECT_NE(ErrorOf("laser: {coast_min_returns: 0}\n").find("laser.coast_min_returns = 0"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: lidar}\n").find("expected simulator, log or hokuyo"), std::string::npos);
   EXPECT_NE(ErrorOf("laser: {source: hokuyo, device: /dev/null, timeout_ms: 0}\n").find("laser.timeout_ms"),
             std::string::npos);
