@@ -104,40 +104,51 @@ int ReportCoastingTracks(MovingDetection& detection, const std::vector<Track>& t
   const auto box_distance = [](const Eigen::Vector2d& p, const MovingObject& b) {
     return (b.min - p).cwiseMax(p - b.max).cwiseMax(Eigen::Vector2d::Zero()).norm();
   };
-  // The scan's returns, global frame, and whether each lies in a cell seen free within the
-  // last J scans.
-  std::vector<Eigen::Vector2d> fresh;
-  std::vector<CellIndex> fresh_cells;
-  std::vector<char> is_fresh;
-  bool fresh_ready = false;  // gathered on the first track that asks
+  const int n = static_cast<int>(scan.ranges.size());
+  const double turn = scan.angle_increment > 0 ? 2 * M_PI / scan.angle_increment : 0.0;  // beams a full turn
   int added = 0;
   for (const Track& track : tracks) {
     if (!track.confirmed || !track.moving || track.measured || t - track.last_measurement > o.coast_report_s) continue;
-    if (!fresh_ready) {
-      fresh_ready = true;
-      for (size_t b = 0; b < scan.ranges.size(); ++b) {
-        if (scan.Kind(b) != BeamKind::kHit) continue;
-        const Eigen::Vector2d g = scan.laser_pose.ToParent(scan.Point(b));
-        const CellIndex c = grid.WorldToCell(g);
-        fresh.push_back(g);
-        fresh_cells.push_back(c);
-        is_fresh.push_back(grid.Contains(c) && grid.FreeCountExceeds(c, 0));
-      }
-    }
     const Eigen::Vector2d at = ObjectTracker::Predict(track, t, accel_noise).position;
+    const Eigen::Vector2d local = scan.laser_pose.ToLocal(at);
+    // Only the beams of the sector that the disc of coast_radius_m around the prediction
+    // subtends can return inside it (one beam more each side against rounding; the
+    // distance test below decides). A laser inside the disc: every beam.
+    const double range = local.norm();
+    int lo = 0, hi = n - 1;
+    if (range > o.coast_radius_m && scan.angle_increment > 0) {
+      const double half = std::asin(o.coast_radius_m / range);
+      double a = std::atan2(local.y(), local.x()) - scan.start_angle;
+      a -= 2 * M_PI * std::floor(a / (2 * M_PI));  // [0, 2 pi): bearings past a full turn wrap below
+      lo = static_cast<int>(std::floor((a - half) / scan.angle_increment)) - 1;
+      hi = static_cast<int>(std::ceil((a + half) / scan.angle_increment)) + 1;
+    }
     MovingObject obj;
     obj.min = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
     obj.max = -obj.min;
     std::vector<CellIndex> cells;
     int near = 0;
-    for (size_t i = 0; i < fresh.size(); ++i) {
-      if ((fresh[i] - at).squaredNorm() > r2) continue;
+    const auto visit = [&](int b) {
+      if (b < 0 || b >= n || scan.Kind(b) != BeamKind::kHit) return;
+      if (std::abs(scan.ranges[b] - range) > o.coast_radius_m) return;
+      const Eigen::Vector2d p = scan.Point(b);
+      if ((p - local).squaredNorm() > r2) return;
       ++near;
-      if (!is_fresh[i]) continue;
-      obj.centroid += fresh[i];
-      obj.min = obj.min.cwiseMin(fresh[i]);
-      obj.max = obj.max.cwiseMax(fresh[i]);
-      cells.push_back(fresh_cells[i]);
+      // Something stands where the grid saw free floor within the last J scans.
+      const Eigen::Vector2d g = scan.laser_pose.ToParent(p);
+      const CellIndex c = grid.WorldToCell(g);
+      if (!grid.Contains(c) || !grid.FreeCountExceeds(c, 0)) return;
+      obj.centroid += g;
+      obj.min = obj.min.cwiseMin(g);
+      obj.max = obj.max.cwiseMax(g);
+      cells.push_back(c);
+    };
+    for (int b = lo; b <= hi; ++b) {
+      visit(b);
+      // A scan of a full turn or more: the sector's beams one turn on (or back), which its
+      // first pass, between 0 and 2 pi from the start, left out. Each beam once.
+      const int wrapped = b < 0 ? b + static_cast<int>(std::lround(turn)) : b >= n ? b - static_cast<int>(std::lround(turn)) : -1;
+      if (turn > 0 && wrapped >= 0 && wrapped < n && (wrapped < lo || wrapped > hi)) visit(wrapped);
     }
     if (static_cast<int>(cells.size()) < o.coast_min_returns ||
         static_cast<double>(cells.size()) < o.coast_min_fresh_fraction * near)

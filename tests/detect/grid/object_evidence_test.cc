@@ -133,6 +133,37 @@ TEST(ObjectEvidenceTest, AReportedObjectNearTheSupportTakesItsPlace) {
   EXPECT_EQ(d.objects[1].id, 1);
 }
 
+// A 360-beam scan starting straight ahead: the thing at 2 m ahead lies on its last beams
+// and its first ones (bearings -2..+2 degrees), and both are its support.
+TEST(ObjectEvidenceTest, SupportAcrossTheStartOfAFullTurnIsWhole) {
+  const auto full_turn = [](double t, bool thing) {
+    LaserScan s;
+    s.timestamp = t;
+    s.start_angle = 0;
+    s.angle_increment = M_PI / 180;
+    s.max_range = 30.0f;
+    s.ranges.assign(360, 5.0f);
+    if (thing)
+      for (int i : {358, 359, 0, 1, 2}) s.ranges[i] = 2.0f;
+    return s;
+  };
+  OccupancyGridOptions go;
+  go.resolution_m = 0.03;
+  OccupancyGrid grid(go);
+  for (int k = 0; k < 10; ++k) grid.InsertScan(full_turn(0.1 * k, false));
+  const LaserScan latest = full_turn(1.0, true);
+  grid.InsertScan(latest);
+  MovingDetection d;
+  ASSERT_EQ(ReportCoastingTracks(d, {CoastingTrack({2.0, 0.0})}, latest, grid, On(), 2.0), 1);
+  EXPECT_NEAR(d.objects[0].centroid.y(), 0.0, 0.01);  // both sides of the start: centred
+  EXPECT_LT(d.objects[0].min.y(), -0.05);
+  EXPECT_GT(d.objects[0].max.y(), 0.05);
+  ObjectEvidenceOptions o = On();
+  o.coast_min_returns = 5;  // all five returns, two of them before the start
+  d = {};
+  EXPECT_EQ(ReportCoastingTracks(d, {CoastingTrack({2.0, 0.0})}, latest, grid, o, 2.0), 1);
+}
+
 TEST(ObjectEvidenceTest, ValidateNamesTheCoastField) {
   ObjectEvidenceOptions o;
   o.coast_min_fresh_fraction = 1.5;
