@@ -157,7 +157,11 @@ struct MovingObjectOptions {
   // fell under 0.95 recall with it, while the leg logs, csail.log and robotdata1.log read
   // the same at 0.03 (docs/GRID.md, session 16). 0: off.
   int blob_min_cells = 1;
-  double blob_min_range_m = 4.0;
+  // 3 m since session 18 (4 before): on a 1-degree laser (the CMU logs) a leg at 3-4 m is 1-2
+  // returns, under min_cells at 3 cm, and the walkers added to those logs gained 0.01-0.03
+  // recall at the same precision; csail.log 0.198 -> 0.207, the simulated scenarios and the
+  // leg logs' recall and precision the same (docs/GRID.md, "Walkers added to real logs").
+  double blob_min_range_m = 3.0;
   double blob_static_radius_m = 0.03;
   double blob_link_m = 0.2;       // joins a walker's two legs (0.2 m apart) at range
   double blob_max_width_m = 0.4;  // two legs side by side

@@ -284,7 +284,7 @@ TEST(MovingObjectDetectorTest, BlobBeamsAreNarrowRunsStandingOut) {
 // Blobs (blob_min_cells): after 12 scans seeing through a fan of 9 beams (0.25 deg, to 8 m),
 // beams 4 and 5 end at range r: one or two Eq. 3 cells, under min_cells (10 here, so that
 // every cluster below is small). At 6 m, in front of the 8 m returns beside them, they are a
-// blob: reported with the option, dropped without. At 3 m (under blob_min_range_m) they are
+// blob: reported with the option, dropped without. At 2.5 m (under blob_min_range_m) they are
 // dropped; and when beams 3 and 6 end at 6.2 m, the two returns no longer stand out (0.2 m,
 // under blob_min_jump_m) and the cluster holds cells of returns of no blob: dropped.
 TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
@@ -309,7 +309,8 @@ TEST(MovingObjectDetectorTest, AFewReturnsStandingOutFarAwayAreAnObject) {
   const MovingDetection off = detect(0, 6.0, 0);
   EXPECT_TRUE(off.objects.empty());
   EXPECT_EQ(off.dropped_small, 1);
-  const MovingDetection near = detect(1, 3.0, 0);
+  ASSERT_LT(2.5, MovingObjectOptions{}.blob_min_range_m);
+  const MovingDetection near = detect(1, 2.5, 0);
   EXPECT_TRUE(near.objects.empty());
   EXPECT_EQ(near.kept_as_blob, 0);
   const MovingDetection beside = detect(1, 6.0, 6.2);
