@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/invalid_option.h"
 
 namespace lookout::datasets {
 namespace {
@@ -14,9 +15,7 @@ namespace {
 using V = Eigen::Vector2d;
 
 [[noreturn]] void Bad(const char* field, double value, const char* want) {
-  std::ostringstream s;
-  s << "SimulatorOptions." << field << " = " << value << ": " << want;
-  throw std::invalid_argument(s.str());
+  ThrowInvalidOption("SimulatorOptions", field, value, want);
 }
 
 double Cross(const V& a, const V& b) { return a.x() * b.y() - a.y() * b.x(); }

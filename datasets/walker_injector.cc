@@ -7,15 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/invalid_option.h"
+
 namespace lookout::datasets {
 namespace {
 
 using V = Eigen::Vector2d;
 
 [[noreturn]] void Bad(const char* field, double value, const char* want) {
-  std::ostringstream s;
-  s << "WalkerInjectionOptions." << field << " = " << value << ": " << want;
-  throw std::invalid_argument(s.str());
+  ThrowInvalidOption("WalkerInjectionOptions", field, value, want);
 }
 
 V LeftNormal(const V& d) { return {-d.y(), d.x()}; }

@@ -10,14 +10,13 @@
 #include <string>
 
 #include "common/disjoint_sets.h"
+#include "common/invalid_option.h"
 
 namespace lookout::grid {
 namespace {
 
 [[noreturn]] void Bad(const char* field, double value, const char* want) {
-  std::ostringstream s;
-  s << "MovingObjectOptions." << field << " = " << value << ": " << want;
-  throw std::invalid_argument(s.str());
+  ThrowInvalidOption("MovingObjectOptions", field, value, want);
 }
 
 // Per beam of `scan`: its return in the laser frame and 1 when it is a hit (else 0 and the

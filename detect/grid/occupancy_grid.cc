@@ -6,13 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/invalid_option.h"
+
 namespace lookout::grid {
 namespace {
 
 [[noreturn]] void Bad(const char* field, double value, const char* want) {
-  std::ostringstream s;
-  s << "OccupancyGridOptions." << field << " = " << value << ": " << want;
-  throw std::invalid_argument(s.str());
+  ThrowInvalidOption("OccupancyGridOptions", field, value, want);
 }
 
 // 2048 tiles of 9 KiB fill exactly nine 2 MiB huge pages.

@@ -8,13 +8,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/invalid_option.h"
+
 namespace lookout::grid {
 namespace {
 
 [[noreturn]] void Bad(const char* field, double value, const char* want) {
-  std::ostringstream s;
-  s << "ScanMatcherOptions." << field << " = " << value << ": " << want;
-  throw std::invalid_argument(s.str());
+  ThrowInvalidOption("ScanMatcherOptions", field, value, want);
 }
 
 bool Positive(double v) { return v > 0 && std::isfinite(v); }
