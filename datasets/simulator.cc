@@ -151,6 +151,7 @@ bool Simulator::Next(SimulatedScan* out) {
     g.odom = laser_odom.ToParent(g.laser);
     g.speed_mps = people[p].velocity.norm();
     g.beams = hits[p];
+    for (int k = 0; k < 2; ++k) g.legs_odom[k] = laser_odom.ToParent(laser_true.ToLocal(people[p].legs[k]));
     s.people.push_back(g);
   }
   *out = std::move(s);

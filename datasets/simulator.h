@@ -50,6 +50,7 @@ struct GroundTruthPerson {
   Eigen::Vector2d laser{0, 0};  // the laser frame
   double speed_mps = 0.0;
   int beams = 0;  // beams of this scan that hit the person
+  Eigen::Vector2d legs_odom[2] = {{0, 0}, {0, 0}};  // the leg discs' centres, odometry frame
 };
 
 struct SimulatedScan {

@@ -65,24 +65,35 @@ struct WalkerPose {
   V legs[2] = {{0, 0}, {0, 0}};
 };
 
-// Where a walker is after walking for `elapsed` seconds.
-WalkerPose Locate(const Walker& w, const Path& path, double elapsed, const WalkerInjectionOptions& o) {
-  const double walked = w.speed * elapsed;
-  // Back and forth along [0, L]: s on the path and the sign of the walk along it.
+// The walker's body line after walking `walked` metres (back and forth along [0, L] of the
+// path, at its wandering offset) and the path's left normal there. The normal does not turn
+// with the walker: a walker who turns back keeps each foot on its side of the line, so the
+// feet stay put through the turn (they swap sides only as seen by the walker).
+void BodyAt(const Walker& w, const Path& path, double walked, const WalkerInjectionOptions& o, V* at, V* normal) {
   const double L = path.length();
   double m = std::fmod(w.start_arc + w.direction * walked, 2 * L);
   if (m < 0) m += 2 * L;
-  const double s = m <= L ? m : 2 * L - m;
-  const double sense = m <= L ? 1.0 : -1.0;
-  const V tangent = path.Tangent(s);
-  WalkerPose p;
+  const double s = m <= L ? m : 2 * L - m;  // along the path, then back
+  *normal = LeftNormal(path.Tangent(s));
   const double offset = w.offset + std::copysign(o.wander_m, w.offset) *
                                         std::sin(2 * M_PI * walked / o.wander_wavelength_m + w.wander_phase);
-  p.body = path.At(s) + offset * LeftNormal(tangent);
-  const V heading = sense * (w.direction > 0 ? 1.0 : -1.0) * tangent;
-  const V across = LeftNormal(heading);
-  for (int k = 0; k < 2; ++k)
-    p.legs[k] = p.body + LegOffsetAlong(walked, k, o) * heading + (k == 0 ? 0.5 : -0.5) * o.leg_spacing_m * across;
+  *at = path.At(s) + offset * *normal;
+}
+
+// Where a walker is after walking for `elapsed` seconds. A foot is where the body line was
+// when the walker had walked walked + LegOffsetAlong, half the spacing to its side: that
+// distance holds still while the foot stands, so the foot stands still on the floor even
+// where the line bends or turns back at the path's end.
+WalkerPose Locate(const Walker& w, const Path& path, double elapsed, const WalkerInjectionOptions& o) {
+  const double walked = w.speed * elapsed;
+  WalkerPose p;
+  V normal;
+  BodyAt(w, path, walked, o, &p.body, &normal);
+  for (int k = 0; k < 2; ++k) {
+    V foot;
+    BodyAt(w, path, walked + LegOffsetAlong(walked, k, o), o, &foot, &normal);
+    p.legs[k] = foot + (k == 0 ? 0.5 : -0.5) * o.leg_spacing_m * normal;
+  }
   return p;
 }
 
@@ -179,6 +190,7 @@ std::vector<SimulatedScan> InjectWalkers(const std::vector<LaserScan>& scans, co
       g.laser = scan.laser_pose.ToLocal(g.odom);
       g.speed_mps = walkers[w].speed;
       g.beams = hits[w];
+      for (int k = 0; k < 2; ++k) g.legs_odom[k] = poses[w].legs[k];
       s.people.push_back(g);
     }
   }

@@ -6,11 +6,13 @@
 //
 // Where the walkers walk: along the robot's own path (the laser positions of the log, in
 // their order; the robot drove there, so it is free floor), each at a lateral offset from
-// it (wandering about that offset), at a constant speed, from a seeded place and direction,
-// turning back at either end of the path. A walker is two leg discs across its walking direction with a gait: each
-// leg stands still on the floor for stance_fraction of a gait cycle and swings forward in
-// the rest, the two half a cycle apart, so that one leg of a walker is static by the
-// grid's Eq. 3 half the time, as on real logs (the simulator's walkers have no gait).
+// it (wandering about that offset), at a constant speed, from a seeded place and
+// direction, turning back at either end of the path. A walker is two leg discs across its
+// walking direction with a gait: each leg stands still on the floor for stance_fraction
+// of a gait cycle and swings forward in the rest, the two half a cycle apart, so that one
+// leg of a walker is static by the grid's Eq. 3 half the time, as on real logs (the
+// simulator's walkers have no gait). A standing foot stays put where the line bends and
+// where the walker turns back.
 //
 // Each beam of each scan returns the nearest leg in front of the log's own return (or in
 // place of a no-return or invalid reading) with Gaussian range noise. The ground truth is

@@ -83,6 +83,32 @@ TEST(WalkerInjectorTest, AWalkersOffsetWandersWithinItsBoundsOnItsSide) {
   EXPECT_GT(hi - lo, 0.3);  // 15 m of walking: more than two wavelengths of 6 m
 }
 
+// A path of 1.5 m (the laser drives, then stands): a walker at 1 m/s turns back at its ends
+// every 1.5 s. Between two scans (0.1 s) a foot either stands or swings forward; it never
+// jumps across the body as the walking direction flips.
+TEST(WalkerInjectorTest, FeetStayPutWhereTheWalkerTurnsBack) {
+  auto scans = StraightDrive(400, 0.5);
+  for (size_t k = 30; k < scans.size(); ++k) scans[k].laser_pose = scans[29].laser_pose;
+  WalkerInjectionOptions o = OneWalker(1.0, 0.8);
+  const auto out = InjectWalkers(scans, o);
+  int pairs = 0, still = 0;
+  for (size_t k = 0; k + 1 < out.size(); ++k) {
+    if (out[k].people.size() != 1 || out[k + 1].people.size() != 1) continue;
+    for (int leg = 0; leg < 2; ++leg) {
+      const double step = (out[k + 1].people[0].legs_odom[leg] - out[k].people[0].legs_odom[leg]).norm();
+      // A swing covers a cycle's 0.8 m in 0.4 of it (0.32 s at 1 m/s): 0.25 m in 0.1 s.
+      EXPECT_LT(step, 0.25 + 1e-9) << "scan " << k << " leg " << leg;
+      still += step < 1e-9;
+      ++pairs;
+    }
+    // The legs flank the body: within half the spacing and the gait's reach.
+    for (int leg = 0; leg < 2; ++leg)
+      EXPECT_LT((out[k].people[0].legs_odom[leg] - out[k].people[0].odom).norm(), 0.1 + 0.24 + 1e-6) << "scan " << k;
+  }
+  EXPECT_GT(pairs, 600);
+  EXPECT_GT(still, pairs / 3);  // feet stand for 0.6 of a cycle (less where a stance and a swing share the step)
+}
+
 TEST(WalkerInjectorTest, ReturnsLieOnTheLegsAndTheRestOfTheScanIsUntouched) {
   const auto scans = StraightDrive(100, 0.5);
   const auto out = InjectWalkers(scans, OneWalker(1.0, 0.8));
