@@ -33,8 +33,8 @@ TEST(SimulatorTest, GroundTruthAgreesWithTheScanGeometry) {
   for (const auto& p : scans[1].people) {
     const auto truth = sc.PeopleAt(scans[1].scan.timestamp)[p.id].position;
     EXPECT_NEAR((p.odom - truth).norm(), 0.0, 1e-9);  // no odometry noise
-    const auto& legs = sc.PeopleAt(scans[1].scan.timestamp)[p.id].legs;
-    for (int k = 0; k < 2; ++k) EXPECT_NEAR((p.legs_odom[k] - legs[k]).norm(), 0.0, 1e-9) << "leg " << k;
+    const std::vector<PersonState> people = sc.PeopleAt(scans[1].scan.timestamp);  // kept: legs below point into it
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR((p.legs_odom[k] - people[p.id].legs[k]).norm(), 0.0, 1e-9) << "leg " << k;
     // Some beam ends within a leg's reach of the person's centre.
     double best = 1e9;
     const auto& s = scans[1].scan;
