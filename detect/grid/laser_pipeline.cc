@@ -61,27 +61,16 @@ const MovingDetection& LaserPipeline::Process(const LaserScan& scan) {
   const ObjectEvidenceOptions& e = options_.evidence;
   merged_ = MergeFragments(detection_.objects, e.merge_distance_m, e.merge_max_extent_m);
   if (options_.legs.model) ApplyLegs(scan_);
-  if (options_.track || e.require_track_motion) tracker_.Update(scan_.timestamp, Centroids());
+  const bool tracking = options_.track || e.require_track_motion;
+  if (tracking) tracker_.Update(scan_.timestamp, Centroids());
   const double step = has_previous_ ? SensorStep(previous_laser_, scan_.laser_pose) : 0.0;
   previous_laser_ = scan_.laser_pose, has_previous_ = true;
   held_back_ = e.require_track_motion && step >= e.track_motion_min_step_m
                    ? KeepMovingTracks(detection_, tracker_.tracks(), options_.grid.resolution_m, grid_)
                    : 0;
-  coasted_ = options_.track || e.require_track_motion
-                 ? ReportCoastingTracks(detection_, tracker_.tracks(), scan_, grid_, e, options_.tracker.accel_noise)
-                 : 0;
+  coasted_ = tracking ? ReportCoastingTracks(detection_, tracker_.tracks(), scan_, grid_, e, options_.tracker.accel_noise) : 0;
   return detection_;
 }
-
-namespace {
-
-// Distance from p to the box [lo, hi] (0 inside).
-double BoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
-  const Eigen::Vector2d d = (lo - p).cwiseMax(p - hi).cwiseMax(Eigen::Vector2d::Zero());
-  return d.norm();
-}
-
-}  // namespace
 
 void LaserPipeline::ApplyLegs(const LaserScan& scan) {
   const PersonLegOptions& o = options_.legs;
@@ -188,7 +177,7 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
   for (size_t j = 0; j < detection_.objects.size(); ++j) {
     MovingObject& obj = detection_.objects[j];
     for (size_t i = 0; i < segments_.size(); ++i) {
-      if (BoxDistance(segments_[i].centroid, obj.min, obj.max) > o.same_object_m) continue;
+      if (ExtentDistance(segments_[i].centroid, obj) > o.same_object_m) continue;
       on_object[i] = 1;
       if (!(obj.person_score >= segment_scores_[i])) obj.person_score = segment_scores_[i], best_segment[j] = static_cast<int>(i);
     }
@@ -271,7 +260,7 @@ void LaserPipeline::ApplyLegs(const LaserScan& scan) {
     // this scan is the same object.
     bool same = false;
     for (size_t k = detected; k < detection_.objects.size(); ++k)
-      same = same || BoxDistance(s.centroid, detection_.objects[k].min, detection_.objects[k].max) <= o.same_object_m;
+      same = same || ExtentDistance(s.centroid, detection_.objects[k]) <= o.same_object_m;
     leg_tracks_.push_back(next);
     if (!next.reported || same) continue;
     obj.centroid = s.centroid;

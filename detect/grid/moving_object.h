@@ -26,4 +26,9 @@ struct MovingObject {
   bool from_legs = false;
 };
 
+// Distance from p (global frame) to the object's extent, the box [min, max]; 0 inside.
+inline double ExtentDistance(const Eigen::Vector2d& p, const MovingObject& o) {
+  return (o.min - p).cwiseMax(p - o.max).cwiseMax(Eigen::Vector2d::Zero()).norm();
+}
+
 }  // namespace lookout::grid

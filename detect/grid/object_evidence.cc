@@ -1,8 +1,8 @@
 #include "detect/grid/object_evidence.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -101,9 +101,6 @@ int ReportCoastingTracks(MovingDetection& detection, const std::vector<Track>& t
   if (o.coast_report_s <= 0) return 0;
   const double t = scan.timestamp;
   const double r2 = o.coast_radius_m * o.coast_radius_m;
-  const auto box_distance = [](const Eigen::Vector2d& p, const MovingObject& b) {
-    return (b.min - p).cwiseMax(p - b.max).cwiseMax(Eigen::Vector2d::Zero()).norm();
-  };
   const int n = static_cast<int>(scan.ranges.size());
   const double turn = scan.angle_increment > 0 ? 2 * M_PI / scan.angle_increment : 0.0;  // beams a full turn
   int added = 0;
@@ -155,7 +152,7 @@ int ReportCoastingTracks(MovingDetection& detection, const std::vector<Track>& t
       continue;
     obj.centroid /= static_cast<double>(cells.size());
     if (std::any_of(detection.objects.begin(), detection.objects.end(),
-                    [&](const MovingObject& b) { return box_distance(obj.centroid, b) < o.coast_clear_m; }))
+                    [&](const MovingObject& b) { return ExtentDistance(obj.centroid, b) < o.coast_clear_m; }))
       continue;
     std::sort(cells.begin(), cells.end(), [](const CellIndex& a, const CellIndex& b) {
       return a.y != b.y ? a.y < b.y : a.x < b.x;
