@@ -1,0 +1,131 @@
+// Issue 19's goals that docs/GRID.md states as met ("Issue 19's lines with session 18's
+// defaults"), kept as tests of `lookout track` through its documented commands, so that
+// no later change to the laser pipeline's defaults undoes one of them unseen:
+// - the four simulated scenarios keep precision and recall >= 0.95 on the runtime grid;
+// - buildings where almost nothing moves read at most 0.3 moving objects a scan;
+// - on the leg-labelled logs (static sensor), the leave-one-log-out leg models find at
+//   least 0.8 of the labelled legs at 0.3 m, at a precision no lower than the issue's
+//   baseline;
+// - walkers added to a real moving-robot log (`lookout sim --log`) are found as people at
+//   0.5 m, and scan matching with track evidence (the runtime's defaults) keeps far fewer
+//   of the log's ghosts than the bare grid does.
+// The full set of figures (every log, seeds 9-16, the walkers pooled over three seeds, the
+// speed) is scripts/laser_figures.sh, which is too long for the tests.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "common/atomic_file.h"
+#include "tests/test_support.h"
+
+namespace lookout {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The runtime's laser options (configs/robot.example.yml), as the issue states them.
+const char kRuntime[] = " --max-range 15 --resolution 0.03 --neighbour-radius 1 --track-gate 0.25";
+
+std::string Quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// `lookout track ARGS --json DIR/NAME.json`: its JSON document (a failed run fails the test).
+nlohmann::json Track(const std::string& args, const fs::path& dir, const std::string& name) {
+  const auto json = dir / (name + ".json");
+  const auto r = testing::RunLookout("track " + args + " --json " + Quoted(json));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  if (r.exit_code != 0 || !fs::exists(json)) return nlohmann::json::object();
+  return nlohmann::json::parse(ReadFile(json));
+}
+
+double Get(const nlohmann::json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : -1.0; }
+
+TEST(TrackGoalsTest, SimulatedScenariosKeepPrecisionAndRecallOnTheRuntimeGrid) {
+  const auto dir = testing::ScratchDir("scenarios");
+  for (const std::string s : {"static", "moving", "loop", "crowded"}) {
+    const auto out = dir / s;
+    const auto sim = testing::RunLookout("sim --scenario " + s + " --seed 1 --out " + Quoted(out));
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    const auto j = Track("--log " + Quoted(out / (s + ".robotlaser1.log.gz")) + " --gt " +
+                             Quoted(out / (s + ".gt.csv")) + kRuntime,
+                         dir, s);
+    EXPECT_GE(Get(j, "precision"), 0.95) << s << ": " << j.dump();
+    EXPECT_GE(Get(j, "recall"), 0.95) << s << ": " << j.dump();
+  }
+}
+
+// csail.log and CMU's robotdata2-5: buildings where almost nothing moves (before scan
+// matching and track evidence, 3.06 and 0.78-1.53 objects a scan). robotdata1.log is not
+// here: a person walks ahead of the robot through most of it (docs/GRID.md;
+// TrackCommandTest.PersonLikeObjectsTellAWalkerFromGhosts).
+TEST(TrackGoalsTest, BuildingsWhereLittleMovesReadFewMovingObjects) {
+  const auto dir = testing::ScratchDir("buildings");
+  for (const std::string log : {"freiburg_robotmapping_csail/csail.log", "cmu_wean_hall/robotdata2.log",
+                                "cmu_wean_hall/robotdata3.log", "cmu_wean_hall/robotdata4.log",
+                                "cmu_wean_hall/robotdata5.log"}) {
+    LOOKOUT_REQUIRE_DATA("laser/" + log);
+    const auto j = Track("--log " + Quoted(testing::DataRoot() / "laser" / log) + kRuntime, dir,
+                         fs::path(log).stem().string());
+    const double objects = Get(j, "objects_per_scan");
+    EXPECT_GE(objects, 0.0) << log << ": " << j.dump();
+    EXPECT_LE(objects, 0.3) << log;
+  }
+}
+
+// The leg protocol of docs/GRID.md's real-log table: each positive_N log with the leg model
+// trained without it (`lookout train-legs --leave-one-out`), the labels' box plus 0.3 m
+// (docs/notes/grid_recall.md), legs at 0.3 m, clusters at 0.1 m, 1 cm cells. The
+// precisions are the issue's "today" (session 3's defaults, no leg model).
+TEST(TrackGoalsTest, LeaveOneOutLegModelsFindEightInTenLabelledLegs) {
+  const fs::path legs = testing::DataRoot() / "laser/leg_tracker_bags";
+  LOOKOUT_REQUIRE_DATA("laser/leg_tracker_bags/carmen_export/positive_1.gt_legs.csv");
+  LOOKOUT_REQUIRE_DATA("laser/leg_tracker_bags/training/negative_2.bag");
+  const auto dir = testing::ScratchDir("legs");
+  const auto train = testing::RunLookout(
+      "train-legs --positive-dir " + Quoted(legs / "carmen_export") + " --negative " +
+      Quoted(legs / "training/negative_2.bag") + " --negative-topics /left_scan,/rear_scan,/right_scan --output " +
+      Quoted(dir / "all.lkleg") + " --leave-one-out " + Quoted(dir / "loo"));
+  ASSERT_EQ(train.exit_code, 0) << train.output;
+  struct Log {
+    int n;
+    const char* roi;
+    double baseline_precision;
+  };
+  for (const Log& l : {Log{1, "0.34,-1.02,5.28,0.53", 0.855}, Log{2, "0.19,-0.62,5.28,0.66", 0.795},
+                       Log{3, "-0.06,-1.46,5.29,0.61", 0.764}, Log{4, "0.20,-0.58,3.15,0.52", 0.848},
+                       Log{6, "-0.18,-0.57,5.19,0.79", 0.756}, Log{7, "0.07,-0.49,5.29,0.74", 0.907}}) {
+    const std::string name = "positive_" + std::to_string(l.n);
+    const auto j = Track("--log " + Quoted(legs / "carmen_export" / (name + ".robotlaser1.log.gz")) + " --gt " +
+                             Quoted(legs / "carmen_export" / (name + ".gt_legs.csv")) + " --roi " + l.roi +
+                             " --match-radius 0.3 --cluster-distance 0.1 --leg-model " +
+                             Quoted(dir / "loo" / ("legs_without_" + name + ".lkleg")),
+                         dir, name);
+    EXPECT_GE(Get(j, "recall"), 0.8) << name << ": " << j.dump();
+    EXPECT_GE(Get(j, "precision"), l.baseline_precision) << name << ": " << j.dump();
+  }
+}
+
+// robotdata4.log (CMU, 1-degree beams, raw odometry) with 4 walkers of seed 2 (a seed of
+// the walkers' report, docs/GRID.md "Walkers added to real logs"; there 0.79 / 0.78).
+// The log's own ghosts count as false positives.
+TEST(TrackGoalsTest, WalkersAddedToARealLogAreFoundAsPeopleAmongItsGhosts) {
+  LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata4.log");
+  const auto dir = testing::ScratchDir("walkers");
+  const auto sim = testing::RunLookout("sim --log " + Quoted(testing::DataRoot() / "laser/cmu_wean_hall/robotdata4.log") +
+                                       " --seed 2 --out " + Quoted(dir));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string scored = "--log " + Quoted(dir / "robotdata4_walkers.robotlaser1.log.gz") + " --gt " +
+                             Quoted(dir / "robotdata4_walkers.gt.csv") + " --match-radius 0.5" + kRuntime;
+  const auto runtime = Track(scored, dir, "runtime");
+  const auto bare = Track(scored + " --no-scan-matching --no-track-motion", dir, "bare");
+  EXPECT_GE(Get(runtime, "recall"), 0.7) << runtime.dump();
+  EXPECT_GE(Get(runtime, "precision"), 0.7) << runtime.dump();
+  // The bare grid finds about as many walkers, among about twice as many ghosts.
+  EXPECT_GE(Get(runtime, "recall"), Get(bare, "recall") - 0.1) << bare.dump();
+  EXPECT_GE(Get(runtime, "precision"), 1.5 * Get(bare, "precision")) << bare.dump();
+}
+
+}  // namespace
+}  // namespace lookout
