@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,7 +42,7 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
   std::string line;
   int64_t n = 0;
   std::vector<std::string> header;
-  int c_scan = -1, c_x = -1, c_y = -1, c_id = -1;
+  int c_scan = -1, c_x = -1, c_y = -1, c_id = -1, c_speed = -1;
   auto problem = [&](const std::string& what) {
     ++gt.skipped;
     if (gt.problems.size() < 20) gt.problems.push_back(path.string() + ":" + std::to_string(n) + ": " + what);
@@ -72,6 +73,8 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
         throw std::runtime_error(path.string() + ":" + std::to_string(n) +
                                  ": header has neither x_odom,y_odom nor x_laser,y_laser");
       }
+      c_speed = find("speed_mps");
+      gt.has_speed_column = c_speed >= 0;
       for (size_t i = 0; i < header.size(); ++i) {
         const std::string& h = header[i];
         if (static_cast<int>(i) == c_scan) continue;
@@ -100,6 +103,11 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
       problem("bad position '" + cells[c_x] + "," + cells[c_y] + "'");
       continue;
     }
+    double speed = std::numeric_limits<double>::quiet_NaN();
+    if (c_speed >= 0 && (!ParseDouble(cells[c_speed], &speed) || speed < 0)) {
+      problem("bad speed_mps '" + cells[c_speed] + "'");
+      continue;
+    }
     const auto scan = static_cast<int64_t>(s);
     if (c_id >= 0) {
       if (!ParseDouble(cells[c_id], &id) || !(std::fabs(id) <= kMaxIndex)) {
@@ -109,7 +117,7 @@ GroundTruth ReadGroundTruthCsv(const std::filesystem::path& path) {
     } else {
       id = static_cast<double>(numbering[scan]++);
     }
-    gt.by_scan[scan].push_back({scan, static_cast<int64_t>(id), Eigen::Vector2d(x, y)});
+    gt.by_scan[scan].push_back({scan, static_cast<int64_t>(id), Eigen::Vector2d(x, y), speed});
     ++gt.rows;
   }
   if (header.empty()) throw std::runtime_error(path.string() + ": no header row");

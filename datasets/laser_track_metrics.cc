@@ -37,36 +37,46 @@ bool TrackScorer::Inside(const Eigen::Vector2d& laser, const Eigen::Vector2d& p)
 namespace {
 
 // Single-linkage groups of the points closer than `distance` (a scan's few labels: the
-// quadratic pass is enough), each as its mean.
-std::vector<Eigen::Vector2d> GroupMeans(const std::vector<Eigen::Vector2d>& points, double distance) {
-  const int n = static_cast<int>(points.size());
+// quadratic pass is enough), each as its mean; a group is ignored when all its points are.
+void GroupMeans(std::vector<Eigen::Vector2d>* points, std::vector<char>* ignored, double distance) {
+  const int n = static_cast<int>(points->size());
   std::vector<int> group(n);
   std::iota(group.begin(), group.end(), 0);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
-      if ((points[i] - points[j]).norm() < distance) group[FindRoot(group, i)] = FindRoot(group, j);
+      if (((*points)[i] - (*points)[j]).norm() < distance) group[FindRoot(group, i)] = FindRoot(group, j);
   std::vector<Eigen::Vector2d> sum(n, Eigen::Vector2d::Zero());
   std::vector<int> count(n, 0);
+  std::vector<char> all_ignored(n, 1);
   for (int i = 0; i < n; ++i) {
     const int r = FindRoot(group, i);
-    sum[r] += points[i];
+    sum[r] += (*points)[i];
     ++count[r];
+    if (!(*ignored)[i]) all_ignored[r] = 0;
   }
   std::vector<Eigen::Vector2d> means;
+  std::vector<char> flags;
   for (int i = 0; i < n; ++i)
-    if (count[i]) means.push_back(sum[i] / count[i]);
-  return means;
+    if (count[i]) means.push_back(sum[i] / count[i]), flags.push_back(all_ignored[i]);
+  *points = std::move(means);
+  *ignored = std::move(flags);
 }
 
 }  // namespace
 
 int TrackScorer::AddScan(const Eigen::Vector2d& laser, const std::vector<Eigen::Vector2d>& truths_given,
-                         const std::vector<Eigen::Vector2d>& detections_in) {
-  const std::vector<Eigen::Vector2d> truths_in =
-      options_.group_truths_m > 0 ? GroupMeans(truths_given, options_.group_truths_m) : truths_given;
+                         const std::vector<Eigen::Vector2d>& detections_in, const std::vector<char>& ignored_given) {
+  if (!ignored_given.empty() && ignored_given.size() != truths_given.size())
+    throw std::invalid_argument("TrackScorer::AddScan: " + std::to_string(ignored_given.size()) + " ignored flags for " +
+                                std::to_string(truths_given.size()) + " truths");
+  std::vector<Eigen::Vector2d> truths_in = truths_given;
+  std::vector<char> ignored_in = ignored_given.empty() ? std::vector<char>(truths_given.size(), 0) : ignored_given;
+  for (char& f : ignored_in) f = f != 0;
+  if (options_.group_truths_m > 0) GroupMeans(&truths_in, &ignored_in, options_.group_truths_m);
   std::vector<Eigen::Vector2d> truths, dets;
-  for (const auto& p : truths_in)
-    if (Inside(laser, p)) truths.push_back(p);
+  std::vector<char> ignored;
+  for (size_t i = 0; i < truths_in.size(); ++i)
+    if (Inside(laser, truths_in[i])) truths.push_back(truths_in[i]), ignored.push_back(ignored_in[i]);
   for (const auto& p : detections_in)
     if (Inside(laser, p)) dets.push_back(p);
   std::vector<std::tuple<double, int, int>> pairs;
@@ -78,17 +88,24 @@ int TrackScorer::AddScan(const Eigen::Vector2d& laser, const std::vector<Eigen::
     }
   std::sort(pairs.begin(), pairs.end());
   std::vector<char> used_t(truths.size(), 0), used_d(dets.size(), 0);
-  int tp = 0;
+  int tp = 0, ignored_matches = 0;
   for (const auto& [d, i, j] : pairs) {
     if (used_t[i] || used_d[j]) continue;
     used_t[i] = used_d[j] = 1;
+    if (ignored[i]) {
+      ++ignored_matches;
+      continue;
+    }
     ++tp;
     errors_.push_back(d);
   }
+  const auto n_ignored = static_cast<int64_t>(std::count(ignored.begin(), ignored.end(), 1));
   ++score_.scored_scans;
   score_.true_positives += tp;
-  score_.false_negatives += static_cast<int64_t>(truths.size()) - tp;
-  score_.false_positives += static_cast<int64_t>(dets.size()) - tp;
+  score_.ignored_truths += n_ignored;
+  score_.ignored_detections += ignored_matches;
+  score_.false_negatives += static_cast<int64_t>(truths.size()) - n_ignored - tp;
+  score_.false_positives += static_cast<int64_t>(dets.size()) - tp - ignored_matches;
   return tp;
 }
 

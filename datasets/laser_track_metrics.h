@@ -9,7 +9,13 @@
 // are first joined into groups (single linkage: closer than that to one of the group) and
 // each group is one truth at its mean: labelled legs scored as people, so that a person
 // reported as two leg objects is one true positive and one false positive. The ROI and the
-// range apply to the group's mean. Not thread-safe (accumulates).
+// range apply to the group's mean.
+//
+// Ignored truths (AddScan's `ignored`, e.g. people slower than `track --gt-min-speed`) are
+// matched like the others, but a match with one counts nothing: no true positive, no false
+// positive, and an ignored truth left unmatched is no miss. So an object on a standing
+// person is not held against the tracker, and does not help it either. A group of truths
+// is ignored only when all of its members are. Not thread-safe (accumulates).
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +38,8 @@ struct TrackScoreOptions {
 struct TrackScore {
   int64_t scored_scans = 0;
   int64_t true_positives = 0, false_positives = 0, false_negatives = 0;
+  int64_t ignored_truths = 0;      // ignored truths (after grouping) inside the ROI and range
+  int64_t ignored_detections = 0;  // detections matched with one of them
   double precision = 0, recall = 0, f1 = 0;
   double median_position_error_m = 0;  // NaN without matches
   double mean_position_error_m = 0;
@@ -41,9 +49,10 @@ class TrackScorer {
  public:
   explicit TrackScorer(const TrackScoreOptions& options);
 
-  // One scored scan. Returns the number of true positives in it.
+  // One scored scan. Returns the number of true positives in it. `ignored` is empty (every
+  // truth counts) or holds one flag per truth (non-zero: ignored, above).
   int AddScan(const Eigen::Vector2d& laser_position, const std::vector<Eigen::Vector2d>& truths,
-              const std::vector<Eigen::Vector2d>& detections);
+              const std::vector<Eigen::Vector2d>& detections, const std::vector<char>& ignored = {});
   TrackScore Result() const;
 
  private:

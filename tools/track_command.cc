@@ -18,6 +18,7 @@
 #include "common/image_file.h"
 #include "common/output_stream.h"
 #include "datasets/laser_ground_truth.h"
+#include "datasets/truth_speed.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
@@ -73,6 +74,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   std::vector<std::string> self_box_texts;
   bool estimate_self_mask = false;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
+  double gt_min_speed = 0.0;  // 0: every labelled object is scored
+  ds::TruthSpeedOptions truth_speed;
   po::options_description opts("options");
   opts.add_options()
       ("log", po::value(&log_path)->required(), "FILE: laser log (FLASER, ROBOTLASER1 or CMU, gzip ok; or a ROS1 bag: sensor_msgs/LaserScan, poses from nav_msgs/Odometry or /tf, the mount from /tf_static)")
@@ -91,6 +94,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("roi", po::value(&roi_text), "x0,y0,x1,y1: score only this region (global frame) [m]")
       ("max-range", lookout::tools::Defaulted(&score.max_range_m), "score only within this range of the laser [m] (0: all)")
       ("gt-group", lookout::tools::Defaulted(&score.group_truths_m), "score people, not legs: ground-truth points of a scan closer than this are one, at their mean [m] (0: off)")
+      ("gt-min-speed", lookout::tools::Defaulted(&gt_min_speed), "score only labelled objects moving at least this fast (the CSV's speed_mps, else estimated from each id's labels over --gt-speed-window); objects on slower ones count neither way [m/s] (0: every one)")
+      ("gt-speed-window", lookout::tools::Defaulted(&truth_speed.window_s), "--gt-min-speed without a speed_mps column: a label's speed is its id's net travel over this window [s]")
+      ("gt-speed-link", lookout::tools::Defaulted(&truth_speed.link_m), "--gt-min-speed with ids that do not persist (leg_index): a scan's labels (grouped by --gt-group) continue the previous scan's nearest within this distance, each the other's nearest [m] (0: off)")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
       ("self-box", po::value(&self_box_texts)->composing(), "x0,y0,x1,y1: the robot's own body in the laser frame (x ahead, y left); returns inside are dropped before the grid (repeat for more boxes) [m]")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
@@ -229,6 +235,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     evidence.Validate();
     tracker.Validate();
     score.Validate();
+    truth_speed.group_m = score.group_truths_m;
+    truth_speed.Validate();
+    if (!(gt_min_speed >= 0) || !std::isfinite(gt_min_speed))
+      throw std::invalid_argument("--gt-min-speed " + std::to_string(gt_min_speed) + ": must be >= 0 (0: every labelled object)");
     ro.Validate();
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
@@ -253,12 +263,26 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   }
 
   std::optional<ds::GroundTruth> gt;
+  ds::TruthSpeedReport speeds;
   if (!gt_path.empty()) {
     gt = ds::ReadGroundTruthCsv(gt_path);
     std::cerr << gt_path << ": " << gt->rows << " rows, " << gt->skipped << " skipped, "
               << gt->by_scan.size() << " scans labelled, frame "
               << (gt->frame == ds::GroundTruthFrame::kGlobal ? "odom" : "laser") << "\n";
     for (const auto& p : gt->problems) std::cerr << "  " << p << "\n";
+    if (gt_min_speed > 0) {
+      std::vector<double> stamps;
+      std::vector<lookout::Pose2D> poses;
+      for (const auto& scan : log.scans) stamps.push_back(scan.timestamp), poses.push_back(scan.laser_pose);
+      try {
+        speeds = ds::EstimateTruthSpeeds(&*gt, stamps, poses, truth_speed);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(gt_path + ": --gt-min-speed: " + e.what());
+      }
+      std::cerr << gt_path << ": speeds of " << speeds.from_column << " labels from its speed_mps column, "
+                << speeds.estimated << " estimated over " << truth_speed.window_s << " s, " << speeds.unknown
+                << " unknown (scored as moving); labels slower than " << gt_min_speed << " m/s are not scored\n";
+    }
   }
   const ds::LaserStaticMap static_map = ds::LaserStaticMap::Build(log.scans);
 
@@ -355,10 +379,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       const auto it = gt->by_scan.find(static_cast<int64_t>(k));
       if (it != gt->by_scan.end()) {
         std::vector<Eigen::Vector2d> truths;
-        for (const auto& p : it->second)
+        std::vector<char> slow;
+        for (const auto& p : it->second) {
           truths.push_back(gt->frame == ds::GroundTruthFrame::kLaser ? laser.ToParent(p.position)
                                                                      : correction.ToParent(p.position));
-        scorer.AddScan({laser.x, laser.y}, truths, centroids);
+          slow.push_back(gt_min_speed > 0 && p.speed_mps < gt_min_speed);  // NaN (unknown) compares false: scored
+        }
+        scorer.AddScan({laser.x, laser.y}, truths, centroids, slow);
       }
     }
     if ((!render_dir.empty() || !video_path.empty()) && k % render_every == 0) {
@@ -426,6 +453,16 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     j["false_positives"] = s.false_positives;
     j["false_negatives"] = s.false_negatives;
     j["scored_scans"] = s.scored_scans;
+    if (gt_min_speed > 0) {
+      report << "  labelled objects slower than " << gt_min_speed << " m/s not scored: " << s.ignored_truths
+             << ", objects on them " << s.ignored_detections << "\n";
+      j["gt_min_speed_mps"] = gt_min_speed;
+      j["gt_speed_window_s"] = truth_speed.window_s;
+      if (truth_speed.link_m > 0) j["gt_speed_link_m"] = truth_speed.link_m;
+      j["ignored_truths"] = s.ignored_truths;
+      j["ignored_detections"] = s.ignored_detections;
+      j["truth_speeds"] = {{"from_column", speeds.from_column}, {"estimated", speeds.estimated}, {"unknown", speeds.unknown}};
+    }
   } else {
     j["scored_scans"] = 0;
   }

@@ -110,4 +110,37 @@ TEST(LaserTrackMetricsTest, GroupedTruthsScoreLegsAsPeople) {
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
+// Ignored truths (people slower than `track --gt-min-speed`): an object on one is neither a
+// true nor a false positive, and one left unmatched is no miss. A second object on an
+// ignored person is still a false positive. A group is ignored only when all of it is.
+TEST(LaserTrackMetricsTest, IgnoredTruthsCountNeitherWay) {
+  TrackScoreOptions o;
+  o.match_radius_m = 0.5;
+  TrackScorer s(o);
+  // Truths: a walker at (1, 0), a standing person at (3, 0) (ignored), another at (5, 0)
+  // (ignored, nothing on it). Objects: on the walker, two on the standing person, a ghost.
+  s.AddScan({0, 0}, {{1, 0}, {3, 0}, {5, 0}}, {{1.1, 0}, {3.05, 0}, {3.3, 0}, {8, 0}}, {0, 1, 1});
+  TrackScore r = s.Result();
+  EXPECT_EQ(r.true_positives, 1);
+  EXPECT_EQ(r.false_negatives, 0);
+  EXPECT_EQ(r.false_positives, 2);  // the ghost and the second object on the standing person
+  EXPECT_EQ(r.ignored_truths, 2);
+  EXPECT_EQ(r.ignored_detections, 1);
+  EXPECT_NEAR(r.median_position_error_m, 0.1, 1e-12);  // the ignored match's error is not counted
+  // Any non-zero flag ignores; the flags must match the truths.
+  TrackScorer flags(o);
+  flags.AddScan({0, 0}, {{1, 0}}, {}, {7});
+  EXPECT_EQ(flags.Result().false_negatives, 0);
+  EXPECT_EQ(flags.Result().ignored_truths, 1);
+  EXPECT_THROW(flags.AddScan({0, 0}, {{1, 0}}, {}, {0, 1}), std::invalid_argument);
+  // Grouped: legs 0.2 m apart, one slow (the stance leg) and one not, are a scored person;
+  // two slow legs are an ignored one.
+  o.group_truths_m = 0.6;
+  TrackScorer people(o);
+  people.AddScan({0, 0}, {{2, 0}, {2.2, 0}, {4, 0}, {4.2, 0}}, {}, {1, 0, 1, 1});
+  r = people.Result();
+  EXPECT_EQ(r.false_negatives, 1);
+  EXPECT_EQ(r.ignored_truths, 1);
+}
+
 }  // namespace lookout::datasets

@@ -260,5 +260,72 @@ TEST(TrackCommandTest, PersonLikeObjectsTellAWalkerFromGhosts) {
   EXPECT_FALSE(run("freiburg_robotmapping_csail/csail.log", "").contains("person_like_objects_per_scan"));
 }
 
+// --gt-min-speed scores only the people moving at least that fast, as the held-out
+// protocol counts them. The simulated log's CSV gives each walker's speed; one walker is
+// relabelled as slow (0.1 m/s): its labels are then not scored, and the true positives and
+// misses lose exactly its labels. Without the speed_mps column the speeds are estimated
+// from each person_id's labels, and a CSV whose ids do not persist is refused.
+TEST(TrackCommandTest, OnlyPeopleMovingFastEnoughAreScoredWithGtMinSpeed) {
+  const auto dir = testing::ScratchDir("min_speed");
+  const auto sim = testing::RunLookout("sim --scenario static --duration 10 --plain --out '" + dir.string() + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  // scan_index,stamp,person_id,x_odom,y_odom,x_laser,y_laser,speed_mps,beams
+  std::istringstream in(ReadFile(dir / "static.gt.csv"));
+  std::ostringstream slow, no_speed, legs;
+  std::string line;
+  int64_t slow_rows = 0, first_id = -1;
+  for (bool header = true; std::getline(in, line); header = false) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 9u) << line;
+    if (!header && first_id < 0) first_id = std::stoll(f[2]);
+    if (!header && std::stoll(f[2]) == first_id) f[7] = "0.1", ++slow_rows;
+    for (size_t i = 0; i < f.size(); ++i) slow << (i ? "," : "") << f[i];
+    for (size_t i = 0; i < 7; ++i) no_speed << (i ? "," : "") << f[i];
+    legs << (header ? "scan_index,leg_index,x_odom,y_odom" : f[0] + "," + f[2] + "," + f[3] + "," + f[4]);
+    slow << "\n", no_speed << "\n", legs << "\n";
+  }
+  ASSERT_GT(slow_rows, 100);
+  WriteFileAtomically(dir / "slow.csv", slow.str());
+  WriteFileAtomically(dir / "no_speed.csv", no_speed.str());
+  WriteFileAtomically(dir / "legs.csv", legs.str());
+  const auto run = [&](const std::string& gt, const std::string& flags, int want_exit = 0) {
+    const auto json = dir / "track.json";
+    std::filesystem::remove(json);
+    const auto r = testing::RunLookout("track --log '" + (dir / "static.robotlaser1.log").string() + "' --gt '" +
+                                       (dir / gt).string() + "' --json '" + json.string() +
+                                       "' --max-range 15 --resolution 0.03 --neighbour-radius 1 --track-gate 0.25 " + flags);
+    EXPECT_EQ(r.exit_code, want_exit) << r.output;
+    return std::make_pair(r, std::filesystem::exists(json) ? nlohmann::json::parse(ReadFile(json)) : nlohmann::json());
+  };
+  const auto all = run("slow.csv", "").second;
+  const auto [out, moving] = run("slow.csv", "--gt-min-speed 0.3");
+  EXPECT_FALSE(all.contains("ignored_truths"));
+  EXPECT_EQ(moving["ignored_truths"].get<int64_t>(), slow_rows);
+  EXPECT_EQ(moving["gt_min_speed_mps"].get<double>(), 0.3);
+  EXPECT_EQ(moving["truth_speeds"]["from_column"].get<int64_t>(), all["true_positives"].get<int64_t>() +
+                                                                      all["false_negatives"].get<int64_t>());
+  const auto scored = [](const nlohmann::json& j) { return j["true_positives"].get<int64_t>() + j["false_negatives"].get<int64_t>(); };
+  EXPECT_EQ(scored(moving), scored(all) - slow_rows);
+  // The slow walker's objects count neither way: true positives lose them, false positives do not gain.
+  EXPECT_EQ(moving["true_positives"].get<int64_t>(),
+            all["true_positives"].get<int64_t>() - moving["ignored_detections"].get<int64_t>());
+  EXPECT_EQ(moving["false_positives"], all["false_positives"]);
+  EXPECT_NE(out.output.find("labelled objects slower than 0.3 m/s not scored: " + std::to_string(slow_rows)),
+            std::string::npos) << out.output;
+  // Estimated from person_id: the simulated walkers walk at 0.5 m/s or more, so nearly every
+  // label is scored (a few stay unknown at the log's ends: scored as moving too).
+  const auto estimated = run("no_speed.csv", "--gt-min-speed 0.3").second;
+  EXPECT_GT(estimated["truth_speeds"]["estimated"].get<int64_t>(), 0);
+  EXPECT_EQ(estimated["truth_speeds"]["from_column"].get<int64_t>(), 0);
+  EXPECT_LT(estimated["ignored_truths"].get<int64_t>(), 0.05 * scored(all));
+  // leg_index numbers labels within a scan: no speed can be estimated, and the run says why.
+  const auto refused = run("legs.csv", "--gt-min-speed 0.3", 1).first;
+  EXPECT_NE(refused.output.find("legs.csv: --gt-min-speed:"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("'leg_index' numbers the labels of each scan"), std::string::npos) << refused.output;
+  EXPECT_EQ(run("slow.csv", "--gt-min-speed -1", 2).first.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace lookout
