@@ -21,8 +21,8 @@ laser:
   track_motion: true              # report only objects whose track moved consistently (false: every moving cluster)
   blob_min_cells: 1               # far walkers on a few returns standing out of the scan: smallest such cluster reported [cells] (0: off)
   recede_max_m: 0.3               # with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)
-  merge_distance_m: 0             # objects whose extents are this close are one (a person's two legs: 0.4 with merge_max_extent_m 0.5, docs/GRID.md "Walkers added to real logs") [m] (0: off)
-  merge_max_extent_m: 0.8         # ... when the merged object is at most this long [m]
+  merge_distance_m: 0.4           # objects whose extents are this close are one target (a person's two legs, docs/POINTING.md "Session 19") [m] (0: off)
+  merge_max_extent_m: 0.5         # ... when the merged object is at most this long [m]
   coast_report_s: 0.3             # a moving track no object took is still reported this long after its last measurement while the scan has returns on its prediction in cells seen free moments ago [s] (0: off)
   coast_min_returns: 3            # ... at least this many returns [beams]
   match_min_translation_m: 0.005  # scan matching: match once odometry moved this far (0 with match_min_rotation_deg 0: every scan, a log without odometry) [m]

@@ -175,7 +175,7 @@ std::vector<RobotConfigKey> MakeKeys() {
   k.push_back(Field("laser", "recede_max_m", [](auto& c) -> auto& { return c.grid.objects.recede_max_m; },
                     "with blobs: a far blob's return is moving when its beam crossed free a cell hit this close in front of it [m] (0: off)"));
   k.push_back(Field("laser", "merge_distance_m", [](auto& c) -> auto& { return c.grid.evidence.merge_distance_m; },
-                    "objects whose extents are this close are one (a person's two legs: 0.4 with merge_max_extent_m 0.5, docs/GRID.md \"Walkers added to real logs\") [m] (0: off)"));
+                    "objects whose extents are this close are one target (a person's two legs, docs/POINTING.md \"Session 19\") [m] (0: off)"));
   k.push_back(Field("laser", "merge_max_extent_m", [](auto& c) -> auto& { return c.grid.evidence.merge_max_extent_m; },
                     "... when the merged object is at most this long [m]"));
   k.push_back(Field("laser", "coast_report_s", [](auto& c) -> auto& { return c.grid.evidence.coast_report_s; },
@@ -358,6 +358,13 @@ GridLaserSourceOptions RuntimeGrid() {
   o.grid.resolution_m = 0.03;
   o.objects.static_neighbour_radius = 1;
   o.objects.track_gate_m = 0.25;
+  // A person's two leg objects are one target. On the CMU logs with walkers the camera
+  // switched targets 30-50 % less often and stayed on a walker as often or more. The paper's
+  // two scenarios did not change; crowded lost up to 0.009 of its identified fraction
+  // (docs/POINTING.md, "Session 19"). `lookout track` keeps legs apart: its leg protocol
+  // scores legs.
+  o.evidence.merge_distance_m = 0.4;
+  o.evidence.merge_max_extent_m = 0.5;
   return o;
 }
 

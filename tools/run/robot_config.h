@@ -75,7 +75,7 @@ struct RobotConfig {
   // live.max_silence_s (laser.max_silence_s).
   devices::HokuyoDriverOptions hokuyo;
   LiveScanOptions live;
-  GridLaserSourceOptions grid = RuntimeGrid();  // laser.resolution_m, neighbour_radius, track_gate_m, scan_matching, legs
+  GridLaserSourceOptions grid = RuntimeGrid();  // laser.resolution_m, neighbour_radius, track_gate_m, merge_*, scan_matching, legs
   // laser.leg_model: a leg classifier (.lkleg) that RunRobotSession loads into
   // grid.legs.model, so that every frame carries its objects' person_score (what
   // pointing.target_choice person reads); empty: off.

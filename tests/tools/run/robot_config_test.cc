@@ -126,8 +126,12 @@ TEST(RobotConfigTest, ExampleFileReadsAsTheStructDefaults) {
   EXPECT_EQ(c.grid.objects.track_gate_m, preset.objects.track_gate_m);
   EXPECT_EQ(c.grid.objects.blob_min_cells, grid::MovingObjectOptions{}.blob_min_cells);
   EXPECT_EQ(c.grid.objects.recede_max_m, grid::MovingObjectOptions{}.recede_max_m);
-  EXPECT_EQ(c.grid.evidence.merge_distance_m, 0.0);  // legs stay apart unless asked (docs/GRID.md)
-  EXPECT_EQ(c.grid.evidence.merge_max_extent_m, grid::ObjectEvidenceOptions{}.merge_max_extent_m);
+  // A person's two legs are one target in the runtime (docs/POINTING.md, "Session 19");
+  // lookout track's default keeps them apart.
+  EXPECT_EQ(c.grid.evidence.merge_distance_m, preset.evidence.merge_distance_m);
+  EXPECT_EQ(c.grid.evidence.merge_distance_m, 0.4);
+  EXPECT_EQ(c.grid.evidence.merge_max_extent_m, 0.5);
+  EXPECT_EQ(grid::ObjectEvidenceOptions{}.merge_distance_m, 0.0);
   EXPECT_EQ(c.grid.evidence.coast_report_s, grid::ObjectEvidenceOptions{}.coast_report_s);
   EXPECT_EQ(c.grid.evidence.coast_min_returns, grid::ObjectEvidenceOptions{}.coast_min_returns);
   EXPECT_EQ(c.grid.matcher.min_translation_m, grid::ScanMatcherOptions{}.min_translation_m);
