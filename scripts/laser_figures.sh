@@ -2,7 +2,8 @@
 # Every figure of issue 19's lines (docs/GRID.md, "Issue 19's lines with session 18's
 # defaults", and the walkers' table), measured again by the built `lookout`:
 #   1. moving objects per scan, runtime options, on every shared moving-robot log;
-#   2. the leg-labelled logs with leave-one-log-out leg models (recall @0.3 m, precision);
+#   2. the leg-labelled logs with leave-one-log-out leg models (recall @0.3 m, precision;
+#      then people @0.5 m, every one and only those moving at 0.3 m/s or more);
 #   3. the four simulated scenarios, seed 1 and seeds 9-16 (precision, recall @0.5 m);
 #   4. walkers added to robotdata2-5, exp1 and exp2 (seeds 2-4 pooled, people @0.5 m);
 #   5. `lookout bench grid --resolution 0.03` (scans/s and the ratio to a bare ray-casting
@@ -51,7 +52,7 @@ for f in "$L"/cmu_wean_hall/robotdata{2,3,4,5}.log "$L"/breezyslam_exp/exp{1,2}.
 scenarios=(static moving loop crowded)
 seeds=(1 9 10 11 12 13 14 15 16)
 walker_seeds=(2 3 4)
-steps_total=$(( ${#logs[@]} + have_legs * 7 + ${#scenarios[@]} * ${#seeds[@]} + ${#walker_logs[@]} * ${#walker_seeds[@]} + 1 ))
+steps_total=$(( ${#logs[@]} + have_legs * 13 + ${#scenarios[@]} * ${#seeds[@]} + ${#walker_logs[@]} * ${#walker_seeds[@]} + 1 ))
 
 echo "# Issue 19's figures, $(date -u +%F), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //') x $(nproc) cores"
 echo
@@ -90,6 +91,21 @@ if [ "$have_legs" = 1 ]; then
       --json "$j" >/dev/null 2>&1
     field "$j" "| positive_$n | %.3f | %.3f | $base | %.3f |" recall precision static_false_objects_per_scan
     progress "track positive_$n"
+  done
+  echo
+  echo "People @0.5 m, runtime options, leave-one-out leg models (docs/GRID.md, \"Only the people who move\"):"
+  echo
+  echo "| log | every person: recall / precision | moving >= 0.3 m/s: recall / precision |"
+  echo "|---|---|---|"
+  for row in "1 0.34,-1.02,5.28,0.53" "2 0.19,-0.62,5.28,0.66" "3 -0.06,-1.46,5.29,0.61" \
+             "4 0.20,-0.58,3.15,0.52" "6 -0.18,-0.57,5.19,0.79" "7 0.07,-0.49,5.29,0.74"; do
+    read -r n roi <<<"$row"
+    people=(--log "$legs/carmen_export/positive_$n.robotlaser1.log.gz" --gt "$legs/carmen_export/positive_$n.gt_legs.csv"
+            --roi "$roi" --match-radius 0.5 --gt-group 0.6 "${RT[@]}" --leg-model "$out/loo_$$/legs_without_positive_$n.lkleg")
+    "$b" track "${people[@]}" --json "$out/people_positive_$n.json" >/dev/null 2>&1
+    "$b" track "${people[@]}" --gt-min-speed 0.3 --gt-speed-link 0.5 --json "$out/moving_positive_$n.json" >/dev/null 2>&1
+    echo "| positive_$n | $(field "$out/people_positive_$n.json" "%.3f / %.3f" recall precision) | $(field "$out/moving_positive_$n.json" "%.3f / %.3f" recall precision) |"
+    progress "people positive_$n"
   done
 else
   echo "(skipped: no leg_tracker bags under $legs)"
