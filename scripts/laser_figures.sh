@@ -40,6 +40,9 @@ print(sys.argv[2] % tuple(doc.get(k, float("nan")) for k in sys.argv[3:]))
 PY
 }
 
+# A report section: its title, then a Markdown table's header row and rule.
+section() { printf '\n## %s\n\n%s\n%s\n' "$1" "$2" "$(sed 's/[^|]\+/---/g' <<<"$2")"; }
+
 logs=()
 for f in "$L"/freiburg_robotmapping_csail/csail.log "$L"/cmu_wean_hall/robotdata*.log \
          "$L"/radish_corrected_ple/*.log.gz "$L"/breezyslam_exp/exp*.dat; do
@@ -58,11 +61,7 @@ echo "# Issue 19's figures, $(date -u +%F), $(grep -m1 'model name' /proc/cpuinf
 echo
 echo "Runtime options: \`${RT[*]}\`. JSON documents: $out."
 
-echo
-echo "## 1. Moving objects per scan (goal: csail.log and robotdata1.log at most 0.3)"
-echo
-echo "| log | scans | objects / scan |"
-echo "|---|---|---|"
+section "1. Moving objects per scan (goal: csail.log and robotdata1.log at most 0.3)" "| log | scans | objects / scan |"
 [ ${#logs[@]} -gt 0 ] || echo "(skipped: no moving-robot logs under $L)"
 for f in "${logs[@]}"; do
   n=$(basename "$f"); j="$out/log_$n.json"
@@ -111,11 +110,7 @@ else
   echo "(skipped: no leg_tracker bags under $legs)"
 fi
 
-echo
-echo "## 3. Simulated scenarios (goal: precision and recall >= 0.95)"
-echo
-echo "| scenario | seed | precision | recall |"
-echo "|---|---|---|---|"
+section "3. Simulated scenarios (goal: precision and recall >= 0.95)" "| scenario | seed | precision | recall |"
 for s in "${scenarios[@]}"; do
   for seed in "${seeds[@]}"; do
     d="$out/sim_${s}_$seed"; j="$d.json"
@@ -126,11 +121,8 @@ for s in "${scenarios[@]}"; do
   done
 done
 
-echo
-echo "## 4. Walkers added to real logs, seeds ${walker_seeds[*]} pooled (people @0.5 m; the log's ghosts are false positives)"
-echo
-echo "| log | precision | recall | true / false positives, misses |"
-echo "|---|---|---|---|"
+section "4. Walkers added to real logs, seeds ${walker_seeds[*]} pooled (people @0.5 m; the log's ghosts are false positives)" \
+  "| log | precision | recall | true / false positives, misses |"
 [ ${#walker_logs[@]} -gt 0 ] || echo "(skipped: no CMU or BreezySLAM logs under $L)"
 for f in "${walker_logs[@]}"; do
   n=$(basename "$f"); n=${n%.*}
