@@ -1,7 +1,8 @@
 // Issue 19's goals that docs/GRID.md states as met ("Issue 19's lines with session 18's
 // defaults"), kept as tests of `lookout track` through its documented commands, so that
 // no later change to the laser pipeline's defaults undoes one of them unseen:
-// - the four simulated scenarios keep precision and recall >= 0.95 on the runtime grid;
+// - the four simulated scenarios keep precision and recall >= 0.95 on the runtime grid
+//   (TrackGoalsScenarioTest);
 // - buildings where almost nothing moves read at most 0.3 moving objects a scan;
 // - on the leg-labelled logs (static sensor), the leave-one-log-out leg models find at
 //   least 0.8 of the labelled legs at 0.3 m, at a precision no lower than the issue's
@@ -42,19 +43,23 @@ nlohmann::json Track(const std::string& args, const fs::path& dir, const std::st
 
 double Get(const nlohmann::json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : -1.0; }
 
-TEST(TrackGoalsTest, SimulatedScenariosKeepPrecisionAndRecallOnTheRuntimeGrid) {
-  const auto dir = testing::ScratchDir("scenarios");
-  for (const std::string s : {"static", "moving", "loop", "crowded"}) {
-    const auto out = dir / s;
-    const auto sim = testing::RunLookout("sim --scenario " + s + " --seed 1 --out " + Quoted(out));
-    ASSERT_EQ(sim.exit_code, 0) << sim.output;
-    const auto j = Track("--log " + Quoted(out / (s + ".robotlaser1.log.gz")) + " --gt " +
-                             Quoted(out / (s + ".gt.csv")) + kRuntime,
-                         dir, s);
-    EXPECT_GE(Get(j, "precision"), 0.95) << s << ": " << j.dump();
-    EXPECT_GE(Get(j, "recall"), 0.95) << s << ": " << j.dump();
-  }
+// One test a scenario, so that ctest runs them side by side.
+class TrackGoalsScenarioTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TrackGoalsScenarioTest, SimulatedScenarioKeepsPrecisionAndRecallOnTheRuntimeGrid) {
+  const std::string s = GetParam();
+  const auto dir = testing::ScratchDir(s);
+  const auto sim = testing::RunLookout("sim --scenario " + s + " --seed 1 --out " + Quoted(dir));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto j = Track("--log " + Quoted(dir / (s + ".robotlaser1.log.gz")) + " --gt " + Quoted(dir / (s + ".gt.csv")) +
+                           kRuntime,
+                       dir, s);
+  EXPECT_GE(Get(j, "precision"), 0.95) << s << ": " << j.dump();
+  EXPECT_GE(Get(j, "recall"), 0.95) << s << ": " << j.dump();
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, TrackGoalsScenarioTest, ::testing::Values("static", "moving", "loop", "crowded"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 // csail.log and CMU's robotdata2-5: buildings where almost nothing moves (before scan
 // matching and track evidence, 3.06 and 0.78-1.53 objects a scan). robotdata1.log is not
