@@ -18,10 +18,10 @@
 #include "common/image_file.h"
 #include "common/output_stream.h"
 #include "datasets/laser_ground_truth.h"
-#include "datasets/truth_speed.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
+#include "datasets/truth_speed.h"
 #include "detect/grid/grid_renderer.h"
 #include "detect/grid/leg_classifier.h"
 #include "detect/grid/laser_pipeline.h"
@@ -239,6 +239,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
     truth_speed.Validate();
     if (!(gt_min_speed >= 0) || !std::isfinite(gt_min_speed))
       throw std::invalid_argument("--gt-min-speed " + std::to_string(gt_min_speed) + ": must be >= 0 (0: every labelled object)");
+    if (gt_min_speed > 0 && gt_path.empty()) throw std::invalid_argument("--gt-min-speed needs --gt FILE (the labels to score)");
     ro.Validate();
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());

@@ -325,6 +325,9 @@ TEST(TrackCommandTest, OnlyPeopleMovingFastEnoughAreScoredWithGtMinSpeed) {
   EXPECT_NE(refused.output.find("legs.csv: --gt-min-speed:"), std::string::npos) << refused.output;
   EXPECT_NE(refused.output.find("'leg_index' numbers the labels of each scan"), std::string::npos) << refused.output;
   EXPECT_EQ(run("slow.csv", "--gt-min-speed -1", 2).first.exit_code, 2);
+  const auto no_labels = testing::RunLookout("track --log '" + (dir / "static.robotlaser1.log").string() + "' --gt-min-speed 0.3");
+  EXPECT_EQ(no_labels.exit_code, 2) << no_labels.output;
+  EXPECT_NE(no_labels.output.find("--gt-min-speed needs --gt FILE"), std::string::npos) << no_labels.output;
 }
 
 }  // namespace
