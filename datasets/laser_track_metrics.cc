@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -40,16 +39,13 @@ namespace {
 // quadratic pass is enough), each as its mean; a group is ignored when all its points are.
 void GroupMeans(std::vector<Eigen::Vector2d>* points, std::vector<char>* ignored, double distance) {
   const int n = static_cast<int>(points->size());
-  std::vector<int> group(n);
-  std::iota(group.begin(), group.end(), 0);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (((*points)[i] - (*points)[j]).norm() < distance) group[FindRoot(group, i)] = FindRoot(group, j);
+  const std::vector<int> group =
+      SingleLinkageRoots(n, [&](int i, int j) { return ((*points)[i] - (*points)[j]).norm() < distance; });
   std::vector<Eigen::Vector2d> sum(n, Eigen::Vector2d::Zero());
   std::vector<int> count(n, 0);
   std::vector<char> all_ignored(n, 1);
   for (int i = 0; i < n; ++i) {
-    const int r = FindRoot(group, i);
+    const int r = group[i];
     sum[r] += (*points)[i];
     ++count[r];
     if (!(*ignored)[i]) all_ignored[r] = 0;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -40,14 +39,11 @@ struct Sample {
 std::vector<Sample> Groups(double t, const std::vector<std::pair<Eigen::Vector2d, GroundTruthPoint*>>& labels,
                            double group_m) {
   const int n = static_cast<int>(labels.size());
-  std::vector<int> root(n);
-  std::iota(root.begin(), root.end(), 0);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if ((labels[i].first - labels[j].first).norm() < group_m) root[FindRoot(root, i)] = FindRoot(root, j);
+  const std::vector<int> root =
+      SingleLinkageRoots(n, [&](int i, int j) { return (labels[i].first - labels[j].first).norm() < group_m; });
   std::map<int, Sample> by_root;
   for (int i = 0; i < n; ++i) {
-    Sample& s = by_root.try_emplace(FindRoot(root, i), Sample{t, Eigen::Vector2d::Zero(), {}}).first->second;
+    Sample& s = by_root.try_emplace(root[i], Sample{t, Eigen::Vector2d::Zero(), {}}).first->second;
     s.p += labels[i].first;
     s.labels.push_back(labels[i].second);
   }
@@ -59,8 +55,9 @@ std::vector<Sample> Groups(double t, const std::vector<std::pair<Eigen::Vector2d
   return out;
 }
 
-// Objects made by linking each scan's groups to the previous labelled scan's: mutual
-// nearest neighbours within link_m (and at most window_s apart in time) continue one object.
+// Objects made by linking each scan's groups (never empty: only labelled scans) to the
+// previous labelled scan's: mutual nearest neighbours within link_m (and at most window_s
+// apart in time) continue one object.
 std::vector<std::vector<Sample>> Linked(std::vector<std::vector<Sample>> scans, double link_m, double window_s) {
   std::vector<std::vector<Sample>> objects;
   std::vector<int> previous_object;  // for each group of the previous scan
@@ -68,7 +65,7 @@ std::vector<std::vector<Sample>> Linked(std::vector<std::vector<Sample>> scans, 
   const std::vector<Sample>* previous = nullptr;
   for (auto& groups : scans) {
     std::vector<int> object(groups.size(), -1);
-    if (previous && !groups.empty() && groups[0].t - previous_t <= window_s && groups[0].t > previous_t) {
+    if (previous && groups[0].t - previous_t <= window_s && groups[0].t > previous_t) {
       const auto nearest = [](const Eigen::Vector2d& p, const std::vector<Sample>& in) {
         int best = -1;
         double d = std::numeric_limits<double>::infinity();
@@ -87,7 +84,7 @@ std::vector<std::vector<Sample>> Linked(std::vector<std::vector<Sample>> scans, 
       objects[object[i]].push_back(groups[i]);
     }
     previous_object = object;
-    previous_t = groups.empty() ? previous_t : groups[0].t;
+    previous_t = groups[0].t;
     previous = &groups;
   }
   return objects;

@@ -4,17 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
+
+#include "common/invalid_option.h"
 
 namespace lookout::grid {
 
 void ObjectEvidenceOptions::Validate() const {
-  auto bad = [](const char* field, double v, const char* why) {
-    std::ostringstream s;
-    s << "ObjectEvidenceOptions." << field << " = " << v << ": " << why;
-    throw std::invalid_argument(s.str());
-  };
+  auto bad = [](const char* field, double v, const char* why) { ThrowInvalidOption("ObjectEvidenceOptions", field, v, why); };
   if (!(merge_distance_m >= 0) || !std::isfinite(merge_distance_m)) bad("merge_distance_m", merge_distance_m, "must be >= 0");
   if (!(merge_max_extent_m > 0) || !std::isfinite(merge_max_extent_m))
     bad("merge_max_extent_m", merge_max_extent_m, "must be > 0");
