@@ -8,29 +8,67 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/shortest_number.h"
 
 namespace lookout::datasets {
 
+namespace {
+
+void AppendExact(std::string* out, double v) {
+  out->push_back(' ');
+  *out += ShortestText(v);
+}
+
+// The reader takes the increment as field_of_view / (n - 1). The product increment * (n - 1),
+// rounded, does not always divide back to the same double, so look a few ulps either side
+// for one that does (there is one for every increment tried in the tests).
+double FieldOfView(double increment, size_t n) {
+  if (n < 2) return 0.0;
+  const double steps = static_cast<double>(n - 1);
+  const double nominal = increment * steps;
+  double lo = nominal, hi = nominal;
+  for (int k = 0; k < 8; ++k) {
+    if (lo / steps == increment) return lo;
+    if (hi / steps == increment) return hi;
+    lo = std::nextafter(lo, -HUGE_VAL);
+    hi = std::nextafter(hi, HUGE_VAL);
+  }
+  return nominal;
+}
+
+}  // namespace
+
 std::string FormatRobotLaser1(const LaserScan& s, const std::string& host) {
   std::string out;
-  out.reserve(s.ranges.size() * 7 + 256);
-  char buf[256];
-  const double fov = s.angle_increment * (s.ranges.empty() ? 0 : s.ranges.size() - 1);
-  std::snprintf(buf, sizeof buf, "ROBOTLASER1 0 %.6f %.6f %.6f %.3f 0.01 0 %zu", s.start_angle, fov,
-                s.angle_increment, static_cast<double>(s.max_range), s.ranges.size());
-  out += buf;
+  out.reserve(s.ranges.size() * 7 + 320);
+  out += "ROBOTLASER1 0";
+  AppendExact(&out, s.start_angle);
+  AppendExact(&out, FieldOfView(s.angle_increment, s.ranges.size()));
+  AppendExact(&out, s.angle_increment);
+  AppendExact(&out, static_cast<double>(s.max_range));
+  out += " 0.01 0 " + std::to_string(s.ranges.size());
+  char buf[64];
   for (size_t i = 0; i < s.ranges.size(); ++i) {
     const BeamKind k = s.Kind(i);
-    const double r = k == BeamKind::kHit ? s.ranges[i]
-                     : k == BeamKind::kNoReturn ? s.max_range : 0.0;
-    std::snprintf(buf, sizeof buf, " %.3f", r);
+    if (k == BeamKind::kNoReturn) {
+      // Exactly the maximum range written above: a maximum range between two millimetres
+      // must not round a no-return below itself.
+      AppendExact(&out, static_cast<double>(s.max_range));
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, " %.3f", k == BeamKind::kHit ? static_cast<double>(s.ranges[i]) : 0.0);
     out += buf;
   }
-  std::snprintf(buf, sizeof buf,
-                " 0 %.4f %.4f %.6f %.4f %.4f %.6f 0 0 0 0 0 %.6f %s %.6f", s.laser_pose.x,
-                s.laser_pose.y, s.laser_pose.theta, s.robot_pose.x, s.robot_pose.y,
-                s.robot_pose.theta, s.timestamp, host.c_str(), s.timestamp);
-  out += buf;
+  out += " 0";
+  for (const Pose2D* p : {&s.laser_pose, &s.robot_pose}) {
+    AppendExact(&out, p->x);
+    AppendExact(&out, p->y);
+    AppendExact(&out, p->theta);
+  }
+  out += " 0 0 0 0 0";
+  AppendExact(&out, s.timestamp);
+  out += ' ' + host;
+  AppendExact(&out, s.timestamp);
   return out;
 }
 

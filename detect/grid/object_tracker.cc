@@ -3,16 +3,15 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <sstream>
 #include <stdexcept>
+
+#include "common/invalid_option.h"
 
 namespace lookout::grid {
 
 void ObjectTrackerOptions::Validate() const {
-  auto bad = [](const char* field, double v, const char* why) {
-    std::ostringstream s;
-    s << "object tracker: " << field << " = " << v << " " << why;
-    throw std::invalid_argument(s.str());
+  auto bad = [](const char* field, double v, const char* want) {
+    ThrowInvalidOption("ObjectTrackerOptions", field, v, want);
   };
   if (!(gate_m > 0)) bad("gate_m", gate_m, "must be > 0");
   if (!(gate_growth_m_per_s >= 0)) bad("gate_growth_m_per_s", gate_growth_m_per_s, "must be >= 0");

@@ -113,7 +113,8 @@ TEST(TrackGoalsTest, LeaveOneOutLegModelsFindEightInTenLabelledLegs) {
 }
 
 // robotdata4.log (CMU, 1-degree beams, raw odometry) with 4 walkers of seed 2 (a seed of
-// the walkers' report, docs/GRID.md "Walkers added to real logs"; there 0.79 / 0.78).
+// the walkers' report, docs/GRID.md "Walkers added to real logs"; there 0.81 / 0.77; one
+// seed's figure is good to about +-0.03, the same section).
 // The log's own ghosts count as false positives.
 TEST(TrackGoalsTest, WalkersAddedToARealLogAreFoundAsPeopleAmongItsGhosts) {
   LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata4.log");

@@ -136,7 +136,8 @@ TEST(ObjectTrackerTest, ValidateNamesTheField) {
     ObjectTracker t(o);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gate_m"), std::string::npos);
+    // The one form of every options struct's message (common/invalid_option.h).
+    EXPECT_STREQ(e.what(), "ObjectTrackerOptions.gate_m = -1: must be > 0");
   }
 }
 
