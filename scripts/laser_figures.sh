@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Every figure of issue 19's lines (docs/GRID.md, "Issue 19's lines with session 18's
 # defaults", and the walkers' table), measured again by the built `lookout`:
-#   1. moving objects per scan, runtime options, on every shared moving-robot log;
+#   1. moving objects per scan, runtime options, on every shared moving-robot log; on the
+#      CMU logs also the objects away from a person walking ahead (scripts/person_ahead.py);
 #   2. the leg-labelled logs with leave-one-log-out leg models (recall @0.3 m, precision;
 #      then people @0.5 m, every one and only those moving at 0.3 m/s or more);
 #   3. the four simulated scenarios, seed 1 and seeds 9-16 (precision, recall @0.5 m);
 #   4. walkers added to robotdata2-5, exp1 and exp2 (seeds 2-4 pooled, people @0.5 m);
 #   5. `lookout bench grid --resolution 0.03` (scans/s and the ratio to a bare ray-casting
 #      loop; run it on an otherwise idle machine).
-# About 10 minutes on 2 cores; not part of the tests (tests/tools/track_goals_test.cc
+# About 4 minutes on 2 cores; not part of the tests (tests/tools/track_goals_test.cc
 # keeps the goals that hold as tests). Prints a Markdown report; the JSON documents stay in
 # OUT_DIR.
 #   bash scripts/laser_figures.sh [BUILD_DIR] [OUT_DIR]
@@ -36,7 +37,7 @@ progress() {
 field() { python3 - "$@" <<'PY'
 import json, sys
 doc = json.load(open(sys.argv[1]))
-print(sys.argv[2] % tuple(doc.get(k, float("nan")) for k in sys.argv[3:]))
+print(sys.argv[2] % tuple("-" if doc.get(k, 0) is None else doc.get(k, float("nan")) for k in sys.argv[3:]))
 PY
 }
 
@@ -63,12 +64,25 @@ echo "Runtime options: \`${RT[*]}\`. JSON documents: $out."
 
 section "1. Moving objects per scan (goal: csail.log and robotdata1.log at most 0.3)" "| log | scans | objects / scan |"
 [ ${#logs[@]} -gt 0 ] || echo "(skipped: no moving-robot logs under $L)"
+cmu=()
 for f in "${logs[@]}"; do
   n=$(basename "$f"); j="$out/log_$n.json"
-  "$b" track --log "$f" "${RT[@]}" --json "$j" >/dev/null 2>"$out/log_$n.err"
+  extra=()
+  case "$f" in */cmu_wean_hall/*) extra=(--jsonl "$out/log_$n.jsonl"); cmu+=("$f") ;; esac
+  "$b" track --log "$f" "${RT[@]}" --json "$j" "${extra[@]}" >/dev/null 2>"$out/log_$n.err"
   field "$j" "| $n | %d | %.3f |" scans objects_per_scan
   progress "track $n"
 done
+if [ ${#cmu[@]} -gt 0 ]; then
+  section "1b. The CMU logs: the person ahead, found in the raw ranges (scripts/person_ahead.py; docs/GRID.md)" \
+    "| log | scans with a leg pair ahead | objects on the person / the rest, on those scans | with the person interpolated: scans, objects farther than 0.7 m a scan |"
+  for f in "${cmu[@]}"; do
+    n=$(basename "$f")
+    python3 scripts/person_ahead.py "$f" "$out/log_$n.jsonl" > "$out/person_$n.json"
+    field "$out/person_$n.json" "| $n | %s | %s / %s | %s, %s |" labelled_scans on_person_per_labelled_scan \
+      elsewhere_per_labelled_scan person_scans elsewhere_per_person_scan
+  done
+fi
 
 echo
 echo "## 2. Leg-labelled logs, leave-one-log-out leg models (goal: recall >= 0.8, precision >= today's)"

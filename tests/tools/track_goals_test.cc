@@ -3,7 +3,8 @@
 // no later change to the laser pipeline's defaults undoes one of them unseen:
 // - the four simulated scenarios keep precision and recall >= 0.95 on the runtime grid
 //   (TrackGoalsScenarioTest);
-// - buildings where almost nothing moves read at most 0.3 moving objects a scan;
+// - buildings where almost nothing moves read at most 0.3 moving objects a scan, and on
+//   robotdata1.log so do the objects away from the person walking ahead;
 // - on the leg-labelled logs (static sensor), the leave-one-log-out leg models find at
 //   least 0.8 of the labelled legs at 0.3 m, at a precision no lower than the issue's
 //   baseline;
@@ -16,7 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <filesystem>
+#include <utility>
 #include <string>
 
 #include "common/atomic_file.h"
@@ -77,6 +80,37 @@ TEST(TrackGoalsTest, BuildingsWhereLittleMovesReadFewMovingObjects) {
     EXPECT_GE(objects, 0.0) << log << ": " << j.dump();
     EXPECT_LE(objects, 0.3) << log;
   }
+}
+
+// robotdata1.log reads 1.17 objects a scan because a person walks ahead of the robot
+// (docs/GRID.md). scripts/person_ahead.py finds that person in the raw ranges alone (a leg
+// pair ahead) and counts the objects away from them: those must stay under the 0.3
+// a scan, and the person must be reported. The same finder sees a leg pair in fewer than
+// 1 % of robotdata3's scans, where nobody walks: it is no detector of any structure.
+TEST(TrackGoalsTest, Robotdata1ReadsFewObjectsAwayFromThePersonAhead) {
+  LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata1.log");
+  LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata3.log");
+  if (std::system("python3 -c '' 2>/dev/null") != 0) GTEST_SKIP() << "python3 missing (scripts/setup.sh)";
+  const auto dir = testing::ScratchDir("person");
+  const auto person = [&](const std::string& name) {
+    const fs::path log = testing::DataRoot() / "laser/cmu_wean_hall" / (name + ".log");
+    const fs::path jsonl = dir / (name + ".jsonl"), out = dir / (name + ".person.json");
+    const auto j = Track("--log " + Quoted(log) + kRuntime + " --jsonl " + Quoted(jsonl), dir, name);
+    const std::string cmd = "python3 " + Quoted(fs::path(LOOKOUT_SOURCE_DIR) / "scripts/person_ahead.py") + " " +
+                            Quoted(log) + " " + Quoted(jsonl) + " > " + Quoted(out);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return std::pair(j, fs::exists(out) ? nlohmann::json::parse(ReadFile(out)) : nlohmann::json::object());
+  };
+  const auto [track1, p1] = person("robotdata1");
+  EXPECT_GT(Get(track1, "objects_per_scan"), 0.8) << track1.dump();  // the person is reported ...
+  EXPECT_GE(Get(p1, "labelled_scans"), 300) << p1.dump();            // ... and seen in half the scans
+  EXPECT_GE(Get(p1, "on_person_per_labelled_scan"), 0.8) << p1.dump();
+  EXPECT_GE(Get(p1, "person_scans"), 500) << p1.dump();
+  EXPECT_GE(Get(p1, "elsewhere_per_person_scan"), 0.0) << p1.dump();
+  EXPECT_LE(Get(p1, "elsewhere_per_person_scan"), 0.3) << p1.dump();
+  const auto [track3, p3] = person("robotdata3");
+  EXPECT_GT(Get(p3, "scans"), 1000) << p3.dump();
+  EXPECT_LT(Get(p3, "labelled_scans"), 0.01 * Get(p3, "scans")) << p3.dump();
 }
 
 // The leg protocol of docs/GRID.md's real-log table: each positive_N log with the leg model
