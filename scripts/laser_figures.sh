@@ -3,6 +3,7 @@
 # defaults", and the walkers' table), measured again by the built `lookout`:
 #   1. moving objects per scan, runtime options, on every shared moving-robot log; on the
 #      CMU logs also the objects away from a person walking ahead (scripts/person_ahead.py);
+#      and how much csail's and robotdata1's figures move under a 0.1 mm pose jitter;
 #   2. the leg-labelled logs with leave-one-log-out leg models (recall @0.3 m, precision;
 #      then people @0.5 m, every one and only those moving at 0.3 m/s or more);
 #   3. the four simulated scenarios, seed 1 and seeds 9-16 (precision, recall @0.5 m);
@@ -56,7 +57,9 @@ for f in "$L"/cmu_wean_hall/robotdata{2,3,4,5}.log "$L"/breezyslam_exp/exp{1,2}.
 scenarios=(static moving loop crowded)
 seeds=(1 9 10 11 12 13 14 15 16)
 walker_seeds=(2 3 4)
-steps_total=$(( ${#logs[@]} + have_legs * 13 + ${#scenarios[@]} * ${#seeds[@]} + ${#walker_logs[@]} * ${#walker_seeds[@]} + 1 ))
+jitter_seeds=(1 2 3 4 5 6 7 8)
+have_jitter=0; [ -f "$L/freiburg_robotmapping_csail/csail.log" ] && [ -f "$L/cmu_wean_hall/robotdata1.log" ] && have_jitter=1
+steps_total=$(( ${#logs[@]} + have_jitter * ${#jitter_seeds[@]} + have_legs * 13 + ${#scenarios[@]} * ${#seeds[@]} + ${#walker_logs[@]} * ${#walker_seeds[@]} + 1 ))
 
 echo "# Issue 19's figures, $(date -u +%F), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //') x $(nproc) cores"
 echo
@@ -82,6 +85,31 @@ if [ ${#cmu[@]} -gt 0 ]; then
     field "$out/person_$n.json" "| $n | %s | %s / %s | %s, %s |" labelled_scans on_person_per_labelled_scan \
       elsewhere_per_labelled_scan person_scans elsewhere_per_person_scan
   done
+fi
+
+csail="$L/freiburg_robotmapping_csail/csail.log" rd1="$L/cmu_wean_hall/robotdata1.log"
+if [ -f "$csail" ] && [ -f "$rd1" ]; then
+  section "1c. How much the goal's figures move when nothing that matters changes: poses jittered by up to 0.1 mm and 0.0001 deg (\`--pose-jitter 0.0001 --heading-jitter 0.0001\`), seeds ${jitter_seeds[*]}" \
+    "| figure | unjittered | lowest | highest | seeds over 0.3 |"
+  for seed in "${jitter_seeds[@]}"; do
+    J=(--pose-jitter 0.0001 --heading-jitter 0.0001 --jitter-seed "$seed")
+    "$b" track --log "$csail" "${RT[@]}" "${J[@]}" --json "$out/jitter_csail_$seed.json" >/dev/null 2>&1
+    "$b" track --log "$rd1" "${RT[@]}" "${J[@]}" --json "$out/jitter_rd1_$seed.json" --jsonl "$out/jitter_rd1_$seed.jsonl" >/dev/null 2>&1
+    python3 scripts/person_ahead.py "$rd1" "$out/jitter_rd1_$seed.jsonl" > "$out/jitter_rd1_person_$seed.json"
+    progress "jitter seed $seed"
+  done
+  python3 - "$out" "${jitter_seeds[@]}" <<'PY'
+import json, sys
+out, seeds = sys.argv[1], sys.argv[2:]
+def get(f, k): return json.load(open(f))[k]
+rows = [("csail.log, objects / scan", out + "/log_csail.log.json", "objects_per_scan", out + "/jitter_csail_%s.json", "objects_per_scan"),
+        ("robotdata1.log, objects / scan", out + "/log_robotdata1.log.json", "objects_per_scan", out + "/jitter_rd1_%s.json", "objects_per_scan"),
+        ("robotdata1.log, objects farther than 0.7 m from the person ahead / scan", out + "/person_robotdata1.log.json",
+         "elsewhere_per_person_scan", out + "/jitter_rd1_person_%s.json", "elsewhere_per_person_scan")]
+for name, f0, k0, fj, kj in rows:
+    v = [get(fj % s, kj) for s in seeds]
+    print("| %s | %.3f | %.3f | %.3f | %d of %d |" % (name, get(f0, k0), min(v), max(v), sum(x > 0.3 for x in v), len(v)))
+PY
 fi
 
 echo

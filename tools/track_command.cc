@@ -21,6 +21,7 @@
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
 #include "datasets/laser_track_metrics.h"
+#include "datasets/pose_jitter.h"
 #include "datasets/truth_speed.h"
 #include "detect/grid/grid_renderer.h"
 #include "detect/grid/leg_classifier.h"
@@ -75,6 +76,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   bool estimate_self_mask = false;
   double render_size = 20.0, render_mpp = 0.04, static_radius = 0.15;
   double gt_min_speed = 0.0;  // 0: every labelled object is scored
+  ds::PoseJitterOptions jitter;
+  double heading_jitter_deg = 0.0;
   ds::TruthSpeedOptions truth_speed;
   po::options_description opts("options");
   opts.add_options()
@@ -97,6 +100,9 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       ("gt-min-speed", lookout::tools::Defaulted(&gt_min_speed), "score only labelled objects moving at least this fast (the CSV's speed_mps, else estimated from each id's labels over --gt-speed-window); objects on slower ones count neither way [m/s] (0: every one)")
       ("gt-speed-window", lookout::tools::Defaulted(&truth_speed.window_s), "--gt-min-speed without a speed_mps column: a label's speed is its id's net travel over this window [s]")
       ("gt-speed-link", lookout::tools::Defaulted(&truth_speed.link_m), "--gt-min-speed with ids that do not persist (leg_index): a scan's labels (grouped by --gt-group) continue the previous scan's nearest within this distance, each the other's nearest [m] (0: off)")
+      ("pose-jitter", lookout::tools::Defaulted(&jitter.xy_m), "move each scan's poses by a seeded offset up to this along x and y, to see how much the figures move when nothing that matters changes [m] (0: off; docs/GRID.md)")
+      ("heading-jitter", lookout::tools::Defaulted(&heading_jitter_deg), "... and its heading up to this [deg] (0: off)")
+      ("jitter-seed", lookout::tools::Defaulted(&jitter.seed), "--pose-jitter / --heading-jitter: the offsets' seed")
       ("static-radius", lookout::tools::Defaulted(&static_radius), "an object this close to static structure counts as false [m]")
       ("self-box", po::value(&self_box_texts)->composing(), "x0,y0,x1,y1: the robot's own body in the laser frame (x ahead, y left); returns inside are dropped before the grid (repeat for more boxes) [m]")
       ("mount-deg", po::value(&mount_text), "x,y,theta: laser mount in the robot frame for FLASER logs and ROS bags (a bag's tf otherwise) [m, m, deg]")
@@ -241,6 +247,8 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       throw std::invalid_argument("--gt-min-speed " + std::to_string(gt_min_speed) + ": must be >= 0 (0: every labelled object)");
     if (gt_min_speed > 0 && gt_path.empty()) throw std::invalid_argument("--gt-min-speed needs --gt FILE (the labels to score)");
     ro.Validate();
+    jitter.heading_rad = heading_jitter_deg * std::numbers::pi / 180;
+    jitter.Validate();
   } catch (const std::invalid_argument& e) {
     throw lookout::tools::UsageError(e.what());
   }
@@ -249,6 +257,7 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   std::cerr << log_path << ": " << log.report.Summary() << "\n";
   for (const auto& p : log.report.problems) std::cerr << "  " << p << "\n";
   if (log.scans.empty()) throw std::runtime_error(log_path + ": no usable scans");
+  ds::JitterPoses(&log.scans, jitter);
   if (!origin_text.empty()) {
     const auto v = ParseList("origin", origin_text, 2);
     g.origin_x_m = v[0];
@@ -502,6 +511,11 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
   for (const auto& b : self_filter.boxes) j["options"]["self_boxes"].push_back({b.x_min, b.y_min, b.x_max, b.y_max});
   if (score.roi) j["roi"] = {(*score.roi)[0], (*score.roi)[1], (*score.roi)[2], (*score.roi)[3]};
   if (score.max_range_m > 0) j["max_range_m"] = score.max_range_m;
+  if (jitter.xy_m > 0 || jitter.heading_rad > 0) {
+    j["pose_jitter_m"] = jitter.xy_m;
+    j["heading_jitter_deg"] = heading_jitter_deg;
+    j["jitter_seed"] = jitter.seed;
+  }
   if (score.group_truths_m > 0) j["gt_group_m"] = score.group_truths_m;
   if (!json_path.empty()) lookout::WriteOutput(json_path, j.dump(2) + "\n");
   return 0;

@@ -330,5 +330,53 @@ TEST(TrackCommandTest, OnlyPeopleMovingFastEnoughAreScoredWithGtMinSpeed) {
   EXPECT_NE(no_labels.output.find("--gt-min-speed needs --gt FILE"), std::string::npos) << no_labels.output;
 }
 
+// --pose-jitter / --heading-jitter: the same log with each scan's poses moved by a seeded
+// sub-millimetre offset. The figures move a little and not at all without it; the JSON says
+// which jitter it was; a bound out of range is a usage error naming it.
+TEST(TrackCommandTest, PoseJitterMeasuresTheSameLogOverAgainSlightlyMoved) {
+  const auto dir = testing::ScratchDir("jitter");
+  // The static scenario: a static sensor is never scan-matched, so the poses that reach the
+  // grid are the jittered ones, as they are.
+  const auto sim = testing::RunLookout("sim --scenario static --duration 10 --plain --out '" + dir.string() + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto run = [&](const std::string& flags, int want_exit = 0) {
+    const auto json = dir / "track.json", jsonl = dir / "track.jsonl";
+    std::filesystem::remove(json);
+    const auto r = testing::RunLookout("track --log '" + (dir / "static.robotlaser1.log").string() + "' --gt '" +
+                                       (dir / "static.gt.csv").string() + "' --json '" + json.string() + "' --jsonl '" +
+                                       jsonl.string() + "' --max-range 15 --resolution 0.03 --neighbour-radius 1 --track-gate 0.25 " + flags);
+    EXPECT_EQ(r.exit_code, want_exit) << r.output;
+    if (want_exit != 0) return std::make_tuple(r, nlohmann::json(), std::vector<nlohmann::json>());
+    return std::make_tuple(r, nlohmann::json::parse(ReadFile(json)), Lines(jsonl));
+  };
+  const auto [r0, plain, plain_lines] = run("");
+  const auto [r1, zero, zero_lines] = run("--pose-jitter 0 --heading-jitter 0 --jitter-seed 5");
+  EXPECT_EQ(zero["true_positives"], plain["true_positives"]);
+  EXPECT_EQ(zero["false_positives"], plain["false_positives"]);
+  EXPECT_FALSE(zero.contains("pose_jitter_m"));
+  const auto [r2, a, a_lines] = run("--pose-jitter 0.0001 --heading-jitter 0.0001 --jitter-seed 5");
+  const auto [r3, b, b_lines] = run("--pose-jitter 0.0001 --heading-jitter 0.0001 --jitter-seed 5");
+  EXPECT_EQ(a["pose_jitter_m"].get<double>(), 0.0001);
+  EXPECT_EQ(a["heading_jitter_deg"].get<double>(), 0.0001);
+  EXPECT_EQ(a["jitter_seed"].get<int64_t>(), 5);
+  EXPECT_EQ(a["true_positives"], b["true_positives"]);  // a seed is one log
+  ASSERT_EQ(a_lines.size(), plain_lines.size());
+  double largest = 0;
+  int moved = 0;
+  for (size_t k = 0; k < a_lines.size(); ++k) {
+    const double d = std::hypot(a_lines[k]["laser"][0].get<double>() - plain_lines[k]["laser"][0].get<double>(),
+                                a_lines[k]["laser"][1].get<double>() - plain_lines[k]["laser"][1].get<double>());
+    largest = std::max(largest, d);
+    moved += d > 0;
+  }
+  // Every laser pose moved, by at most sqrt(2) x 0.1 mm.
+  EXPECT_EQ(moved, static_cast<int>(a_lines.size()));
+  EXPECT_LE(largest, 1.5e-4);
+  EXPECT_NEAR(a["precision"].get<double>(), plain["precision"].get<double>(), 0.05);
+  EXPECT_NEAR(a["recall"].get<double>(), plain["recall"].get<double>(), 0.05);
+  const auto [bad, unused1, unused2] = run("--pose-jitter 2", 2);
+  EXPECT_NE(bad.output.find("PoseJitterOptions.xy_m = 2"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace lookout

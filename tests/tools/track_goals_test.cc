@@ -84,9 +84,12 @@ TEST(TrackGoalsTest, BuildingsWhereLittleMovesReadFewMovingObjects) {
 
 // robotdata1.log reads 1.17 objects a scan because a person walks ahead of the robot
 // (docs/GRID.md). scripts/person_ahead.py finds that person in the raw ranges alone (a leg
-// pair ahead) and counts the objects away from them: those must stay under the 0.3
-// a scan, and the person must be reported. The same finder sees a leg pair in fewer than
-// 1 % of robotdata3's scans, where nobody walks: it is no detector of any structure.
+// pair ahead) and counts the objects away from them: 0.262 a scan, against 1.781 for the
+// bare grid. That figure moves between 0.236 and 0.326 when the poses are jittered by
+// 0.1 mm (track --pose-jitter, seeds 1-8), so the bound here is 0.35: it catches the ghosts
+// coming back, not the jitter. The person must be reported, and the same finder sees a leg
+// pair in fewer than 1 % of robotdata3's scans, where nobody walks: it is no detector of
+// any structure.
 TEST(TrackGoalsTest, Robotdata1ReadsFewObjectsAwayFromThePersonAhead) {
   LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata1.log");
   LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata3.log");
@@ -107,7 +110,7 @@ TEST(TrackGoalsTest, Robotdata1ReadsFewObjectsAwayFromThePersonAhead) {
   EXPECT_GE(Get(p1, "on_person_per_labelled_scan"), 0.8) << p1.dump();
   EXPECT_GE(Get(p1, "person_scans"), 500) << p1.dump();
   EXPECT_GE(Get(p1, "elsewhere_per_person_scan"), 0.0) << p1.dump();
-  EXPECT_LE(Get(p1, "elsewhere_per_person_scan"), 0.3) << p1.dump();
+  EXPECT_LE(Get(p1, "elsewhere_per_person_scan"), 0.35) << p1.dump();
   const auto [track3, p3] = person("robotdata3");
   EXPECT_GT(Get(p3, "scans"), 1000) << p3.dump();
   EXPECT_LT(Get(p3, "labelled_scans"), 0.01 * Get(p3, "scans")) << p3.dump();
