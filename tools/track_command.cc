@@ -17,6 +17,7 @@
 #include "common/atomic_file.h"
 #include "common/image_file.h"
 #include "common/output_stream.h"
+#include "common/shortest_number.h"
 #include "datasets/laser_ground_truth.h"
 #include "datasets/laser_log_reader.h"
 #include "datasets/laser_static_map.h"
@@ -247,6 +248,10 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       throw std::invalid_argument("--gt-min-speed " + std::to_string(gt_min_speed) + ": must be >= 0 (0: every labelled object)");
     if (gt_min_speed > 0 && gt_path.empty()) throw std::invalid_argument("--gt-min-speed needs --gt FILE (the labels to score)");
     ro.Validate();
+    // In the user's unit: PoseJitterOptions bounds the heading at 0.1 rad.
+    if (!(heading_jitter_deg >= 0 && heading_jitter_deg <= 0.1 * 180 / std::numbers::pi))
+      throw std::invalid_argument("--heading-jitter " + lookout::ShortestText(heading_jitter_deg) +
+                                  ": must lie in [0, 5.73] deg");
     jitter.heading_rad = heading_jitter_deg * std::numbers::pi / 180;
     jitter.Validate();
   } catch (const std::invalid_argument& e) {

@@ -376,6 +376,8 @@ TEST(TrackCommandTest, PoseJitterMeasuresTheSameLogOverAgainSlightlyMoved) {
   EXPECT_NEAR(a["recall"].get<double>(), plain["recall"].get<double>(), 0.05);
   const auto [bad, unused1, unused2] = run("--pose-jitter 2", 2);
   EXPECT_NE(bad.output.find("PoseJitterOptions.xy_m = 2"), std::string::npos) << bad.output;
+  const auto [bad_heading, unused3, unused4] = run("--heading-jitter 10", 2);
+  EXPECT_NE(bad_heading.output.find("--heading-jitter 10"), std::string::npos) << bad_heading.output;
 }
 
 }  // namespace
