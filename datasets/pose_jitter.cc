@@ -8,9 +8,9 @@
 namespace lookout::datasets {
 
 void PoseJitterOptions::Validate() const {
-  if (!(std::isfinite(xy_m) && xy_m >= 0 && xy_m <= 1.0))
+  if (!(std::isfinite(xy_m) && xy_m >= 0 && xy_m <= kMaxXyM))
     ThrowInvalidOption("PoseJitterOptions", "xy_m", xy_m, "must lie in [0, 1] m");
-  if (!(std::isfinite(heading_rad) && heading_rad >= 0 && heading_rad <= 0.1))
+  if (!(std::isfinite(heading_rad) && heading_rad >= 0 && heading_rad <= kMaxHeadingRad))
     ThrowInvalidOption("PoseJitterOptions", "heading_rad", heading_rad, "must lie in [0, 0.1] rad");
 }
 

@@ -22,11 +22,13 @@
 namespace lookout::datasets {
 
 struct PoseJitterOptions {
+  // The largest bounds Validate accepts: a jitter, not a new trajectory.
+  static constexpr double kMaxXyM = 1.0, kMaxHeadingRad = 0.1;
   double xy_m = 0.0;         // largest offset along x and along y [m]
   double heading_rad = 0.0;  // largest heading offset [rad]
   uint32_t seed = 1;
   // Throws std::invalid_argument naming the field: bounds must be finite, >= 0, and at most
-  // 1 m / 0.1 rad (a jitter, not a new trajectory).
+  // kMaxXyM / kMaxHeadingRad.
   void Validate() const;
 };
 

@@ -58,7 +58,8 @@ scenarios=(static moving loop crowded)
 seeds=(1 9 10 11 12 13 14 15 16)
 walker_seeds=(2 3 4)
 jitter_seeds=(1 2 3 4 5 6 7 8)
-have_jitter=0; [ -f "$L/freiburg_robotmapping_csail/csail.log" ] && [ -f "$L/cmu_wean_hall/robotdata1.log" ] && have_jitter=1
+csail="$L/freiburg_robotmapping_csail/csail.log" rd1="$L/cmu_wean_hall/robotdata1.log"
+have_jitter=0; [ -f "$csail" ] && [ -f "$rd1" ] && have_jitter=1
 steps_total=$(( ${#logs[@]} + have_jitter * ${#jitter_seeds[@]} + have_legs * 13 + ${#scenarios[@]} * ${#seeds[@]} + ${#walker_logs[@]} * ${#walker_seeds[@]} + 1 ))
 
 echo "# Issue 19's figures, $(date -u +%F), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //') x $(nproc) cores"
@@ -87,8 +88,7 @@ if [ ${#cmu[@]} -gt 0 ]; then
   done
 fi
 
-csail="$L/freiburg_robotmapping_csail/csail.log" rd1="$L/cmu_wean_hall/robotdata1.log"
-if [ -f "$csail" ] && [ -f "$rd1" ]; then
+if [ "$have_jitter" = 1 ]; then
   section "1c. How much the goal's figures move when nothing that matters changes: poses jittered by up to 0.1 mm and 0.0001 deg (\`--pose-jitter 0.0001 --heading-jitter 0.0001\`), seeds ${jitter_seeds[*]}" \
     "| figure | unjittered | lowest | highest | seeds over 0.3 |"
   for seed in "${jitter_seeds[@]}"; do

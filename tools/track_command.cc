@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -248,10 +249,13 @@ LOOKOUT_COMMAND(Track, "track", "replay a laser log: moving objects, metrics, re
       throw std::invalid_argument("--gt-min-speed " + std::to_string(gt_min_speed) + ": must be >= 0 (0: every labelled object)");
     if (gt_min_speed > 0 && gt_path.empty()) throw std::invalid_argument("--gt-min-speed needs --gt FILE (the labels to score)");
     ro.Validate();
-    // In the user's unit: PoseJitterOptions bounds the heading at 0.1 rad.
-    if (!(heading_jitter_deg >= 0 && heading_jitter_deg <= 0.1 * 180 / std::numbers::pi))
-      throw std::invalid_argument("--heading-jitter " + lookout::ShortestText(heading_jitter_deg) +
-                                  ": must lie in [0, 5.73] deg");
+    // In the user's unit, PoseJitterOptions's own bound.
+    const double max_heading_deg = ds::PoseJitterOptions::kMaxHeadingRad * 180 / std::numbers::pi;
+    if (!(heading_jitter_deg >= 0 && heading_jitter_deg <= max_heading_deg)) {
+      char want[64];
+      std::snprintf(want, sizeof want, ": must lie in [0, %.2f] deg", max_heading_deg);
+      throw std::invalid_argument("--heading-jitter " + lookout::ShortestText(heading_jitter_deg) + want);
+    }
     jitter.heading_rad = heading_jitter_deg * std::numbers::pi / 180;
     jitter.Validate();
   } catch (const std::invalid_argument& e) {

@@ -19,8 +19,8 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "common/atomic_file.h"
 #include "tests/test_support.h"
