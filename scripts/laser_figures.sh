@@ -25,6 +25,9 @@ L="$data/laser"
 [ -x "$b" ] || { echo "laser_figures: no lookout program at $b (build first: bash scripts/setup.sh --build)" >&2; exit 2; }
 mkdir -p "$out"
 RT=(--max-range 15 --resolution 0.03 --neighbour-radius 1 --track-gate 0.25)
+# Scores each object with the shipped leg model (person_score in --jsonl) and reports the
+# detector's objects unchanged (--no-legs).
+SCORED=(--leg-model models/legs_v1.lkleg --no-legs)
 
 # Progress on stderr: step k of n, elapsed and an estimate of what is left.
 steps_total=0 steps_done=0 t0=$(date +%s)
@@ -72,19 +75,20 @@ cmu=()
 for f in "${logs[@]}"; do
   n=$(basename "$f"); j="$out/log_$n.json"
   extra=()
-  case "$f" in */cmu_wean_hall/*) extra=(--jsonl "$out/log_$n.jsonl"); cmu+=("$f") ;; esac
+  # The CMU logs' objects are also scored by the leg model; --no-legs leaves them as they are.
+  case "$f" in */cmu_wean_hall/*) extra=(--jsonl "$out/log_$n.jsonl" "${SCORED[@]}"); cmu+=("$f") ;; esac
   "$b" track --log "$f" "${RT[@]}" --json "$j" "${extra[@]}" >/dev/null 2>"$out/log_$n.err"
   field "$j" "| $n | %d | %.3f |" scans objects_per_scan
   progress "track $n"
 done
 if [ ${#cmu[@]} -gt 0 ]; then
   section "1b. The CMU logs: the person ahead, found in the raw ranges (scripts/person_ahead.py; docs/GRID.md)" \
-    "| log | scans with a leg pair ahead | objects on the person / the rest, on those scans | with the person interpolated: scans, objects farther than 0.7 m a scan |"
+    "| log | scans with a leg pair ahead | objects on the person / the rest, on those scans | with the person interpolated: scans, objects farther than 0.7 m a scan | of those, person-like (leg model) |"
   for f in "${cmu[@]}"; do
     n=$(basename "$f")
     python3 scripts/person_ahead.py "$f" "$out/log_$n.jsonl" > "$out/person_$n.json"
-    field "$out/person_$n.json" "| $n | %s | %s / %s | %s, %s |" labelled_scans on_person_per_labelled_scan \
-      elsewhere_per_labelled_scan person_scans elsewhere_per_person_scan
+    field "$out/person_$n.json" "| $n | %s | %s / %s | %s, %s | %s |" labelled_scans on_person_per_labelled_scan \
+      elsewhere_per_labelled_scan person_scans elsewhere_per_person_scan elsewhere_person_like_per_person_scan
   done
 fi
 
@@ -94,18 +98,24 @@ if [ "$have_jitter" = 1 ]; then
   for seed in "${jitter_seeds[@]}"; do
     J=(--pose-jitter 0.0001 --heading-jitter 0.0001 --jitter-seed "$seed")
     "$b" track --log "$csail" "${RT[@]}" "${J[@]}" --json "$out/jitter_csail_$seed.json" >/dev/null 2>&1
-    "$b" track --log "$rd1" "${RT[@]}" "${J[@]}" --json "$out/jitter_rd1_$seed.json" --jsonl "$out/jitter_rd1_$seed.jsonl" >/dev/null 2>&1
+    "$b" track --log "$rd1" "${RT[@]}" "${J[@]}" --json "$out/jitter_rd1_$seed.json" --jsonl "$out/jitter_rd1_$seed.jsonl" "${SCORED[@]}" >/dev/null 2>&1
     python3 scripts/person_ahead.py "$rd1" "$out/jitter_rd1_$seed.jsonl" > "$out/jitter_rd1_person_$seed.json"
     progress "jitter seed $seed"
   done
   python3 - "$out" "${jitter_seeds[@]}" <<'PY'
 import json, sys
 out, seeds = sys.argv[1], sys.argv[2:]
-def get(f, k): return json.load(open(f))[k]
+def get(f, k):
+    d = json.load(open(f))
+    if k == "ghosts":  # away from the person ahead and person-like to no one
+        return d["elsewhere_per_person_scan"] - d["elsewhere_person_like_per_person_scan"]
+    return d[k]
 rows = [("csail.log, objects / scan", out + "/log_csail.log.json", "objects_per_scan", out + "/jitter_csail_%s.json", "objects_per_scan"),
         ("robotdata1.log, objects / scan", out + "/log_robotdata1.log.json", "objects_per_scan", out + "/jitter_rd1_%s.json", "objects_per_scan"),
         ("robotdata1.log, objects farther than 0.7 m from the person ahead / scan", out + "/person_robotdata1.log.json",
-         "elsewhere_per_person_scan", out + "/jitter_rd1_person_%s.json", "elsewhere_per_person_scan")]
+         "elsewhere_per_person_scan", out + "/jitter_rd1_person_%s.json", "elsewhere_per_person_scan"),
+        ("robotdata1.log, of those the ones the leg model scores as no one / scan", out + "/person_robotdata1.log.json",
+         "ghosts", out + "/jitter_rd1_person_%s.json", "ghosts")]
 for name, f0, k0, fj, kj in rows:
     v = [get(fj % s, kj) for s in seeds]
     print("| %s | %.3f | %.3f | %.3f | %d of %d |" % (name, get(f0, k0), min(v), max(v), sum(x > 0.3 for x in v), len(v)))

@@ -22,6 +22,10 @@ Prints one JSON object:
   person_scans                  labelled scans and interpolated ones
   elsewhere_per_person_scan     objects farther than --radius + 0.2 m (half a stride)
                                 from the person's place on those scans
+  elsewhere_person_like_per_person_scan
+                                those of them whose leg-model score reaches --threshold
+                                (`track --leg-model`: other people passing); null when
+                                the JSONL carries no scores
   objects_per_scan              every object, every scan (track's figure)
 Exit status 2 on bad input, naming the file and line.
 """
@@ -99,11 +103,13 @@ def main():
     ap.add_argument("jsonl")
     ap.add_argument("--radius", type=float, default=0.5, help="an object this close to a leg is on the person [m]")
     ap.add_argument("--gap", type=int, default=10, help="interpolate the person over at most this many scans [scans]")
+    ap.add_argument("--threshold", type=float, default=0.0,
+                    help="an object whose person_score reaches this is person-like (the model's decision threshold)")
     a = ap.parse_args()
     if not a.radius > 0 or a.gap < 1:
         fail("--radius must be > 0 and --gap >= 1")
     scans = read_cmu(a.log)
-    docs = []
+    docs, scores = [], {}
     try:
         f = open(a.jsonl)
     except OSError as e:
@@ -113,6 +119,7 @@ def main():
             try:
                 d = json.loads(line)
                 docs.append((d["scan"], d["laser"], [(o["x"], o["y"]) for o in d["objects"]]))
+                scores[d["scan"]] = [o.get("person_score") for o in d["objects"]]
             except (ValueError, KeyError, TypeError) as e:
                 fail("%s:%d: not a track --jsonl line (%s)" % (a.jsonl, n, e))
     if not docs:
@@ -139,7 +146,8 @@ def main():
                 else:
                     off += 1
     labelled = sorted(place)
-    person_scans = away = 0
+    person_scans = away = away_person_like = 0
+    scored = any(v is not None for vs in scores.values() for v in vs)
     for k, _, objects in docs:
         p = place.get(k)
         if p is None:
@@ -152,7 +160,9 @@ def main():
         if p is None:
             continue
         person_scans += 1
-        away += sum(1 for o in objects if math.dist(o, p) > a.radius + 0.2)
+        far = [i for i, o in enumerate(objects) if math.dist(o, p) > a.radius + 0.2]
+        away += len(far)
+        away_person_like += sum(1 for i in far if scores[k][i] is not None and scores[k][i] >= a.threshold)
     n = len(world_legs)
     print(json.dumps({
         "scans": len(docs),
@@ -161,6 +171,8 @@ def main():
         "elsewhere_per_labelled_scan": round(off / n, 3) if n else None,
         "person_scans": person_scans,
         "elsewhere_per_person_scan": round(away / person_scans, 3) if person_scans else None,
+        "elsewhere_person_like_per_person_scan":
+            round(away_person_like / person_scans, 3) if person_scans and scored else None,
         "objects_per_scan": round(sum(len(o) for _, _, o in docs) / len(docs), 3),
     }))
 

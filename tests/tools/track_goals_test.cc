@@ -44,7 +44,9 @@ nlohmann::json Track(const std::string& args, const fs::path& dir, const std::st
   return nlohmann::json::parse(ReadFile(json));
 }
 
-double Get(const nlohmann::json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : -1.0; }
+double Get(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1.0;
+}
 
 // One test a scenario, so that ctest runs them side by side.
 class TrackGoalsScenarioTest : public ::testing::TestWithParam<std::string> {};
@@ -95,10 +97,12 @@ TEST(TrackGoalsTest, Robotdata1ReadsFewObjectsAwayFromThePersonAhead) {
   LOOKOUT_REQUIRE_DATA("laser/cmu_wean_hall/robotdata3.log");
   if (std::system("python3 -c '' 2>/dev/null") != 0) GTEST_SKIP() << "python3 missing (scripts/setup.sh)";
   const auto dir = testing::ScratchDir("person");
+  // --leg-model with --no-legs scores the objects and leaves them as they are.
+  const std::string scored = " --leg-model " + Quoted(fs::path(LOOKOUT_SOURCE_DIR) / "models/legs_v1.lkleg") + " --no-legs";
   const auto person = [&](const std::string& name) {
     const fs::path log = testing::DataRoot() / "laser/cmu_wean_hall" / (name + ".log");
     const fs::path jsonl = dir / (name + ".jsonl"), out = dir / (name + ".person.json");
-    const auto j = Track("--log " + Quoted(log) + kRuntime + " --jsonl " + Quoted(jsonl), dir, name);
+    const auto j = Track("--log " + Quoted(log) + kRuntime + scored + " --jsonl " + Quoted(jsonl), dir, name);
     const std::string cmd = "python3 " + Quoted(fs::path(LOOKOUT_SOURCE_DIR) / "scripts/person_ahead.py") + " " +
                             Quoted(log) + " " + Quoted(jsonl) + " > " + Quoted(out);
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -111,6 +115,12 @@ TEST(TrackGoalsTest, Robotdata1ReadsFewObjectsAwayFromThePersonAhead) {
   EXPECT_GE(Get(p1, "person_scans"), 500) << p1.dump();
   EXPECT_GE(Get(p1, "elsewhere_per_person_scan"), 0.0) << p1.dump();
   EXPECT_LE(Get(p1, "elsewhere_per_person_scan"), 0.35) << p1.dump();
+  // About half of those look like people too (others walking past, scored by the leg
+  // model); what looks like no one, the ghosts proper, reads 0.134 (0.125-0.206 jittered),
+  // so 0.25 is the bound, below the 0.3.
+  const double person_like = Get(p1, "elsewhere_person_like_per_person_scan");
+  EXPECT_GT(person_like, 0.05) << p1.dump();
+  EXPECT_LE(Get(p1, "elsewhere_per_person_scan") - person_like, 0.25) << p1.dump();
   const auto [track3, p3] = person("robotdata3");
   EXPECT_GT(Get(p3, "scans"), 1000) << p3.dump();
   EXPECT_LT(Get(p3, "labelled_scans"), 0.01 * Get(p3, "scans")) << p3.dump();
