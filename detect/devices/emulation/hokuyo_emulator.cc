@@ -76,10 +76,7 @@ double HokuyoEmulator::Now() const {
       .count();
 }
 
-std::string HokuyoEmulator::slave_path() const {
-  std::lock_guard lock(mu_);
-  return pty_.slave_path;
-}
+std::string HokuyoEmulator::slave_path() const { return port_.slave_path(); }
 bool HokuyoEmulator::laser_on() const {
   std::lock_guard lock(mu_);
   return laser_on_;
@@ -316,28 +313,16 @@ double HokuyoEmulator::NextScanDue() const {
 }
 
 void HokuyoEmulator::Start() {
-  if (running_) return;
-  PseudoTerminal pty = OpenPseudoTerminal("Hokuyo emulator", options_.link_path);
-  {
-    std::lock_guard lock(mu_);
-    pty_ = std::move(pty);
-    ResetLocked();  // a power cycle
-    exhausted_ = false;
-    t0_ = Now();
-  }
-  stop_ = false;
-  running_ = true;
-  thread_ = std::thread([this] { Run(); });
+  port_.Start(
+      [this] {
+        ResetLocked();  // a power cycle
+        exhausted_ = false;
+        t0_ = Now();
+      },
+      [this] { Run(); });
 }
 
-void HokuyoEmulator::Stop() {
-  if (!running_) return;
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-  running_ = false;
-  std::lock_guard lock(mu_);
-  ClosePseudoTerminal(&pty_, options_.link_path);
-}
+void HokuyoEmulator::Stop() { port_.Stop(); }
 
 void HokuyoEmulator::Run() {
   char buf[512];
@@ -352,7 +337,7 @@ void HokuyoEmulator::Run() {
     queued.clear();
   };
   const timespec wait{0, static_cast<long>(options_.poll_interval_s * 1e9)};
-  while (!stop_) {
+  while (!port_.stopping()) {
     const double now = Now();
     const Fault* fault = injector_.Update(now);
     const FaultKind kind = fault ? fault->kind : FaultKind::kSilence;
@@ -360,34 +345,26 @@ void HokuyoEmulator::Run() {
     fault_corrupt_ = fault && kind == FaultKind::kChecksum;
     if (fault && kind == FaultKind::kDisconnect) {
       // Unplugged: the terminal goes away (the client's reads fail) until the fault ends.
-      if (pty_.master_fd >= 0) {
-        std::lock_guard lock(mu_);
-        ClosePseudoTerminal(&pty_, options_.link_path);
+      port_.Unplug([&] {
         ResetLocked();
         drop_queued();
         if (options_.unplugged) options_.unplugged();
         injector_.Clear();
-      }
+      });
       if (options_.next_event) options_.next_event(std::numeric_limits<double>::infinity());
       nanosleep(&wait, nullptr);
       continue;
     }
-    if (pty_.master_fd < 0) {
-      // Plugged in again: a new terminal behind the same link (retried until it opens).
-      try {
-        PseudoTerminal pty = OpenPseudoTerminal("Hokuyo emulator", options_.link_path);
-        std::lock_guard lock(mu_);
-        pty_ = std::move(pty);
-        ResetLocked();
-      } catch (const std::runtime_error&) {
-        nanosleep(&wait, nullptr);
-        continue;
-      }
+    // Plugged in again: a new terminal behind the same link (retried until it opens).
+    if (port_.master_fd() < 0 && !port_.Replug([this] { ResetLocked(); })) {
+      nanosleep(&wait, nullptr);
+      continue;
     }
-    pollfd p{pty_.master_fd, static_cast<short>(POLLIN | (queued.empty() ? 0 : POLLOUT)), 0};
+    const int fd = port_.master_fd();
+    pollfd p{fd, static_cast<short>(POLLIN | (queued.empty() ? 0 : POLLOUT)), 0};
     const int r = ppoll(&p, 1, &wait, nullptr);
     if (r > 0 && (p.revents & POLLIN)) {
-      const ssize_t n = read(pty_.master_fd, buf, sizeof buf);
+      const ssize_t n = read(fd, buf, sizeof buf);
       if (n > 0) {
         queue(injector_.Outgoing(now, Feed(std::string_view(buf, static_cast<size_t>(n)))));
         if (options_.consumed) options_.consumed(static_cast<size_t>(n));
@@ -406,7 +383,7 @@ void HokuyoEmulator::Run() {
     if (silent_ || fault_silent_) drop_queued();
     if (options_.next_event) options_.next_event(NextScanDue());
     if (!queued.empty()) {
-      const ssize_t w = write(pty_.master_fd, queued.data(), queued.size());
+      const ssize_t w = write(fd, queued.data(), queued.size());
       if (w > 0) queued.erase(0, static_cast<size_t>(w));
     }
   }

@@ -51,12 +51,11 @@
 #include <mutex>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "common/laser_scan.h"
+#include "detect/devices/emulation/emulator_port.h"
 #include "detect/devices/emulation/fault_injector.h"
-#include "detect/devices/pseudo_terminal.h"
 
 namespace lookout::devices {
 
@@ -108,7 +107,7 @@ class HokuyoEmulator {
   // Opens the pseudo-terminal and starts the thread. Throws std::runtime_error on failure.
   void Start();
   void Stop();
-  bool running() const { return running_; }
+  bool running() const { return port_.running(); }
   // The slave device (e.g. /dev/pts/5); empty before Start().
   std::string slave_path() const;
 
@@ -166,11 +165,9 @@ class HokuyoEmulator {
   std::atomic<bool> fault_silent_{false};   // a scheduled silence
   std::atomic<bool> fault_corrupt_{false};  // a scheduled checksum fault
   std::atomic<int> corrupt_every_{0};
-  std::atomic<bool> running_{false};
-  std::atomic<bool> stop_{false};
-  PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
   FaultInjector injector_;
-  std::thread thread_;
+  // Last: destroyed first, so the serving thread has stopped before the rest goes.
+  EmulatorPort port_{"Hokuyo emulator", options_.link_path, &mu_};
 };
 
 }  // namespace lookout::devices

@@ -71,10 +71,7 @@ void PtuEmulator::AdvanceLocked(double now) {
   if (now > last_time_) last_time_ = now;
 }
 
-std::string PtuEmulator::slave_path() const {
-  std::lock_guard lock(mu_);
-  return pty_.slave_path;
-}
+std::string PtuEmulator::slave_path() const { return port_.slave_path(); }
 double PtuEmulator::pan_steps() const {
   std::lock_guard lock(mu_);
   return pan_.position();
@@ -247,68 +244,46 @@ std::string PtuEmulator::Poll() {
 }
 
 void PtuEmulator::Start() {
-  if (running_) return;
-  PseudoTerminal pty = OpenPseudoTerminal("PTU emulator", options_.link_path);
-  {
-    std::lock_guard lock(mu_);
-    pty_ = std::move(pty);
-    last_time_ = -1;
-  }
-  stop_ = false;
-  running_ = true;
-  thread_ = std::thread([this] { Run(); });
+  port_.Start([this] { last_time_ = -1; }, [this] { Run(); });
 }
 
-void PtuEmulator::Stop() {
-  if (!running_) return;
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-  running_ = false;
-  std::lock_guard lock(mu_);
-  ClosePseudoTerminal(&pty_, options_.link_path);
-}
+void PtuEmulator::Stop() { port_.Stop(); }
 
 void PtuEmulator::Run() {
   char buf[512];
   const timespec wait{0, static_cast<long>(options_.poll_interval_s * 1e9)};
-  while (!stop_) {
+  while (!port_.stopping()) {
     const double now = Now();
     const Fault* fault = injector_.Update(now);
     fault_silent_ = fault && fault->kind == FaultKind::kSilence;
     if (fault && fault->kind == FaultKind::kDisconnect) {
       // Unplugged: the terminal goes away (the client's reads fail) until the fault ends.
-      if (pty_.master_fd >= 0) {
-        std::lock_guard lock(mu_);
-        ClosePseudoTerminal(&pty_, options_.link_path);
+      port_.Unplug([this] {
         if (options_.unplugged) options_.unplugged();
         token_.clear();
         queued_.clear();
         awaiting_ = false;
         injector_.Clear();
-      }
+      });
       nanosleep(&wait, nullptr);
       continue;
     }
-    if (pty_.master_fd < 0) {
-      // Plugged in again: a new terminal behind the same link, the controller's serial
-      // settings back at their power-up defaults.
-      try {
-        PseudoTerminal pty = OpenPseudoTerminal("PTU emulator", options_.link_path);
-        std::lock_guard lock(mu_);
-        pty_ = std::move(pty);
-        echo_ = options_.echo;
-        verbose_ = options_.verbose;
-      } catch (const std::runtime_error&) {
-        nanosleep(&wait, nullptr);
-        continue;
-      }
+    // Plugged in again: a new terminal behind the same link, the controller's serial
+    // settings back at their power-up defaults (retried until it opens).
+    if (port_.master_fd() < 0 && !port_.Replug([this] {
+          echo_ = options_.echo;
+          verbose_ = options_.verbose;
+        })) {
+      nanosleep(&wait, nullptr);
+      continue;
     }
-    pollfd p{pty_.master_fd, POLLIN, 0};
+    const int fd = port_.master_fd();
+    pollfd p{fd, POLLIN, 0};
     const int r = ppoll(&p, 1, &wait, nullptr);
     std::string out;
     ssize_t n = 0;
     if (r > 0 && (p.revents & POLLIN)) {
-      n = read(pty_.master_fd, buf, sizeof buf);
+      n = read(fd, buf, sizeof buf);
       if (n > 0) out = Feed(std::string_view(buf, static_cast<size_t>(n)));
     }
     out += Poll();
@@ -318,7 +293,7 @@ void PtuEmulator::Run() {
       // Non-blocking: with no reader the output is dropped, as a real unit's would be lost.
       const auto size = static_cast<std::ptrdiff_t>(out.size());
       if (options_.sending) options_.sending(size);
-      const ssize_t w = write(pty_.master_fd, out.data(), out.size());
+      const ssize_t w = write(fd, out.data(), out.size());
       const std::ptrdiff_t lost = size - std::max<std::ptrdiff_t>(w, 0);
       if (lost > 0 && options_.sending) options_.sending(-lost);
     }

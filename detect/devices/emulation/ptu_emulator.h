@@ -27,11 +27,10 @@
 #include <mutex>
 #include <string>
 #include <string_view>
-#include <thread>
 
+#include "detect/devices/emulation/emulator_port.h"
 #include "detect/devices/emulation/fault_injector.h"
 #include "detect/devices/ptu_motion_model.h"
-#include "detect/devices/pseudo_terminal.h"
 
 namespace lookout::devices {
 
@@ -71,7 +70,7 @@ class PtuEmulator {
   // Opens the pseudo-terminal and starts the thread. Throws std::runtime_error on failure.
   void Start();
   void Stop();
-  bool running() const { return running_; }
+  bool running() const { return port_.running(); }
   // The slave device (e.g. /dev/pts/5); empty before Start().
   std::string slave_path() const;
 
@@ -113,11 +112,9 @@ class PtuEmulator {
 
   std::atomic<bool> silent_{false};
   std::atomic<bool> fault_silent_{false};  // a scheduled silence
-  std::atomic<bool> running_{false};
-  std::atomic<bool> stop_{false};
-  PseudoTerminal pty_;  // the slave side is kept open: no hang-up between clients
   FaultInjector injector_;
-  std::thread thread_;
+  // Last: destroyed first, so the serving thread has stopped before the rest goes.
+  EmulatorPort port_{"PTU emulator", options_.link_path, &mu_};
 };
 
 }  // namespace lookout::devices
