@@ -2,16 +2,23 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "common/invalid_option.h"
+#include "common/shortest_number.h"
 
 namespace lookout::datasets {
 
 void PoseJitterOptions::Validate() const {
-  if (!(std::isfinite(xy_m) && xy_m >= 0 && xy_m <= kMaxXyM))
-    ThrowInvalidOption("PoseJitterOptions", "xy_m", xy_m, "must lie in [0, 1] m");
-  if (!(std::isfinite(heading_rad) && heading_rad >= 0 && heading_rad <= kMaxHeadingRad))
-    ThrowInvalidOption("PoseJitterOptions", "heading_rad", heading_rad, "must lie in [0, 0.1] rad");
+  // The bound in the message comes from the same constant as the check.
+  const auto check = [](const char* field, double v, double max, const char* unit) {
+    if (!(std::isfinite(v) && v >= 0 && v <= max)) {
+      const std::string want = "must lie in [0, " + ShortestText(max) + "] " + unit;
+      ThrowInvalidOption("PoseJitterOptions", field, v, want.c_str());
+    }
+  };
+  check("xy_m", xy_m, kMaxXyM, "m");
+  check("heading_rad", heading_rad, kMaxHeadingRad, "rad");
 }
 
 void JitterPoses(std::vector<LaserScan>* scans, const PoseJitterOptions& o) {

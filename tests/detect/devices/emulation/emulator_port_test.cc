@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -52,16 +53,18 @@ std::string RoundTrip(const std::string& path, const std::string& text) {
 }
 
 // An echo server on the port's master: what a real emulator's serve loop reduces to.
-void Echo(EmulatorPort* port) {
+// each_turn runs first on every turn (a test's fault steps: Unplug, Replug).
+void Echo(EmulatorPort* port, const std::function<void()>& each_turn = {}) {
   char buf[64];
   while (!port->stopping()) {
+    if (each_turn) each_turn();
     const int fd = port->master_fd();
     if (fd < 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
       continue;
     }
     pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, 10) > 0 && (p.revents & POLLIN)) {
+    if (poll(&p, 1, 2) > 0 && (p.revents & POLLIN)) {
       const ssize_t n = read(fd, buf, sizeof buf);
       if (n > 0) (void)!write(fd, buf, static_cast<size_t>(n));
     }
@@ -101,8 +104,7 @@ TEST(EmulatorPortTest, UnplugThenReplugPutsANewTerminalBehindTheSameLink) {
   std::atomic<int> phase{0};  // 0 serve, 1 unplug asked, 2 unplugged, 3 replug asked, 4 back
   int unplugged = 0, replugged = 0;
   port.Start({}, [&] {
-    char buf[64];
-    while (!port.stopping()) {
+    Echo(&port, [&] {
       if (phase == 1) {
         port.Unplug([&] { ++unplugged; });
         port.Unplug([&] { ++unplugged; });  // already unplugged: nothing happens
@@ -110,15 +112,7 @@ TEST(EmulatorPortTest, UnplugThenReplugPutsANewTerminalBehindTheSameLink) {
       } else if (phase == 3) {
         if (port.Replug([&] { ++replugged; })) phase = 4;
       }
-      const int fd = port.master_fd();
-      pollfd p{fd, POLLIN, 0};
-      if (fd >= 0 && poll(&p, 1, 2) > 0 && (p.revents & POLLIN)) {
-        const ssize_t n = read(fd, buf, sizeof buf);
-        if (n > 0) (void)!write(fd, buf, static_cast<size_t>(n));
-      } else if (fd < 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-    }
+    });
   });
   EXPECT_EQ(RoundTrip(link, "before"), "before");
   phase = 1;
@@ -147,7 +141,7 @@ TEST(EmulatorPortTest, ReplugFailsQuietlyWhileTheLinksFolderIsGone) {
   std::atomic<int> phase{0};
   std::atomic<bool> first_replug{true}, second_replug{false};
   port.Start({}, [&] {
-    while (!port.stopping()) {
+    Echo(&port, [&] {
       if (phase == 1) {
         port.Unplug({});
         phase = 2;
@@ -158,8 +152,7 @@ TEST(EmulatorPortTest, ReplugFailsQuietlyWhileTheLinksFolderIsGone) {
         second_replug = port.Replug({});
         phase = 6;
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    });
   });
   phase = 1;
   while (phase != 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
